@@ -1,0 +1,9 @@
+# bench/ — Google Benchmark programs (README.md says what each measures and how to run it).
+# Benchmarks print figures; none is a test and none fails on wall-clock time.
+
+# kernel_bench: latency of the safety kernel's step and of its predictive footprint gate.
+# It builds its kernel states with the tests' header-only harness (tests/kernel/support).
+add_executable(kernel_bench kernel_bench.cpp)
+target_include_directories(kernel_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/kernel/support)
+target_link_libraries(kernel_bench PRIVATE mer_kernel benchmark::benchmark)
+mer_strict_flags(kernel_bench)

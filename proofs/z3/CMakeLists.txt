@@ -1,0 +1,20 @@
+# proofs/z3 — Z3 proofs of the kernel's numeric guards, instantiated from guards.hpp itself
+# (README.md). One ctest, label `proof`: guard_proofs proves every property, dumps each proof
+# obligation as SMT-LIB2 into smt2/ here, and cross-checks every dump with cvc5.
+find_package(Threads REQUIRED)
+find_program(MER_CVC5_EXECUTABLE cvc5 DOC "cvc5, the second solver the SMT-LIB2 dumps are checked with")
+if(NOT MER_CVC5_EXECUTABLE)
+  message(WARNING "cvc5 not found (Debian package cvc5): the Z3 proofs run without their cvc5 cross-check")
+endif()
+
+add_executable(guard_proofs guard_proofs.cpp runner.cpp symbolic.cpp)
+target_link_libraries(guard_proofs PRIVATE mer_kernel PkgConfig::Z3 Threads::Threads)
+mer_strict_flags(guard_proofs)
+
+set(_mer_z3_args --dump-dir "${CMAKE_CURRENT_BINARY_DIR}/smt2" --timeout-ms 30000)
+if(MER_CVC5_EXECUTABLE)
+  list(APPEND _mer_z3_args --cvc5 "${MER_CVC5_EXECUTABLE}")
+endif()
+add_test(NAME z3_guard_proofs COMMAND guard_proofs ${_mer_z3_args})
+set_tests_properties(z3_guard_proofs PROPERTIES LABELS proof TIMEOUT 600)
+unset(_mer_z3_args)

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR — runs clang-tidy with -p BUILD_DIR (its
+# compile_commands.json) on every kernel source, apps/ and tests/analysis/header_check.cpp (which
+# includes tests/kernel/support/). kernel/ is checked against kernel/.clang-tidy (the strict
+# profile), the rest against the root .clang-tidy; headers are checked through the sources that
+# include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default 2) files at
+# a time.
+set -euo pipefail
+tidy=$1
+build=$(cd "$2" && pwd)
+src=$(cd "$3" && pwd)
+jobs=${MER_ANALYSIS_JOBS:-2}
+db="$build/compile_commands.json"
+[ -f "$db" ] || { echo "clang_tidy: no $db (configure with CMAKE_EXPORT_COMPILE_COMMANDS=ON)" >&2; exit 1; }
+
+cd "$src"
+files=()
+for f in kernel/src/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
+  [ -f "$f" ] || continue
+  if ! grep -qF "\"file\": \"$src/$f\"" "$db"; then
+    echo "clang_tidy: $f is not in $db: is it part of a target?" >&2
+    exit 1
+  fi
+  files+=("$src/$f")
+done
+
+logs=$(mktemp -d)
+trap 'rm -rf "$logs"' EXIT
+echo "clang_tidy: $("$tidy" --version | grep -m1 -o 'version [0-9.]*'), ${#files[@]} files, $jobs at a time, database $db"
+export tidy build logs
+printf '%s\n' "${files[@]}" | xargs -P "$jobs" -I{} bash -c '
+  f={}; log="$logs/$(echo "${f#/}" | tr / _).log"
+  if "$tidy" -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option "$f" > "$log" 2>&1; then
+    echo ok > "$log.rc"
+  else
+    echo failed > "$log.rc"
+  fi'
+
+findings=$(cat "$logs"/*.log | grep -E '^[^ ].*:[0-9]+:[0-9]+: (warning|error):' | sort -u || true)
+failed=$(grep -l failed "$logs"/*.rc 2>/dev/null | wc -l)
+if [ -n "$findings" ] || [ "$failed" -ne 0 ]; then
+  cat "$logs"/*.log | grep -v '^[0-9]* warnings\? generated' || true
+  n=$(printf '%s\n' "$findings" | grep -c . || true)
+  echo
+  echo "clang_tidy: $n finding(s), clang-tidy failed on $failed file(s):"
+  printf '%s\n' "$findings" | sed "s|^$src/||"
+  exit 1
+fi
+echo "clang_tidy: no findings"

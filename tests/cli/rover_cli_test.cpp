@@ -1,0 +1,200 @@
+// rover_cli_test.cpp — runs the built `rover` binary (MER_ROVER_EXE) and checks the command-line
+// contract of SPEC.md: exit codes (0 ok, 2 bad input), what goes to stdout and what to stderr.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mer/kernel/params.hpp"
+#include "mer/version.hpp"
+
+namespace {
+
+struct RoverResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs `sh -c "<rover> <args> <redirect>"` and returns the exit code and the captured stream.
+std::pair<int, std::string> capture(const std::string& args, const std::string& redirect) {
+  const std::string command = std::string("'") + MER_ROVER_EXE + "' " + args + " " + redirect;
+  // Spawning the binary through the shell is the point of this test; the command is ours.
+  std::FILE* pipe = popen(command.c_str(), "r");  // NOLINT(cert-env33-c)
+  if (pipe == nullptr) return {-1, {}};
+  std::string text;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+// Runs rover twice (it is deterministic), once per stream, so stdout and stderr stay apart.
+RoverResult rover(const std::string& args) {
+  const auto [code, out] = capture(args, "2>/dev/null");
+  const auto [code_again, err] = capture(args, "2>&1 >/dev/null");
+  EXPECT_EQ(code, code_again) << "rover " << args << " is not deterministic";
+  return {code, out, err};
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) result.push_back(line);
+  return result;
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::vector<std::string> result;
+  std::istringstream in(line);
+  for (std::string word; in >> word;) result.push_back(word);
+  return result;
+}
+
+// The table row of `rover params` whose first column is `name`, split on whitespace.
+std::vector<std::string> param_row(const std::string& table, const std::string& name) {
+  for (const std::string& line : lines(table)) {
+    std::vector<std::string> w = words(line);
+    if (!w.empty() && w[0] == name) return w;
+  }
+  return {};
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(RoverCli, VersionPrintsProjectVersion) {
+  const RoverResult r = rover("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, std::string("rover (mer-mobility) ") + mer::kMerVersion + "\n");
+  EXPECT_EQ(std::string(mer::kMerVersion), "0.1.0");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(RoverCli, HelpListsSubcommands) {
+  const RoverResult r = rover("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  bool has_params = false;
+  bool has_drive = false;
+  for (const std::string& line : lines(r.out)) {
+    const std::vector<std::string> w = words(line);
+    if (w.empty()) continue;
+    has_params = has_params || w[0] == "params";
+    has_drive = has_drive || w[0] == "drive";
+  }
+  EXPECT_TRUE(has_params) << r.out;
+  EXPECT_TRUE(has_drive) << r.out;
+}
+
+TEST(RoverCli, EverySubcommandHasHelp) {
+  for (const std::string sub : {"params", "drive", "kernel-demo"}) {
+    const RoverResult r = rover(sub + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_EQ(r.out.rfind("usage: rover " + sub, 0), 0U) << sub << ":\n" << r.out;
+  }
+}
+
+TEST(RoverCli, NoArgumentsIsBadInputWithUsageOnStderr) {
+  const RoverResult r = rover("");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "usage: rover")) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(RoverCli, UnknownSubcommandIsBadInputNamingIt) {
+  const RoverResult r = rover("bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "'bogus'")) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(RoverCli, UnknownOptionIsBadInputNamingIt) {
+  const RoverResult top = rover("--frobnicate");
+  EXPECT_EQ(top.exit_code, 2);
+  EXPECT_TRUE(contains(top.err, "'--frobnicate'")) << top.err;
+
+  const RoverResult sub = rover("params --frobnicate");
+  EXPECT_EQ(sub.exit_code, 2);
+  EXPECT_TRUE(contains(sub.err, "'--frobnicate'")) << sub.err;
+  EXPECT_EQ(sub.out, "");
+}
+
+TEST(RoverCli, ParamsListsEveryKernelParameterOnce) {
+  const RoverResult r = rover("params");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const mer::kernel::ParamDesc& d : mer::kernel::kParamTable) {
+    int rows = 0;
+    for (const std::string& line : lines(r.out)) {
+      const std::vector<std::string> w = words(line);
+      rows += (!w.empty() && w[0] == d.name) ? 1 : 0;
+    }
+    EXPECT_EQ(rows, 1) << d.name;
+  }
+}
+
+TEST(RoverCli, ParamsShowsTiltLimitTypeUnitRangeAndDefault) {
+  const RoverResult r = rover("params");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> row = param_row(r.out, "tilt_limit_deg");
+  ASSERT_GE(row.size(), 7U) << r.out;
+  EXPECT_EQ(row[1], "real");
+  EXPECT_EQ(row[2], "deg");
+  EXPECT_EQ(row[3], "0");
+  EXPECT_EQ(row[4], "45");
+  EXPECT_EQ(row[5], "30");
+}
+
+class RoverCliProfile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RoverCliProfile, SaysProfilesEqualDefaultsAndShowsTheValue) {
+  const RoverResult r = rover("params --profile " + GetParam());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "currently equal the defaults")) << r.out;
+  const std::vector<std::string> row = param_row(r.out, "tilt_limit_deg");
+  ASSERT_GE(row.size(), 8U) << r.out;
+  EXPECT_EQ(row[5], "30");  // default
+  EXPECT_EQ(row[6], "30");  // the profile's value
+}
+
+TEST_P(RoverCliProfile, AcceptsEqualsForm) {
+  EXPECT_EQ(rover("params --profile=" + GetParam()).out,
+            rover("params --profile " + GetParam()).out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, RoverCliProfile, ::testing::Values("spirit", "opportunity"));
+
+TEST(RoverCli, ParamsUnknownProfileIsBadInputNamingIt) {
+  const RoverResult r = rover("params --profile mars");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "'mars'")) << r.err;
+  EXPECT_EQ(r.out, "") << "nothing is half-written";
+
+  const RoverResult missing = rover("params --profile");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_TRUE(contains(missing.err, "--profile")) << missing.err;
+}
+
+TEST(RoverCli, DriveRunsTheKernelDemoUntilTheSimulatorExists) {
+  const RoverResult drive = rover("drive");
+  const RoverResult demo = rover("kernel-demo");
+  EXPECT_EQ(drive.exit_code, 0) << drive.err;
+  EXPECT_EQ(demo.exit_code, 0) << demo.err;
+  EXPECT_EQ(drive.out, demo.out);
+  EXPECT_TRUE(contains(drive.err, "simulator")) << drive.err;
+}
+
+TEST(RoverCli, DriveRejectsArgumentsItCannotHonourYet) {
+  const RoverResult r = rover("drive vl1.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "'vl1.yaml'")) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+}  // namespace

@@ -1,0 +1,135 @@
+// The predictive footprint gate on hand-made cases with known answers. The random differential
+// test against FCL is in tests/kernel/fcl/. [KRN-GAT-001..004]
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernel_harness.hpp"
+#include "mer/kernel/gate.hpp"
+
+namespace mer::kernel {
+namespace {
+
+using testing::deg;
+using testing::uniform_map;
+
+Limits defaults() { return make_limits(KernelParams::defaults()).limits; }
+
+GateResult keepouts(const Pose2& from, const Primitive& p, Keepout z) {
+  std::array<Keepout, kMaxKeepouts> zones{};
+  zones[0] = z;
+  return check_keepouts(swept_path(from, p), zones, 1, defaults());
+}
+
+TEST(Gate, StraightArcEndpointAndSweep) {
+  const SweptPath path = swept_path(Pose2{1.0, 2.0, deg(90.0)}, Primitive::arc(0.0, 3.0));
+  EXPECT_EQ(path.shape, SweptPath::Shape::segment);
+  EXPECT_NEAR(path.x1_m, 1.0, 1e-12);
+  EXPECT_NEAR(path.y1_m, 5.0, 1e-12);
+  // Backing up goes the other way.
+  const SweptPath back = swept_path(Pose2{0.0, 0.0, 0.0}, Primitive::arc(0.0, -2.0));
+  EXPECT_NEAR(back.x1_m, -2.0, 1e-12);
+}
+
+TEST(Gate, QuarterCircleLeft) {
+  // κ = +1: a left turn about (0, 1); a quarter circle ends at (1, 1) heading +y.
+  const SweptPath path = swept_path(Pose2{0.0, 0.0, 0.0}, Primitive::arc(1.0, M_PI / 2.0));
+  ASSERT_EQ(path.shape, SweptPath::Shape::arc);
+  EXPECT_NEAR(path.cx_m, 0.0, 1e-12);
+  EXPECT_NEAR(path.cy_m, 1.0, 1e-12);
+  EXPECT_NEAR(path.x1_m, 1.0, 1e-12);
+  EXPECT_NEAR(path.y1_m, 1.0, 1e-12);
+  // The centre of the circle is exactly one radius from every point of the arc.
+  EXPECT_NEAR(distance_lower_bound(path, 0.0, 1.0), 1.0, 1e-12);
+  // A point outside the swept angle is as far as the nearer end point.
+  EXPECT_NEAR(distance_lower_bound(path, -1.0, 1.0), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(distance_lower_bound(path, 1.0, 3.0), 2.0, 1e-12);
+}
+
+TEST(Gate, KeepoutAheadVetoesBehindDoesNot) {
+  const Pose2 o{0.0, 0.0, 0.0};
+  // Disc radius 1.3 + margin 0.1 + zone 0.5 = 1.9 m reach.
+  EXPECT_EQ(keepouts(o, Primitive::arc(0.0, 2.0), Keepout{3.8, 0.0, 0.5}), GateResult::keepout);
+  EXPECT_EQ(keepouts(o, Primitive::arc(0.0, 2.0), Keepout{4.0, 0.0, 0.5}), GateResult::clear);
+  EXPECT_EQ(keepouts(o, Primitive::arc(0.0, 2.0), Keepout{-2.0, 0.0, 0.5}), GateResult::clear);
+  EXPECT_EQ(keepouts(o, Primitive::arc(0.0, -2.0), Keepout{-3.8, 0.0, 0.5}), GateResult::keepout);
+  // Beside the path: 1.85 m to the side vetoes, 1.95 m does not.
+  EXPECT_EQ(keepouts(o, Primitive::arc(0.0, 2.0), Keepout{1.0, 1.85, 0.5}), GateResult::keepout);
+  EXPECT_EQ(keepouts(o, Primitive::arc(0.0, 2.0), Keepout{1.0, 1.95, 0.5}), GateResult::clear);
+}
+
+TEST(Gate, TurnInPlaceChecksTheDiscWhereItStands) {
+  const Pose2 o{0.0, 0.0, 0.0};
+  EXPECT_EQ(keepouts(o, Primitive::turn(deg(90.0)), Keepout{0.0, 1.8, 0.5}), GateResult::keepout);
+  EXPECT_EQ(keepouts(o, Primitive::turn(deg(90.0)), Keepout{0.0, 2.0, 0.5}), GateResult::clear);
+}
+
+TEST(Gate, ZoneInsideATightArcsHollow) {
+  // Half circle of radius 1 to the left: the zone at the centre is 1 m from every point.
+  const Pose2 o{0.0, 0.0, 0.0};
+  EXPECT_EQ(keepouts(o, Primitive::arc(1.0, M_PI), Keepout{0.0, 1.0, 0.1}), GateResult::keepout);
+  // A zone 4 m behind the start, on the far side from the arc, is clear.
+  EXPECT_EQ(keepouts(o, Primitive::arc(1.0, M_PI), Keepout{0.0, -3.0, 0.5}), GateResult::clear);
+}
+
+TEST(Gate, GoodnessMapObstacleOnThePath) {
+  const Limits l = defaults();
+  GoodnessMap m = uniform_map(255);
+  const Pose2 o{0.0, 0.0, 0.0};
+  const SweptPath path = swept_path(o, Primitive::arc(0.0, 1.0));
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::clear);
+  // Cell containing (0.7, 0.05): col (0.7 + 6) / 0.2 = 33, row (0.05 + 6) / 0.2 = 30.
+  m.set(30, 33, 10);
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::goodness);
+  // Threshold is strict: a cell at exactly the threshold passes.
+  m.set(30, 33, l.goodness_threshold);
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::clear);
+  // Unknown: vetoes only where the mode needs known terrain.
+  m.forget(30, 33);
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::unknown_terrain);
+  EXPECT_EQ(check_goodness(path, m, false, l), GateResult::clear);
+}
+
+TEST(Gate, ObstacleTwoCellsAsideIsClear) {
+  const Limits l = defaults();
+  GoodnessMap m = uniform_map(255);
+  m.set(33, 33, 0);  // y centre 0.7 m off a path along y = 0
+  EXPECT_EQ(check_goodness(swept_path(Pose2{}, Primitive::arc(0.0, 1.0)), m, true, l),
+            GateResult::clear);
+}
+
+TEST(Gate, LeavingTheSnapshotIsUnknown) {
+  const Limits l = defaults();
+  const GoodnessMap m = uniform_map(255);  // covers [-6, 6] m
+  const SweptPath path = swept_path(Pose2{5.0, 0.0, 0.0}, Primitive::arc(0.0, 2.0));
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::unknown_terrain);
+  EXPECT_EQ(check_goodness(path, m, false, l), GateResult::clear);
+}
+
+TEST(Gate, MalformedMapsAreRejected) {
+  const Limits l = defaults();
+  const SweptPath path = swept_path(Pose2{}, Primitive::arc(0.0, 1.0));
+  GoodnessMap m = uniform_map(255);
+  m.cell_m = 0.0;
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::bad_map);
+  m = uniform_map(255);
+  m.cols = 65;
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::bad_map);
+  m = uniform_map(255);
+  m.origin_x_m = std::nan("");
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::bad_map);
+}
+
+TEST(Gate, NearlyStraightArcUsesAWidenedChord) {
+  const SweptPath path = swept_path(Pose2{}, Primitive::arc(1e-4, 10.0));
+  ASSERT_EQ(path.shape, SweptPath::Shape::segment);
+  // Sagitta of a 10 m arc of radius 10 km: ρ(1 - cos(φ/2)) ≈ L²κ/8 = 1.25 mm.
+  EXPECT_NEAR(path.widen_m, 10.0 * 10.0 * 1e-4 / 8.0, 1e-7);
+  // The arc's midpoint lies left of the chord by the sagitta; the bound must not exceed 0 there.
+  const double mid_x = 1e4 * std::sin(0.0005);
+  const double mid_y = 1e4 * (1.0 - std::cos(0.0005));
+  EXPECT_LE(distance_lower_bound(path, mid_x, mid_y), 1e-9);
+}
+
+}  // namespace
+}  // namespace mer::kernel
