@@ -42,7 +42,8 @@ double segment_distance_sq(Vec a, Vec b, Vec q) noexcept {
 }
 
 // Is w = q - centre inside the angular span of the arc (edges included, with tolerance)?
-bool in_span(const SweptPath& path, Vec w) noexcept {
+// `tol` is the tolerance of the edge tests; in_span derives it from |w|.
+bool in_span_tol(const SweptPath& path, Vec w, double tol) noexcept {
   const double span = std::fabs(path.sweep_rad);
   if (span >= kTwoPi) return true;
   const Vec v0{path.x0_m - path.cx_m, path.y0_m - path.cy_m};
@@ -50,10 +51,13 @@ bool in_span(const SweptPath& path, Vec w) noexcept {
   // Sweeping clockwise from v0 covers what sweeping counter-clockwise from v1 covers.
   const Vec a = path.sweep_rad >= 0.0 ? v0 : v1;
   const Vec b = path.sweep_rad >= 0.0 ? v1 : v0;
-  const double tol = kSpanTolerance * path.radius_m * std::sqrt(dot(w, w));
   if (span <= kTwoPi / 2.0) return cross(a, w) >= -tol && cross(w, b) >= -tol;
   // More than a half turn: inside unless strictly inside the complementary (short) arc b → a.
   return !(cross(b, w) > tol && cross(w, a) > tol);
+}
+
+bool in_span(const SweptPath& path, Vec w) noexcept {
+  return in_span_tol(path, w, kSpanTolerance * path.radius_m * std::sqrt(dot(w, w)));
 }
 
 // True when some point of the path lies within distance t of q (conservatively: may also say
@@ -74,12 +78,13 @@ bool path_within(const SweptPath& path, Vec q, double t) noexcept {
     case SweptPath::Shape::arc: {
       const double tt = widened(t);
       const Vec w{q.x - path.cx_m, q.y - path.cy_m};
-      if (in_span(path, w)) {
-        const double r2 = dot(w, w);
-        const double outer = path.radius_m + tt;
-        const double inner = path.radius_m - tt;
-        return r2 <= outer * outer && (inner <= 0.0 || r2 >= inner * inner);
-      }
+      const double r2 = dot(w, w);
+      const double outer = path.radius_m + tt;
+      const double inner = path.radius_m - tt;
+      // Outside the annulus r ± tt every point of the circle, the arc's ends too, is beyond tt.
+      if (!(r2 <= outer * outer && (inner <= 0.0 || r2 >= inner * inner))) return false;
+      // Here |w| <= outer: a tolerance from that bound is no smaller than in_span's (no sqrt).
+      if (in_span_tol(path, w, kSpanTolerance * path.radius_m * outer)) return true;
       const Vec d0 = sub(q, p0);
       const Vec d1 = sub(q, p1);
       return std::min(dot(d0, d0), dot(d1, d1)) <= tt * tt;
@@ -116,6 +121,147 @@ Box path_box(const SweptPath& path) noexcept {
   }
   return box;
 }
+
+// The x-ranges of the line y = yc outside which no point is within t of the path: at most two
+// (a line cuts an annulus twice). Conservative: each range contains the exact one.
+struct XRange {
+  double lo, hi;
+};
+std::size_t row_ranges(const SweptPath& path, double yc, double t,
+                       std::array<XRange, 2>& out) noexcept {
+  switch (path.shape) {
+    case SweptPath::Shape::point: {
+      const double tt = widened(t);
+      const double dy = yc - path.y0_m;
+      if (std::fabs(dy) > tt) return 0;
+      const double h = std::sqrt(std::max(0.0, tt * tt - dy * dy));
+      out[0] = XRange{path.x0_m - h, path.x0_m + h};
+      return 1;
+    }
+    case SweptPath::Shape::segment: {
+      // The sub-segment whose y is within tt of yc, widened by tt in x.
+      const double tt = widened(t + path.widen_m);
+      const double ey = path.y1_m - path.y0_m;
+      double u0 = 0.0;
+      double u1 = 1.0;
+      if (ey != 0.0) {
+        const double ua = (yc - tt - path.y0_m) / ey;
+        const double ub = (yc + tt - path.y0_m) / ey;
+        u0 = std::max(0.0, std::min(ua, ub));
+        u1 = std::min(1.0, std::max(ua, ub));
+        if (u0 > u1) return 0;
+      } else if (std::fabs(yc - path.y0_m) > tt) {
+        return 0;
+      }
+      const double ex = path.x1_m - path.x0_m;
+      const double xa = path.x0_m + u0 * ex;
+      const double xb = path.x0_m + u1 * ex;
+      out[0] = XRange{std::min(xa, xb) - tt, std::max(xa, xb) + tt};
+      return 1;
+    }
+    case SweptPath::Shape::arc: {
+      // The annulus r ± tt about the centre holds the arc's whole tt-neighbourhood.
+      const double tt = widened(t);
+      const double dy = std::fabs(yc - path.cy_m);
+      const double ro = path.radius_m + tt;
+      if (dy > ro) return 0;
+      const double ho = std::sqrt(std::max(0.0, ro * ro - dy * dy));
+      const double ri = path.radius_m - tt;
+      if (ri <= 0.0 || dy >= ri) {
+        out[0] = XRange{path.cx_m - ho, path.cx_m + ho};
+        return 1;
+      }
+      const double hi = std::sqrt(std::max(0.0, ri * ri - dy * dy));
+      out[0] = XRange{path.cx_m - ho, path.cx_m - hi};
+      out[1] = XRange{path.cx_m + hi, path.cx_m + ho};
+      return 2;
+    }
+  }
+  out[0] = XRange{-1e300, 1e300};  // unreachable for valid shapes; the whole row is the safe answer
+  return 1;
+}
+
+// The cells of the path's box inflated by `reach` (one more on each side absorbs rounding),
+// clamped to the map, and whether that inflated box leaves the map.
+struct CellRange {
+  std::size_t c0, c1, r0, r1;
+  bool leaves_map;
+};
+CellRange cell_range(const Box& box, double reach, const GoodnessMap& map) noexcept {
+  const double inv_cell = 1.0 / map.cell_m;
+  const double c_lo = std::floor((box.min_x - reach - map.origin_x_m) * inv_cell) - 1.0;
+  const double c_hi = std::floor((box.max_x + reach - map.origin_x_m) * inv_cell) + 1.0;
+  const double r_lo = std::floor((box.min_y - reach - map.origin_y_m) * inv_cell) - 1.0;
+  const double r_hi = std::floor((box.max_y + reach - map.origin_y_m) * inv_cell) + 1.0;
+  const auto cols = static_cast<double>(map.cols);
+  const auto rows = static_cast<double>(map.rows);
+  // The ±1 cell pad only matters when the true reach does leave the map, so the unpadded box
+  // decides whether it does.
+  const bool leaves = box.min_x - reach < map.origin_x_m || box.min_y - reach < map.origin_y_m ||
+                      box.max_x + reach > map.origin_x_m + cols * map.cell_m ||
+                      box.max_y + reach > map.origin_y_m + rows * map.cell_m;
+  return CellRange{static_cast<std::size_t>(std::clamp(c_lo, 0.0, cols - 1.0)),
+                   static_cast<std::size_t>(std::clamp(c_hi, 0.0, cols - 1.0)),
+                   static_cast<std::size_t>(std::clamp(r_lo, 0.0, rows - 1.0)),
+                   static_cast<std::size_t>(std::clamp(r_hi, 0.0, rows - 1.0)), leaves};
+}
+
+struct ScanResult {
+  bool obstacle = false;
+  bool unknown = false;
+};
+
+// One map check: which cells of a row the path can touch, and what they say.
+struct MapScan {
+  const SweptPath& path;
+  const GoodnessMap& map;
+  double reach;
+  bool require_known;
+  std::uint8_t threshold;
+  CellRange cells;
+
+  // Columns (within the cell range) whose centre lies in x-range `r`, one more on each side
+  // for rounding; false when there are none.
+  bool columns(const XRange& r, std::size_t& from, std::size_t& to) const noexcept {
+    const double inv_cell = 1.0 / map.cell_m;
+    const double lo = std::floor((r.lo - map.origin_x_m) * inv_cell - 0.5) - 1.0;
+    const double hi = std::ceil((r.hi - map.origin_x_m) * inv_cell - 0.5) + 1.0;
+    const auto first = static_cast<double>(cells.c0);
+    const auto last = static_cast<double>(cells.c1);
+    if (hi < first || lo > last) return false;
+    from = static_cast<std::size_t>(std::clamp(lo, first, last));
+    to = static_cast<std::size_t>(std::clamp(hi, first, last));
+    return true;
+  }
+
+  // Scans columns from..to of row r. A cell's value is read before its geometry is tested: a
+  // good cell, or an unknown one once the verdict already counts unknown terrain, needs no
+  // geometry. Stops at the first obstacle, which outranks every other verdict.
+  void span(std::size_t r, std::size_t from, std::size_t to, ScanResult& found) const noexcept {
+    const double cy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m;
+    for (std::size_t col = from; col <= to && !found.obstacle; ++col) {  // ≤ kMapMaxSide cols
+      const bool known = map.known(r, col);
+      const bool bad = known && map.at(r, col) < threshold;
+      if (!bad && (known || found.unknown || !require_known)) continue;
+      const double cx = map.origin_x_m + (static_cast<double>(col) + 0.5) * map.cell_m;
+      if (!path_within(path, Vec{cx, cy}, reach)) continue;
+      found.obstacle = bad;
+      found.unknown = found.unknown || !known;
+    }
+  }
+
+  // Scans the cells of row r the path can touch.
+  void row(std::size_t r, ScanResult& found) const noexcept {
+    const double cy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m;
+    std::array<XRange, 2> ranges{};
+    const std::size_t n = row_ranges(path, cy, reach, ranges);
+    for (std::size_t k = 0; k < n; ++k) {  // bounded: ≤ 2 ranges
+      std::size_t from = 0;
+      std::size_t to = 0;
+      if (columns(ranges[k], from, to)) span(r, from, to, found);
+    }
+  }
+};
 
 }  // namespace
 
@@ -196,44 +342,19 @@ GateResult check_goodness(const SweptPath& path, const GoodnessMap& map, bool re
                           const Limits& limits) noexcept {
   if (!map_well_formed(map)) return GateResult::bad_map;
   const double half_diagonal = map.cell_m * 0.70710678118654757;  // ≥ √2/2 · cell
-  const double reach = limits.map_path_radius_m + half_diagonal;
-  const Box box = path_box(path);
-  const double inv_cell = 1.0 / map.cell_m;
-  // Cell index range of the inflated box; the extra cell on each side absorbs rounding.
-  const double c_lo = std::floor((box.min_x - reach - map.origin_x_m) * inv_cell) - 1.0;
-  const double c_hi = std::floor((box.max_x + reach - map.origin_x_m) * inv_cell) + 1.0;
-  const double r_lo = std::floor((box.min_y - reach - map.origin_y_m) * inv_cell) - 1.0;
-  const double r_hi = std::floor((box.max_y + reach - map.origin_y_m) * inv_cell) + 1.0;
-  const double cols = static_cast<double>(map.cols);
-  const double rows = static_cast<double>(map.rows);
-  bool unknown = false;
-  // The inflated path reaches beyond the snapshot: that terrain is unknown. The ±1 cell pad
-  // only matters when the true reach does leave the map, so test the unpadded box here.
-  if (box.min_x - reach < map.origin_x_m || box.min_y - reach < map.origin_y_m ||
-      box.max_x + reach > map.origin_x_m + cols * map.cell_m ||
-      box.max_y + reach > map.origin_y_m + rows * map.cell_m) {
-    unknown = true;
+  const MapScan scan{path,
+                     map,
+                     limits.map_path_radius_m + half_diagonal,
+                     require_known,
+                     limits.goodness_threshold,
+                     cell_range(path_box(path), limits.map_path_radius_m + half_diagonal, map)};
+  ScanResult found;
+  found.unknown = scan.cells.leaves_map;
+  for (std::size_t row = scan.cells.r0; row <= scan.cells.r1 && !found.obstacle; ++row) {
+    scan.row(row, found);  // bounded: ≤ kMapMaxSide rows
   }
-  const auto c0 = static_cast<std::size_t>(std::clamp(c_lo, 0.0, cols - 1.0));
-  const auto c1 = static_cast<std::size_t>(std::clamp(c_hi, 0.0, cols - 1.0));
-  const auto r0 = static_cast<std::size_t>(std::clamp(r_lo, 0.0, rows - 1.0));
-  const auto r1 = static_cast<std::size_t>(std::clamp(r_hi, 0.0, rows - 1.0));
-  const auto threshold = limits.goodness_threshold;
-  bool obstacle = false;
-  for (std::size_t row = r0; row <= r1; ++row) {  // bounded: ≤ kMapMaxSide rows
-    const double cy = map.origin_y_m + (static_cast<double>(row) + 0.5) * map.cell_m;
-    for (std::size_t col = c0; col <= c1; ++col) {  // bounded: ≤ kMapMaxSide cols
-      const double cx = map.origin_x_m + (static_cast<double>(col) + 0.5) * map.cell_m;
-      if (!path_within(path, Vec{cx, cy}, reach)) continue;
-      if (!map.known(row, col)) {
-        unknown = true;
-      } else if (map.at(row, col) < threshold) {
-        obstacle = true;
-      }
-    }
-  }
-  if (obstacle) return GateResult::goodness;
-  if (unknown && require_known && !MER_MUTANT(14)) return GateResult::unknown_terrain;  // 14
+  if (found.obstacle) return GateResult::goodness;
+  if (found.unknown && require_known && !MER_MUTANT(14)) return GateResult::unknown_terrain;  // 14
   return GateResult::clear;
 }
 

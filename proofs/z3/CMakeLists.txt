@@ -18,3 +18,17 @@ endif()
 add_test(NAME z3_guard_proofs COMMAND guard_proofs ${_mer_z3_args})
 set_tests_properties(z3_guard_proofs PROPERTIES LABELS proof TIMEOUT 600)
 unset(_mer_z3_args)
+
+# The mutation build (tests/mutation): the proofs compiled once more for each mutant that
+# changes guards.hpp, so Z3 checks the mutated guard source itself.
+if(MER_MUTATION_BUILD)
+  file(STRINGS "${PROJECT_SOURCE_DIR}/tests/mutation/mutants.txt" _guard_mutants
+       REGEX "^[0-9]+ \\|.*\\| guards\\.hpp")
+  foreach(_line IN LISTS _guard_mutants)
+    string(REGEX REPLACE "^([0-9]+) .*" "\\1" _k "${_line}")
+    add_executable(guard_proofs_m${_k} guard_proofs.cpp runner.cpp symbolic.cpp)
+    target_link_libraries(guard_proofs_m${_k} PRIVATE mer_kernel PkgConfig::Z3 Threads::Threads)
+    target_compile_definitions(guard_proofs_m${_k} PRIVATE MER_KERNEL_MUTANT=${_k})
+    mer_strict_flags(guard_proofs_m${_k})
+  endforeach()
+endif()

@@ -173,8 +173,7 @@ std::vector<FpClass> mul_table(FpClass a, FpClass b) {
   if (a == C::zero || b == C::zero) return {C::zero};
   const bool pos = positive(a) == positive(b);
   if (is_inf(a) || is_inf(b)) return {pos ? C::pinf : C::ninf};
-  return pos ? std::vector<C>{C::pos, C::pinf, C::zero}  // may overflow or underflow
-             : std::vector<C>{C::neg, C::ninf, C::zero};
+  return {C::pos, C::pinf, C::zero, C::neg, C::ninf};
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 //     after it nothing is admitted until CLEAR_MOTION_ERROR succeeds;
 //   * STOP_DRIVING always stops the motors and ends any active command with STOPPED;
 //   * every command id gets exactly one completion (only the active command may be outstanding);
-//   * NaN or infinity in a command, a proposal or (with terrain assessment) its map header never
-//     leads to an admission; the action list never overflows.
+//   * NaN or infinity in a command or a proposal (its map header included) never leads to an
+//     admission; the action list never overflows.
 //
 // Running it. ctest runs a fixed seed (RC_PARAMS in tests/kernel/property/CMakeLists.txt). More:
 //   RC_PARAMS="max_success=20000" build/default/tests/kernel/property/kernel_state_test
@@ -324,11 +324,9 @@ bool carries_nonfinite(const Event& e, const KernelState& before) {
     return false;
   }
   if (const auto* p = std::get_if<Proposal>(&e.body)) {
-    if (!finite_primitive(p->primitive)) return true;
-    const auto* waiting = std::get_if<Stationary>(&before.mode);
-    const bool uses_map = waiting != nullptr && traits(waiting->cmd.mode).terrain_assessment;
-    return uses_map && (!std::isfinite(p->map.origin_x_m) || !std::isfinite(p->map.origin_y_m) ||
-                        !std::isfinite(p->map.cell_m));
+    static_cast<void>(before);
+    return !finite_primitive(p->primitive) || !std::isfinite(p->map.origin_x_m) ||
+           !std::isfinite(p->map.origin_y_m) || !std::isfinite(p->map.cell_m);
   }
   return false;
 }
@@ -1293,18 +1291,32 @@ TEST(KnownDeviation, DISABLED_D1_DirectedCommandTimeoutCapsTheStepTimeout) {
   EXPECT_EQ(k.mode(), ModeId::latched);
 }
 
-// faults.hpp, VetoReason::nonfinite: "NaN or infinity in the primitive, the command or the map
-// header".
-TEST(KnownDeviation, DISABLED_D2_NonFiniteMapHeaderIsVetoedAsNonfinite) {
+// Regression (was deviation D2: a non-finite map header was vetoed bad_map, and a guarded arc
+// ended NO_PATH). faults.hpp, VetoReason::nonfinite: "NaN or infinity in the primitive, the command
+// or the map header" — in every mode, the blind ones included; the command goes on.
+TEST(KernelStateRegression, D2_NonFiniteMapHeaderIsVetoedAsNonfinite) {
+  for (const DrivingMode mode : {DrivingMode::autonav, DrivingMode::blind_goto}) {
+    testing::KernelDriver k = testing::KernelDriver::ready();
+    static_cast<void>(k.command(1, GoToWaypointCmd{5.0, 0.0, 0.5, mode}));
+    ASSERT_EQ(k.mode(), ModeId::stationary);
+    GoodnessMap map = testing::uniform_map(255);
+    map.cell_m = kNaN;
+    const ActionList a = k.propose(Primitive::arc(0.0, 0.5), map);
+    const Veto* v = a.find<Veto>();
+    ASSERT_NE(v, nullptr) << name(mode);
+    EXPECT_EQ(v->reason, VetoReason::nonfinite) << name(mode) << ": vetoed as " << name(v->reason);
+    EXPECT_EQ(a.count<AdmitMotion>(), 0U);
+    EXPECT_EQ(k.mode(), ModeId::stationary) << name(mode);
+  }
   testing::KernelDriver k = testing::KernelDriver::ready();
-  static_cast<void>(k.command(1, GoToWaypointCmd{5.0, 0.0, 0.5, DrivingMode::autonav}));
-  ASSERT_EQ(k.mode(), ModeId::stationary);
+  static_cast<void>(k.command(2, ArcCmd{0.0, 0.5, DrivingMode::guarded}));
   GoodnessMap map = testing::uniform_map(255);
-  map.cell_m = kNaN;
+  map.origin_x_m = kNaN;
   const ActionList a = k.propose(Primitive::arc(0.0, 0.5), map);
-  const Veto* v = a.find<Veto>();
-  ASSERT_NE(v, nullptr);
-  EXPECT_EQ(v->reason, VetoReason::nonfinite) << "vetoed as " << name(v->reason);
+  ASSERT_NE(a.find<Veto>(), nullptr);
+  EXPECT_EQ(a.find<Veto>()->reason, VetoReason::nonfinite);
+  EXPECT_EQ(a.find<FaultRaised>(), nullptr) << "a non-finite proposal must not end the guarded arc";
+  EXPECT_EQ(k.mode(), ModeId::stationary);
 }
 
 }  // namespace

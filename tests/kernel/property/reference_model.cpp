@@ -552,7 +552,7 @@ Expected ReferenceModel::on_command(Stamp at, const GroundCommand& c) {
 }
 
 // A proposal only means something to a Stationary command. Resources and timing first (the
-// command may already be over), then the primitive: finite, part of the command, in the envelope,
+// command may already be over), then the proposal: finite (the map header too), part of the command, in the envelope,
 // placed by a known pose, clear of the keep-outs and, with terrain assessment, of the map's bad
 // and (when required) unknown cells. A guarded directed arc that fails the map check ends NO_PATH:
 // the rover vetoes the ground's own arc.
@@ -574,7 +574,11 @@ Expected ReferenceModel::on_proposal(Stamp at, const Proposal& pr) {
     return e;
   };
   const Primitive& p = pr.primitive;
-  if (!all_finite(p)) return veto(VetoReason::nonfinite);
+  // faults.hpp, VetoReason::nonfinite: "NaN or infinity in the primitive, the command or the map
+  // header" — the header's numbers count in every mode, even one that does not read the map.
+  if (!all_finite(p) || !fin(pr.map.origin_x_m) || !fin(pr.map.origin_y_m) || !fin(pr.map.cell_m)) {
+    return veto(VetoReason::nonfinite);
+  }
   bool part_of_command = false;
   switch (job) {
     case Job::go_to_waypoint:
@@ -606,10 +610,6 @@ Expected ReferenceModel::on_proposal(Stamp at, const Proposal& pr) {
       case GateResult::unknown_terrain: why = VetoReason::unknown_terrain; break;
       case GateResult::bad_map: why = VetoReason::bad_map; break;
       case GateResult::keepout: why = VetoReason::keepout; break;
-    }
-    if (why && options.nonfinite_map_header_is_nonfinite &&
-        (!fin(pr.map.origin_x_m) || !fin(pr.map.origin_y_m) || !fin(pr.map.cell_m))) {
-      why = VetoReason::nonfinite;
     }
     if (why) {
       e.vetoes.push_back(Veto{*why, std::nullopt});

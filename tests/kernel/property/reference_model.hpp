@@ -49,12 +49,9 @@ struct Options {
   // kernel.hpp, step_timeout_ms: "a directed command's own timeout, when set, caps it". The
   // kernel's grants ignore the command timeout (deviation D1).
   bool directed_timeout_caps_step = true;
-  // faults.hpp, VetoReason::nonfinite: "NaN or infinity in the primitive, the command or the map
-  // header". The kernel reports a non-finite map header as bad_map (deviation D2).
-  bool nonfinite_map_header_is_nonfinite = true;
 
   static constexpr Options documented() noexcept { return {}; }
-  static constexpr Options kernel_as_reviewed() noexcept { return {false, false}; }
+  static constexpr Options kernel_as_reviewed() noexcept { return {false}; }
 };
 
 struct Admission {
