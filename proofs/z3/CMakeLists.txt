@@ -1,6 +1,7 @@
 # proofs/z3 — Z3 proofs of the kernel's numeric guards, instantiated from guards.hpp itself
 # (README.md). One ctest, label `proof`: guard_proofs proves every property, dumps each proof
-# obligation as SMT-LIB2 into smt2/ here, and cross-checks every dump with cvc5.
+# obligation as SMT-LIB2 into smt2/ here, and cross-checks every dump with cvc5 (in a second
+# thread, hence PROCESSORS 2).
 find_package(Threads REQUIRED)
 find_program(MER_CVC5_EXECUTABLE cvc5 DOC "cvc5, the second solver the SMT-LIB2 dumps are checked with")
 if(NOT MER_CVC5_EXECUTABLE)
@@ -16,7 +17,7 @@ if(MER_CVC5_EXECUTABLE)
   list(APPEND _mer_z3_args --cvc5 "${MER_CVC5_EXECUTABLE}")
 endif()
 add_test(NAME z3_guard_proofs COMMAND guard_proofs ${_mer_z3_args})
-set_tests_properties(z3_guard_proofs PROPERTIES LABELS proof TIMEOUT 600)
+set_tests_properties(z3_guard_proofs PROPERTIES LABELS proof TIMEOUT 600 PROCESSORS 2)
 unset(_mer_z3_args)
 
 # The mutation build (tests/mutation): the proofs compiled once more for each mutant that

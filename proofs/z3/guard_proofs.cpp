@@ -1,8 +1,10 @@
 // proofs/z3/guard_proofs.cpp — proves the kernel's numeric guards (kernel/.../guards.hpp) with Z3.
 //
-// Every guard is instantiated three ways from the one template source:
+// Every guard is instantiated from the one template source with four domains:
 //   Concrete  (kernel)        double / uint32_t / bool: what flies; used here to replay models;
 //   Symbolic  (symbolic.hpp)  Z3 binary64 (RNE) and 32-bit bit-vectors: bit-exact formulas;
+//   Classes   (symbolic.hpp)  IEEE classes (NaN, ±inf, ±0, ±finite) over proved operation
+//                             tables: the special-value facts;
 //   Rounded   (symbolic.hpp)  reals + the binary64 rounding-error model: error bounds.
 // and each claim is stated independently of the guard (in IEEE predicates, exact real
 // arithmetic, or 64-bit time), negated, and handed to Z3: unsat = proved for every input. See
@@ -30,21 +32,21 @@
 namespace {
 
 using mer::kernel::Concrete;
-using mer::proofs::Expect;
-using mer::proofs::Query;
-using mer::proofs::RReal;
-using mer::proofs::Rounded;
-using mer::proofs::Runner;
-using mer::proofs::SBool;
-using mer::proofs::SReal;
-using mer::proofs::SWord;
-using mer::proofs::Spec;
-using mer::proofs::Symbolic;
-using mer::proofs::Theory;
 using mer::proofs::ctx;
+using mer::proofs::Expect;
 using mer::proofs::fp_var;
 using mer::proofs::is_finite;
+using mer::proofs::Query;
 using mer::proofs::real_abs;
+using mer::proofs::Rounded;
+using mer::proofs::RReal;
+using mer::proofs::Runner;
+using mer::proofs::SBool;
+using mer::proofs::Spec;
+using mer::proofs::SReal;
+using mer::proofs::SWord;
+using mer::proofs::Symbolic;
+using mer::proofs::Theory;
 using mer::proofs::word_var;
 namespace mk = mer::kernel;
 namespace mp = mer::proofs;
@@ -138,6 +140,21 @@ typename D::Bool naive_timed_out(typename D::Word now, typename D::Word start,
   return now >= start + timeout;  // wraps when start + timeout passes 2^32
 }
 
+// tilt_ok as guards.hpp first had it, before `finite(n) && n > 0`: ∞ >= c·∞ and 0 >= c·0 pass.
+template <class D>
+typename D::Bool unguarded_tilt_ok(typename D::Real w, typename D::Real x, typename D::Real y,
+                                   typename D::Real z, typename D::Real cos_limit) {
+  const typename D::Real n = w * w + x * x + y * y + z * z;
+  const typename D::Real r33n = w * w - x * x - y * y + z * z;
+  return r33n >= cos_limit * n;
+}
+
+// The NaN-unsafe spelling of a limit check: !(x > lim) is true for NaN.
+template <class D>
+typename D::Bool naive_current_ok(typename D::Real current, typename D::Real limit) {
+  return !(D::abs(current) > limit);
+}
+
 template <class D>
 typename D::Bool naive_tod_in_window(typename D::Word now, typename D::Word start,
                                      typename D::Word limit) {
@@ -173,8 +190,7 @@ z3::expr lemma_amgm(const z3::expr& ab, const z3::expr& aa, const z3::expr& bb) 
 }
 
 // For |c| <= 1, ca = c·a, cb = c·b: |ca - cb| <= |a - b|, |ca| <= |a|, |cb| <= |b|.
-z3::expr lemma_scale(const z3::expr& ca, const z3::expr& cb, const z3::expr& a,
-                     const z3::expr& b) {
+z3::expr lemma_scale(const z3::expr& ca, const z3::expr& cb, const z3::expr& a, const z3::expr& b) {
   return real_abs(ca - cb) <= real_abs(a - b) && real_abs(ca) <= real_abs(a) &&
          real_abs(cb) <= real_abs(b);
 }
@@ -185,15 +201,17 @@ void prove_lemmas(Runner& run) {
             {Query{"", {!lemma_square(a * a)}, nullptr}});
   // From lemma.square_nonneg on a - b and a + b: the solvers' polynomial normal forms turn
   // (a-b)(a-b) into a*a - 2ab + b*b, after which it is linear (cvc5 finds no proof without them).
-  run.prove({"lemma.amgm", "for all reals a, b: 2|a*b| <= a*a + b*b  [by square_nonneg on a-b, a+b]",
-             Expect::holds, Theory::nra, true},
-            {Query{"",
-                   {lemma_square((a - b) * (a - b)), lemma_square((a + b) * (a + b)),
-                    !lemma_amgm(a * b, a * a, b * b)},
-                   nullptr}});
-  run.prove({"lemma.scale", "for all reals a, b, c with |c| <= 1: |ca - cb| <= |a - b|, |ca| <= |a|",
-             Expect::holds, Theory::nra, true},
-            {Query{"", {c >= -1, c <= 1, !lemma_scale(c * a, c * b, a, b)}, nullptr}});
+  run.prove(
+      {"lemma.amgm", "for all reals a, b: 2|a*b| <= a*a + b*b  [by square_nonneg on a-b, a+b]",
+       Expect::holds, Theory::nra, true},
+      {Query{"",
+             {lemma_square((a - b) * (a - b)), lemma_square((a + b) * (a + b)),
+              !lemma_amgm(a * b, a * a, b * b)},
+             nullptr}});
+  run.prove(
+      {"lemma.scale", "for all reals a, b, c with |c| <= 1: |ca - cb| <= |a - b|, |ca| <= |a|",
+       Expect::holds, Theory::nra, true},
+      {Query{"", {c >= -1, c <= 1, !lemma_scale(c * a, c * b, a, b)}, nullptr}});
 }
 
 // ---- IEEE class tables ------------------------------------------------------------------------
@@ -236,7 +254,8 @@ void prove_ieee_tables(Runner& run) {
        [](double x, double) { return std::fabs(x); }},
   };
   for (const Arith& t : ariths) {
-    const bool unary = t.op == ClassOp::sub_self || t.op == ClassOp::mul_self || t.op == ClassOp::abs;
+    const bool unary =
+        t.op == ClassOp::sub_self || t.op == ClassOp::mul_self || t.op == ClassOp::abs;
     const SReal r = t.r;
     const auto concrete = t.concrete;
     auto replay = [a, b, r, concrete, unary](const z3::model& m, std::ostream& out) {
@@ -257,12 +276,10 @@ void prove_ieee_tables(Runner& run) {
       for (unsigned j = 0; j < (unary ? 1U : mp::kFpClasses); ++j) {
         const auto fj = static_cast<FpClass>(j);
         const z3::expr when = unary ? ctx().bool_val(true) : cb == mp::class_code(fj);
-        row.push_back(z3::implies(when, class_in(mp::class_of(t.r), mp::class_table(t.op, fi, fj))));
+        row.push_back(
+            z3::implies(when, class_in(mp::class_of(t.r), mp::class_table(t.op, fi, fj))));
       }
-      std::string tag = std::string("a_") + mp::name(fi);
-      for (char& ch : tag) {
-        if (ch == ' ' || ch == '+' || ch == '-') ch = ch == '+' ? 'p' : (ch == '-' ? 'n' : '_');
-      }
+      const std::string tag = std::string("a_") + mp::short_name(fi);
       rows.push_back(Query{unary ? "" : tag, {ca == mp::class_code(fi), !all_of(row)}, replay});
       if (unary) rows.back().tag = tag;
     }
@@ -304,11 +321,11 @@ void prove_ieee_tables(Runner& run) {
       return report(out, {{"a", show(x)}, {"b", show(y)}}, bool_value(m, r), concrete(x, y),
                     "comparison");
     };
-    run.prove({t.name,
-               std::string("for all binary64 operands: (") + t.text +
-                   ") is in the abstraction's table",
-               Expect::holds, Theory::fp, true},
-              {Query{"", {!all_of(rows)}, replay}});
+    run.prove(
+        {t.name,
+         std::string("for all binary64 operands: (") + t.text + ") is in the abstraction's table",
+         Expect::holds, Theory::fp, true},
+        {Query{"", {!all_of(rows)}, replay}});
   }
 }
 
@@ -339,10 +356,12 @@ double representative(mp::FpClass c) {
 using AttCon = bool (*)(double, double, double, double, double);
 
 // On sat the model gives classes, not values: print them and try one representative of each.
+// With `confirm`, the representatives must reproduce the abstract verdict in Concrete.
 std::function<bool(const z3::model&, std::ostream&)> class_replay(const CQuat& q,
                                                                   const mp::CReal& limit,
-                                                                  const SBool& ok, AttCon con) {
-  return [q, limit, ok, con](const z3::model& m, std::ostream& out) {
+                                                                  const SBool& ok, AttCon con,
+                                                                  bool confirm = false) {
+  return [q, limit, ok, con, confirm](const z3::model& m, std::ostream& out) {
     const std::vector<std::pair<const char*, const mp::CReal*>> in = {
         {"w", &q.w}, {"x", &q.x}, {"y", &q.y}, {"z", &q.z}, {"limit", &limit}};
     double v[5];
@@ -351,10 +370,12 @@ std::function<bool(const z3::model&, std::ostream&)> class_replay(const CQuat& q
       v[i] = representative(c);
       out << "      class(" << in[i].first << ") = " << mp::name(c) << "\n";
     }
-    out << "      (a model of the class abstraction; representatives replayed: Concrete says "
-        << (con(v[0], v[1], v[2], v[3], v[4]) ? "true" : "false") << ", abstraction says "
-        << (bool_value(m, ok) ? "true" : "false") << ")\n";
-    return true;
+    const bool concrete = con(v[0], v[1], v[2], v[3], v[4]);
+    out << "      replayed on representatives (";
+    for (std::size_t i = 0; i < in.size(); ++i) out << (i ? ", " : "") << show(v[i]);
+    out << "): compiled Concrete says " << (concrete ? "true" : "false") << ", class model says "
+        << (bool_value(m, ok) ? "true" : "false") << "\n";
+    return !confirm || concrete == bool_value(m, ok);
   };
 }
 
@@ -426,8 +447,9 @@ void prove_attitude_finiteness(Runner& run) {
         const NormTerms<mp::Classes> terms = norm_terms<mp::Classes>(q.w, q.x, q.y, q.z);
         for (const mp::CReal& t : terms.all()) claim = claim && mp::is_finite_class(t.c);
         facts = {m.hypotheses(), ok.e, lim.c == mp::class_code(mp::FpClass::pos)};
-        text = "tol any positive finite (so the range [" + show(param_range("attitude_norm_tolerance").lo) +
-               ", " + show(param_range("attitude_norm_tolerance").hi) +
+        text = "tol any positive finite (so the range [" +
+               show(param_range("attitude_norm_tolerance").lo) + ", " +
+               show(param_range("attitude_norm_tolerance").hi) +
                "]): trusted => w,x,y,z and w²..z², partial sums, n, n-1, n-n finite";
       }
       facts.push_back(!claim);
@@ -450,8 +472,7 @@ void prove_attitude_finiteness(Runner& run) {
 // already contradict it, since nothing before it depends on it).
 
 struct RQuat {
-  RReal w = mp::real_var("w"), x = mp::real_var("x"), y = mp::real_var("y"),
-        z = mp::real_var("z");
+  RReal w = mp::real_var("w"), x = mp::real_var("x"), y = mp::real_var("y"), z = mp::real_var("z");
 };
 
 std::vector<z3::expr> model_premises(mp::RoundingModel& m, const RQuat& q, const RReal& limit,
@@ -473,16 +494,17 @@ std::vector<z3::expr> model_premises(mp::RoundingModel& m, const RQuat& q, const
 
 void prove_attitude_bounds(Runner& run) {
   const Range tol_range = param_range("attitude_norm_tolerance");
-  const unsigned k = run.options().tilt_k;
-  const z3::expr eps = mp::unit_roundoff(k);
-  const std::string eps_text = std::to_string(k) + "u = " + std::to_string(k) + "·2^-53 ≈ " + [&] {
+  auto eps_text = [](unsigned k) {
     std::ostringstream s;
-    s << std::setprecision(3) << std::ldexp(static_cast<double>(k), -53);
+    s << k << "u = " << k << "·2^-53 ≈ " << std::setprecision(3)
+      << std::ldexp(static_cast<double>(k), -53);
     return s.str();
-  }();
+  };
 
   // -- tilt --
   if (run.selected("tilt.cos_bound")) {
+    const unsigned k = run.options().tilt_k;
+    const z3::expr eps = mp::unit_roundoff(k);
     mp::RoundingModel m;
     const mp::RoundingModel::Scope scope(m);
     const RQuat q;
@@ -495,7 +517,7 @@ void prove_attitude_bounds(Runner& run) {
     const z3::expr pw = m.product(q.w.e, q.w.e), px = m.product(q.x.e, q.x.e),
                    py = m.product(q.y.e, q.y.e), pz = m.product(q.z.e, q.z.e);
     const z3::expr S = pw + px + py + pz, R = pw - px - py + pz;
-    const z3::expr cS = m.product(c.e, S);        // c·S, the requirement's product
+    const z3::expr cS = m.product(c.e, S);          // c·S, the requirement's product
     const z3::expr cn = m.product(c.e, terms.n.e);  // c·n, the guard's product (already named)
     std::vector<z3::expr> f = model_premises(m, q, c, tol, terms, tol_range);
     f.push_back(lemma_scale(cS, cn, S, terms.n.e));  // lemma.scale with a = S, b = n
@@ -509,22 +531,29 @@ void prove_attitude_bounds(Runner& run) {
                    cl = real_value(mod, c.e), t = real_value(mod, tol.e);
       out << "      (a model of the error bounds, not necessarily a binary64 trace; replaying the"
              " nearest doubles)\n";
-      const bool con = mk::attitude_trusted<Concrete>(w, x, y, z, t) &&
-                       mk::tilt_ok<Concrete>(w, x, y, z, cl);
-      report(out, {{"w", show(w)}, {"x", show(x)}, {"y", show(y)}, {"z", show(z)},
-                   {"cos_limit", show(cl)}, {"tol", show(t)}},
+      const bool con =
+          mk::attitude_trusted<Concrete>(w, x, y, z, t) && mk::tilt_ok<Concrete>(w, x, y, z, cl);
+      report(out,
+             {{"w", show(w)},
+              {"x", show(x)},
+              {"y", show(y)},
+              {"z", show(z)},
+              {"cos_limit", show(cl)},
+              {"tol", show(t)}},
              bool_value(mod, trusted) && bool_value(mod, ok), con, "trusted && tilt_ok");
       return true;
     };
     run.prove({"tilt.cos_bound",
-               "trusted && tilt_ok => w²-x²-y²+z² >= (c - " + eps_text +
+               "trusted && tilt_ok => w²-x²-y²+z² >= (c - " + eps_text(k) +
                    ")·(w²+x²+y²+z²) exactly, c in [-1,1]; no overflow",
                Expect::holds, Theory::lra, true},
-              {Query{"", f, replay}});
+              {Query{"", f, replay, {ok.e}}});
   }
 
   // -- north --
   if (run.selected("north.sin_bound")) {
+    const unsigned k = run.options().north_k;
+    const z3::expr eps = mp::unit_roundoff(k);
     mp::RoundingModel m;
     const mp::RoundingModel::Scope scope(m);
     const RQuat q;
@@ -554,19 +583,42 @@ void prove_attitude_bounds(Runner& run) {
                    sm = real_value(mod, s.e), t = real_value(mod, tol.e);
       out << "      (a model of the error bounds, not necessarily a binary64 trace; replaying the"
              " nearest doubles)\n";
-      const bool con = mk::attitude_trusted<Concrete>(w, x, y, z, t) &&
-                       mk::north_ok<Concrete>(w, x, y, z, sm);
-      report(out, {{"w", show(w)}, {"x", show(x)}, {"y", show(y)}, {"z", show(z)},
-                   {"sin_min", show(sm)}, {"tol", show(t)}},
+      const bool con =
+          mk::attitude_trusted<Concrete>(w, x, y, z, t) && mk::north_ok<Concrete>(w, x, y, z, sm);
+      report(out,
+             {{"w", show(w)},
+              {"x", show(x)},
+              {"y", show(y)},
+              {"z", show(z)},
+              {"sin_min", show(sm)},
+              {"tol", show(t)}},
              bool_value(mod, trusted) && bool_value(mod, ok), con, "trusted && north_ok");
       return true;
     };
     run.prove({"north.sin_bound",
-               "trusted && north_ok => 2(xz+wy) >= (s - " + eps_text +
+               "trusted && north_ok => 2(xz+wy) >= (s - " + eps_text(k) +
                    ")·(w²+x²+y²+z²) exactly, s in [-1,1]; no overflow",
                Expect::holds, Theory::lra, true},
-              {Query{"", f, replay}});
+              {Query{"", f, replay, {ok.e}}});
   }
+}
+
+// The guard before the `finite(n) && n > 0` fix, through the same class-level proof as
+// tilt_ok.finite: an infinite quaternion passes. The class model is replayed on one representative
+// value per class (NaN, ±inf, ±0, ±0.5) through the compiled Concrete guard, which must agree.
+void unguarded_tilt_demo(Runner& run) {
+  mp::ClassModel m;
+  const mp::ClassModel::Scope scope(m);
+  const CQuat q(m);
+  const mp::CReal c = m.input("cos_limit");
+  const SBool ok = unguarded_tilt_ok<mp::Classes>(q.w, q.x, q.y, q.z, c);
+  const AttCon con = [](double w, double x, double y, double z, double l) {
+    return unguarded_tilt_ok<Concrete>(w, x, y, z, l);
+  };
+  run.prove({"tilt_ok.unguarded_refuted",
+             "tilt_ok without `finite(n) && n > 0`: ok => w, x, y, z finite  [over ieee.* tables]",
+             Expect::refuted, Theory::bv, true},
+            {Query{"", {m.hypotheses(), ok.e, !q.finite()}, class_replay(q, c, ok, con, true)}});
 }
 
 // tilt_ok without attitude_trusted: a subnormal quaternion whose squares round to 2^-1074 and 0
@@ -616,7 +668,8 @@ void prove_exact_bounds(Runner& run) {
       const bool c = mk::suspension_ok<Concrete>(fp_value(m, r), fp_value(m, bl), fp_value(m, br),
                                                  fp_value(m, rl), fp_value(m, bg));
       return report(out,
-                    {{"rocker", show(fp_value(m, r))}, {"bogie_left", show(fp_value(m, bl))},
+                    {{"rocker", show(fp_value(m, r))},
+                     {"bogie_left", show(fp_value(m, bl))},
                      {"bogie_right", show(fp_value(m, br))},
                      {"rocker_limit", show(fp_value(m, rl))},
                      {"bogie_limit", show(fp_value(m, bg))}},
@@ -645,6 +698,17 @@ void prove_exact_bounds(Runner& run) {
                Expect::holds, Theory::fp, true},
               {Query{"", {is_finite(l), ok.e, !exactly_within(i, l)}, replay},
                Query{"limit_nan", {ok.e, l.e.mk_is_nan()}, replay}});
+    const SBool naive = naive_current_ok<Symbolic>(i, l);
+    auto naive_replay = [=](const z3::model& m, std::ostream& out) {
+      const double ci = fp_value(m, i), cl = fp_value(m, l);
+      out << "      the real guard current_ok<Concrete> says "
+          << (mk::current_ok<Concrete>(ci, cl) ? "true" : "false") << "\n";
+      return report(out, {{"current", show(ci)}, {"limit", show(cl)}}, bool_value(m, naive),
+                    naive_current_ok<Concrete>(ci, cl), "naive !(|current| > limit)");
+    };
+    run.prove({"current_ok.naive_refuted", "the naive `!(|current| > limit)` meets the same claim",
+               Expect::refuted, Theory::fp, true},
+              {Query{"", {is_finite(l), naive.e, !exactly_within(i, l)}, naive_replay}});
   }
   {
     const SReal k = fp_var("curvature"), len = fp_var("length"), mk_ = fp_var("max_curvature"),
@@ -654,7 +718,8 @@ void prove_exact_bounds(Runner& run) {
       const bool c = mk::arc_in_envelope<Concrete>(fp_value(m, k), fp_value(m, len),
                                                    fp_value(m, mk_), fp_value(m, ml));
       return report(out,
-                    {{"curvature", show(fp_value(m, k))}, {"length", show(fp_value(m, len))},
+                    {{"curvature", show(fp_value(m, k))},
+                     {"length", show(fp_value(m, len))},
                      {"max_curvature", show(fp_value(m, mk_))},
                      {"max_length", show(fp_value(m, ml))}},
                     bool_value(m, ok), c, "arc_in_envelope");
@@ -678,10 +743,11 @@ void prove_exact_bounds(Runner& run) {
       return report(out, {{"turn", show(fp_value(m, t))}, {"max_turn", show(fp_value(m, mt))}},
                     bool_value(m, ok), c, "turn_in_envelope");
     };
-    run.prove({"turn_in_envelope.exact", "limit finite: ok => turn finite, |turn| <= max_turn (exact)",
-               Expect::holds, Theory::fp, true},
-              {Query{"", {is_finite(mt), ok.e, !exactly_within(t, mt)}, replay},
-               Query{"max_turn_nan", {ok.e, mt.e.mk_is_nan()}, replay}});
+    run.prove(
+        {"turn_in_envelope.exact", "limit finite: ok => turn finite, |turn| <= max_turn (exact)",
+         Expect::holds, Theory::fp, true},
+        {Query{"", {is_finite(mt), ok.e, !exactly_within(t, mt)}, replay},
+         Query{"max_turn_nan", {ok.e, mt.e.mk_is_nan()}, replay}});
   }
   {
     const SReal x = fp_var("x");
@@ -712,8 +778,8 @@ void prove_time(Runner& run) {
   auto replay_with = [&](SBool guard, bool naive_guard) {
     return [=](const z3::model& m, std::ostream& out) {
       const std::uint64_t tn = bv_value(m, t_now), ts = bv_value(m, t_start);
-      const std::uint32_t n32 = static_cast<std::uint32_t>(tn), s32 = static_cast<std::uint32_t>(ts),
-                          to = word_value(m, timeout);
+      const std::uint32_t n32 = static_cast<std::uint32_t>(tn),
+                          s32 = static_cast<std::uint32_t>(ts), to = word_value(m, timeout);
       const bool con = naive_guard ? naive_timed_out<Concrete>(n32, s32, to)
                                    : mk::timed_out<Concrete>(n32, s32, to);
       out << "      T_start = " << ts << ", T_now = " << tn << " (true elapsed " << tn - ts
@@ -723,21 +789,22 @@ void prove_time(Runner& run) {
           << "; the real guard timed_out<Concrete> says "
           << (mk::timed_out<Concrete>(n32, s32, to) ? "true" : "false") << "\n";
       return report(out, {}, bool_value(m, guard), con,
-                     naive_guard ? "naive now >= start + timeout" : "timed_out");
+                    naive_guard ? "naive now >= start + timeout" : "timed_out");
     };
   };
-  run.prove({"timed_out.wrap_safe",
-             "0 <= T_now-T_start < 2^32: timed_out(low32 now, low32 start, t) <=> T_now-T_start >= t",
-             Expect::holds, Theory::bv, true},
-            {Query{"", {in_range, got.e != spec}, replay_with(got, false)}});
+  run.prove(
+      {"timed_out.wrap_safe",
+       "0 <= T_now-T_start < 2^32: timed_out(low32 now, low32 start, t) <=> T_now-T_start >= t",
+       Expect::holds, Theory::bv, true},
+      {Query{"", {in_range, got.e != spec}, replay_with(got, false)}});
   run.prove({"timed_out.naive_refuted", "the naive `now >= start + timeout` meets the same spec",
              Expect::refuted, Theory::bv, true},
             {Query{"", {in_range, naive.e != spec}, replay_with(naive, true)}});
   // A clock stepping back by d ms (T_now = T_start - d), 0 < d <= 2^32 - timeout: times out.
   {
     const z3::expr d = t_start - t_now;
-    const z3::expr back = z3::ugt(t_start, t_now) &&
-                          z3::ule(d, c.bv_val(kTwo32, 64) - z3::zext(timeout.e, 32));
+    const z3::expr back =
+        z3::ugt(t_start, t_now) && z3::ule(d, c.bv_val(kTwo32, 64) - z3::zext(timeout.e, 32));
     run.prove({"timed_out.clock_back",
                "clock stepped back by d, 0 < d <= 2^32 - timeout: timed_out is true (safe side)",
                Expect::holds, Theory::bv, true},
@@ -752,8 +819,8 @@ void prove_time(Runner& run) {
     return z3::zext(b.e, 32) + z3::ite(z3::uge(b.e, a.e), c.bv_val(0, 64), sol64) -
            z3::zext(a.e, 32);
   };
-  const z3::expr tod_range = z3::ult(tnow.e, sol32) && z3::ult(tstart.e, sol32) &&
-                             z3::ult(tlimit.e, sol32);
+  const z3::expr tod_range =
+      z3::ult(tnow.e, sol32) && z3::ult(tstart.e, sol32) && z3::ult(tlimit.e, sol32);
   const z3::expr tod_spec = z3::ult(fwd(tstart, tnow), fwd(tstart, tlimit));
   auto tod_replay = [=](SBool guard, bool naive_guard) {
     return [=](const z3::model& m, std::ostream& out) {
@@ -766,7 +833,7 @@ void prove_time(Runner& run) {
           << "; the real guard says " << (mk::tod_in_window<Concrete>(n, s, l) ? "in" : "out")
           << "\n";
       return report(out, {}, bool_value(m, guard), con,
-                     naive_guard ? "naive start <= now < limit" : "tod_in_window");
+                    naive_guard ? "naive start <= now < limit" : "tod_in_window");
     };
   };
   const SBool in_window = mk::tod_in_window<Symbolic>(tnow, tstart, tlimit);
@@ -775,21 +842,35 @@ void prove_time(Runner& run) {
              "now, start, limit in [0, sol): in_window <=> fwd(start->now) < fwd(start->limit)",
              Expect::holds, Theory::bv, true},
             {Query{"", {tod_range, in_window.e != tod_spec}, tod_replay(in_window, false)}});
-  run.prove({"tod_in_window.naive_refuted",
-             "the naive `start <= now < limit` meets the same spec", Expect::refuted, Theory::bv,
-             true},
+  run.prove({"tod_in_window.naive_refuted", "the naive `start <= now < limit` meets the same spec",
+             Expect::refuted, Theory::bv, true},
             {Query{"", {tod_range, naive_window.e != tod_spec}, tod_replay(naive_window, true)}});
 }
 
+// Which requirement of specs/requirements.md each property is evidence for (printed per line).
+const std::vector<std::pair<std::string, std::string>> kRequirements = {
+    {"timed_out.", "KRN-LIM-001, KRN-LIM-002"},
+    {"tod_in_window.", "KRN-LIM-003"},
+    {"suspension_ok.", "KRN-REA-001, KRN-REA-002, KRN-ADM-002"},
+    {"current_ok.", "KRN-REA-001, KRN-ADM-002"},
+    {"arc_in_envelope.", "KRN-LIM-007, KRN-ADM-002"},
+    {"turn_in_envelope.", "KRN-LIM-007, KRN-ADM-002"},
+    {"finite.", "KRN-ADM-002"},
+    {"attitude_trusted.", "KRN-REA-002, KRN-ADM-002"},
+    {"tilt", "KRN-REA-001, KRN-REA-002, KRN-ADM-002"},
+    {"north", "KRN-REA-001, KRN-REA-002, KRN-ADM-002"},
+};
+
 void usage() {
   std::cerr << "usage: guard_proofs [--dump-dir DIR] [--cvc5 PATH] [--timeout-ms N] "
-               "[--only SUBSTRING] [--tilt-k K]\n";
+               "[--only SUBSTRING] [--tilt-k K] [--north-k K]\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   mp::Options o;
+  o.requirements = kRequirements;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -809,6 +890,8 @@ int main(int argc, char** argv) {
       o.only = value();
     } else if (a == "--tilt-k") {
       o.tilt_k = static_cast<unsigned>(std::stoul(value()));
+    } else if (a == "--north-k") {
+      o.north_k = static_cast<unsigned>(std::stoul(value()));
     } else {
       usage();
       return 2;
@@ -824,6 +907,7 @@ int main(int argc, char** argv) {
     prove_ieee_tables(run);
     prove_attitude_finiteness(run);
     prove_attitude_bounds(run);
+    unguarded_tilt_demo(run);
     tilt_alone_witness(run);
     return run.finish();
   } catch (const z3::exception& e) {

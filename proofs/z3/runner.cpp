@@ -107,6 +107,13 @@ Runner::~Runner() {
   if (thread_.joinable()) thread_.join();
 }
 
+std::string Runner::requirements_of(const std::string& property) const {
+  for (const auto& [prefix, ids] : options_.requirements) {
+    if (property.rfind(prefix, 0) == 0) return "  {" + ids + "}";
+  }
+  return "";
+}
+
 bool Runner::selected(const std::string& name) const {
   return options_.only.empty() || name.find(options_.only) != std::string::npos;
 }
@@ -185,6 +192,24 @@ void Runner::prove(const Spec& spec, std::vector<Query> queries) {
       verdict = Verdict::unknown;
       details << "    z3: unknown (" << s.reason_unknown() << ")\n";
     }
+    if (r == z3::unsat && q.facts.size() + q.witness.size() >= 2) {
+      z3::solver w = make_solver(spec.theory, options_.timeout_ms);
+      w.set(p);
+      for (std::size_t i = 0; i + 1 < q.facts.size(); ++i) w.add(q.facts[i]);
+      for (const z3::expr& f : q.witness) w.add(f);
+      const Clock::time_point w0 = Clock::now();
+      const z3::check_result wr = w.check();
+      total += seconds_since(w0);
+      ++vacuity_checks_;
+      if (wr == z3::unsat) {
+        verdict = Verdict::unknown;
+        details << "    VACUOUS" << (q.tag.empty() ? "" : " (" + q.tag + ")")
+                << ": the hypotheses are unsatisfiable, the proof says nothing\n";
+      } else if (wr == z3::unknown) {
+        details << "    non-vacuity check" << (q.tag.empty() ? "" : " (" + q.tag + ")")
+                << ": unknown (" << w.reason_unknown() << ")\n";
+      }
+    }
   }
   z3_seconds_ += total;
 
@@ -194,7 +219,7 @@ void Runner::prove(const Spec& spec, std::vector<Query> queries) {
             << std::right << std::fixed << std::setprecision(2) << std::setw(7) << total << " s  "
             << spec.claim;
   if (spec.expect == Expect::refuted) std::cout << "  [expected: refuted]";
-  std::cout << "\n" << details.str() << std::flush;
+  std::cout << requirements_of(spec.name) << "\n" << details.str() << std::flush;
 
   if (spec.expect == Expect::holds) {
     if (verdict == Verdict::proved) ++proved_;
@@ -214,9 +239,10 @@ void Runner::note(const Spec& spec, Verdict verdict, const std::string& details)
   const bool as_expected =
       (spec.expect == Expect::holds) ? verdict == Verdict::proved : verdict == Verdict::refuted;
   std::cout << std::left << std::setw(8) << verdict_name(verdict) << std::setw(36) << spec.name
-            << std::right << std::setw(7) << "-" << "    " << spec.claim;
+            << std::right << std::setw(7) << "-"
+            << "    " << spec.claim;
   if (spec.expect == Expect::refuted) std::cout << "  [expected: refuted]";
-  std::cout << "\n" << details << std::flush;
+  std::cout << requirements_of(spec.name) << "\n" << details << std::flush;
   if (spec.expect == Expect::holds) {
     if (verdict == Verdict::proved) ++proved_;
     if (verdict == Verdict::refuted) ++refuted_;
@@ -249,9 +275,8 @@ int Runner::finish() {
   int agree = 0, disagree = 0, cvc5_unknown = 0, cvc5_unknown_required = 0;
   double cvc5_total = 0.0;
   if (!options_.cvc5.empty()) {
-    std::cout << "\ncvc5 cross-check (" << options_.cvc5 << ", --tlimit-per="
-              << options_.timeout_ms << " ms) of the SMT-LIB2 dumps in " << options_.dump_dir
-              << ":\n";
+    std::cout << "\ncvc5 cross-check (" << options_.cvc5 << ", --tlimit-per=" << options_.timeout_ms
+              << " ms) of the SMT-LIB2 dumps in " << options_.dump_dir << ":\n";
     for (const CrossCheck& c : checks_) {
       cvc5_total += c.seconds;
       std::string status;
@@ -289,7 +314,8 @@ int Runner::finish() {
   std::cout << "z3 proofs: " << proved_ << " proved, " << refuted_ << " refuted, time "
             << std::fixed << std::setprecision(1) << z3_seconds_ << " s";
   std::cout << " (" << unknown_ << " unknown; " << demos_ok_
-            << " expected refutations demonstrated)\n";
+            << " expected refutations demonstrated; " << vacuity_checks_
+            << " hypothesis sets checked satisfiable)\n";
   const bool ok = failures_ == 0 && disagree == 0 && cvc5_unknown_required == 0;
   if (!ok) {
     std::cout << "FAILED:";

@@ -20,6 +20,7 @@
 #include <queue>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace mer::proofs {
@@ -38,10 +39,13 @@ struct Spec {
 
 struct Query {
   std::string tag;              // case name, "" for a single-case property
-  std::vector<z3::expr> facts;  // hypotheses and the negated claim
+  std::vector<z3::expr> facts;  // the hypotheses, then (last) the negated claim
   // Called on sat: prints the counterexample (decoded) and the Concrete replay; returns true when
   // the Symbolic and Concrete instantiations agree on it.
   std::function<bool(const z3::model&, std::ostream&)> replay;
+  // Non-vacuity: after an unsat, the hypotheses (every fact but the last) plus these must be
+  // satisfiable, or the proof would hold for no input at all and is reported VACUOUS.
+  std::vector<z3::expr> witness = {};
 };
 
 struct Options {
@@ -49,7 +53,10 @@ struct Options {
   std::string cvc5;             // empty: no cross-check
   unsigned timeout_ms = 30000;  // per query, both solvers
   std::string only;             // run only properties whose name contains this
-  unsigned tilt_k = 10;         // epsilon of the attitude bounds, in units of u = 2^-53
+  unsigned tilt_k = 9;          // epsilon of tilt.cos_bound, in units of u = 2^-53
+  unsigned north_k = 8;         // epsilon of north.sin_bound
+  // Property-name prefix -> the requirement IDs (specs/requirements.md) it is evidence for.
+  std::vector<std::pair<std::string, std::string>> requirements;
 };
 
 class Runner {
@@ -77,10 +84,11 @@ class Runner {
     double seconds = 0.0;
   };
   void enqueue(CrossCheck job);
+  std::string requirements_of(const std::string& property) const;
   void worker();
 
   Options options_;
-  int proved_ = 0, refuted_ = 0, unknown_ = 0, demos_ok_ = 0, failures_ = 0;
+  int proved_ = 0, refuted_ = 0, unknown_ = 0, demos_ok_ = 0, failures_ = 0, vacuity_checks_ = 0;
   double z3_seconds_ = 0.0;
   std::vector<std::string> failed_;
 

@@ -21,9 +21,7 @@ SWord word_var(const std::string& name) { return {ctx().bv_const(name.c_str(), 3
 
 z3::expr is_finite(const SReal& x) { return !x.e.mk_is_nan() && !x.e.mk_is_inf(); }
 
-z3::expr to_real(const SReal& x) {
-  return z3::expr(ctx(), Z3_mk_fpa_to_real(ctx(), x.e));
-}
+z3::expr to_real(const SReal& x) { return z3::expr(ctx(), Z3_mk_fpa_to_real(ctx(), x.e)); }
 
 z3::expr fp_in(const SReal& x, double lo, double hi) {
   return Symbolic::lit(lo).e <= x.e && x.e <= Symbolic::lit(hi).e;
@@ -154,6 +152,12 @@ FpClass negate(FpClass c) {
 
 bool positive(FpClass c) { return c == FpClass::pos || c == FpClass::pinf; }
 
+// Results of +, -, * on two finite nonzero operands are left unconstrained. No claim needs them
+// (the special-value proofs only propagate NaN forwards and finiteness backwards), and proving
+// that e.g. pos * pos is never NaN costs Z3 ~10-20 s of multiplier reasoning per row.
+const std::vector<FpClass> kAnyClass = {FpClass::nan,  FpClass::pinf, FpClass::ninf,
+                                        FpClass::zero, FpClass::pos,  FpClass::neg};
+
 std::vector<FpClass> add_table(FpClass a, FpClass b) {
   using C = FpClass;
   if (a == C::nan || b == C::nan) return {C::nan};
@@ -162,8 +166,7 @@ std::vector<FpClass> add_table(FpClass a, FpClass b) {
   if (is_inf(b)) return {b};
   if (a == C::zero) return {b};  // exact
   if (b == C::zero) return {a};
-  if (a == b) return {a, a == C::pos ? C::pinf : C::ninf};  // same sign: may overflow
-  return {C::pos, C::neg, C::zero};                          // opposite signs: |a+b| <= max
+  return kAnyClass;  // both finite and nonzero: see kAnyClass
 }
 
 std::vector<FpClass> mul_table(FpClass a, FpClass b) {
@@ -173,7 +176,7 @@ std::vector<FpClass> mul_table(FpClass a, FpClass b) {
   if (a == C::zero || b == C::zero) return {C::zero};
   const bool pos = positive(a) == positive(b);
   if (is_inf(a) || is_inf(b)) return {pos ? C::pinf : C::ninf};
-  return {C::pos, C::pinf, C::zero, C::neg, C::ninf};
+  return kAnyClass;  // both finite and nonzero: see kAnyClass
 }
 
 }  // namespace
@@ -190,6 +193,18 @@ const char* name(FpClass c) {
   return "?";
 }
 
+const char* short_name(FpClass c) {
+  switch (c) {
+    case FpClass::nan: return "nan";
+    case FpClass::pinf: return "pinf";
+    case FpClass::ninf: return "ninf";
+    case FpClass::zero: return "zero";
+    case FpClass::pos: return "pos";
+    case FpClass::neg: return "neg";
+  }
+  return "?";
+}
+
 FpClass class_of(double v) {
   if (std::isnan(v)) return FpClass::nan;
   if (std::isinf(v)) return v > 0.0 ? FpClass::pinf : FpClass::ninf;
@@ -201,12 +216,12 @@ z3::expr class_code(FpClass c) { return ctx().bv_val(static_cast<unsigned>(c), 3
 
 z3::expr class_of(const SReal& x) {
   const z3::expr positive_sign(ctx(), Z3_mk_fpa_is_positive(ctx(), x.e));
-  return z3::ite(x.e.mk_is_nan(), class_code(FpClass::nan),
-                 z3::ite(x.e.mk_is_inf(),
-                         z3::ite(positive_sign, class_code(FpClass::pinf), class_code(FpClass::ninf)),
-                         z3::ite(x.e.mk_is_zero(), class_code(FpClass::zero),
-                                 z3::ite(positive_sign, class_code(FpClass::pos),
-                                         class_code(FpClass::neg)))));
+  return z3::ite(
+      x.e.mk_is_nan(), class_code(FpClass::nan),
+      z3::ite(x.e.mk_is_inf(),
+              z3::ite(positive_sign, class_code(FpClass::pinf), class_code(FpClass::ninf)),
+              z3::ite(x.e.mk_is_zero(), class_code(FpClass::zero),
+                      z3::ite(positive_sign, class_code(FpClass::pos), class_code(FpClass::neg)))));
 }
 
 z3::expr is_finite_class(const z3::expr& code) {
@@ -227,7 +242,7 @@ std::vector<FpClass> class_table(ClassOp op, FpClass a, FpClass b) {
       if (a == C::nan) return {C::nan};
       if (is_inf(a)) return {C::pinf};
       if (a == C::zero) return {C::zero};
-      return {C::pos, C::pinf, C::zero};
+      return kAnyClass;
     case ClassOp::abs:
       if (a == C::nan) return {C::nan};
       if (is_inf(a)) return {C::pinf};
@@ -283,9 +298,9 @@ CReal ClassModel::apply(ClassOp op, const CReal& a, const CReal& b) {
       for (FpClass k : class_table(op, static_cast<FpClass>(i), static_cast<FpClass>(j))) {
         allowed = allowed || r == class_code(k);
       }
-      hyps_.push_back(z3::implies(a.c == class_code(static_cast<FpClass>(i)) &&
-                                      b.c == class_code(static_cast<FpClass>(j)),
-                                  allowed));
+      hyps_.push_back(z3::implies(
+          a.c == class_code(static_cast<FpClass>(i)) && b.c == class_code(static_cast<FpClass>(j)),
+          allowed));
     }
   }
   memo_.push_back(Memo{kind, a.id, b.id, r});
@@ -303,9 +318,9 @@ SBool ClassModel::compare(ClassCmp cmp, const CReal& a, const CReal& b) {
       const std::array<bool, 2> t =
           compare_table(cmp, static_cast<FpClass>(i), static_cast<FpClass>(j));
       if (t[0] && t[1]) continue;
-      hyps_.push_back(z3::implies(a.c == class_code(static_cast<FpClass>(i)) &&
-                                      b.c == class_code(static_cast<FpClass>(j)),
-                                  t[1] ? r : !r));
+      hyps_.push_back(z3::implies(
+          a.c == class_code(static_cast<FpClass>(i)) && b.c == class_code(static_cast<FpClass>(j)),
+          t[1] ? r : !r));
     }
   }
   memo_.push_back(Memo{kind, a.id, b.id, r});

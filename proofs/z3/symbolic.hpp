@@ -1,4 +1,5 @@
-// proofs/z3/symbolic.hpp — the two proof domains the kernel's guard templates are instantiated with.
+// proofs/z3/symbolic.hpp — the two proof domains the kernel's guard templates are instantiated
+// with.
 //
 // kernel/include/mer/kernel/guards.hpp writes every numeric predicate once, as a template over a
 // domain D (D::Real, D::Word, D::Bool and a handful of named operations). Flight code uses
@@ -102,8 +103,8 @@ SReal fp_var(const std::string& name);
 SWord word_var(const std::string& name);
 
 // Helpers for stating requirements independently of the guard source.
-z3::expr is_finite(const SReal& x);                // not NaN, not ±inf
-z3::expr to_real(const SReal& x);                  // fp.to_real (x finite)
+z3::expr is_finite(const SReal& x);                    // not NaN, not ±inf
+z3::expr to_real(const SReal& x);                      // fp.to_real (x finite)
 z3::expr fp_in(const SReal& x, double lo, double hi);  // lo <= x <= hi (so also not NaN)
 
 // ---- the rounding-error model over the reals ---------------------------------------------------
@@ -171,10 +172,14 @@ z3::expr real_abs(const z3::expr& r);
 z3::expr exact_real(double v);  // the exact rational value of a finite double
 // u = 2^-53 (unit roundoff of binary64 under RNE) times k, as an exact rational.
 z3::expr unit_roundoff(unsigned k = 1);
-z3::expr dbl_max();             // DBL_MAX, exactly
+z3::expr dbl_max();  // DBL_MAX, exactly
 
-inline RReal operator+(const RReal& a, const RReal& b) { return RoundingModel::active().round(a.e + b.e, "add"); }
-inline RReal operator-(const RReal& a, const RReal& b) { return RoundingModel::active().round(a.e - b.e, "sub"); }
+inline RReal operator+(const RReal& a, const RReal& b) {
+  return RoundingModel::active().round(a.e + b.e, "add");
+}
+inline RReal operator-(const RReal& a, const RReal& b) {
+  return RoundingModel::active().round(a.e - b.e, "sub");
+}
 inline RReal operator*(const RReal& a, const RReal& b) {
   RoundingModel& m = RoundingModel::active();
   return m.round(m.product(a.e, b.e), "mul");
@@ -210,15 +215,17 @@ RReal real_var(const std::string& name);
 //
 // A third domain for the special-value facts (NaN in => not ok; ok => inputs finite): each
 // binary64 value is abstracted to its class, and each operation to a table saying which result
-// classes it can produce from given operand classes (overflow and underflow included: pos + pos
-// may be +inf, pos * pos may be +0). Every table is itself proved for all binary64 operands,
-// bit-exactly, by guard_proofs (the ieee.* lines); the guard queries over classes are then tiny
-// bit-vector problems. Same operation on the same term: a - a and a * a have their own, sharper
-// tables (x - x is +0 for finite x, x * x is never negative).
+// classes it can produce from given operand classes. The tables are exact wherever an operand is
+// NaN, ±inf or ±0, and say nothing (any class) when both operands of +, -, * are finite and
+// nonzero: that is where overflow, underflow and cancellation live, and no claim here needs it.
+// Every table is itself proved for all binary64 operands, bit-exactly, by guard_proofs (the
+// ieee.* lines); the guard queries over classes are then tiny bit-vector problems. The same
+// operation on the same term has its own, sharper table: x - x is +0 for every finite x.
 
 enum class FpClass : unsigned { nan = 0, pinf = 1, ninf = 2, zero = 3, pos = 4, neg = 5 };
 inline constexpr unsigned kFpClasses = 6;
 const char* name(FpClass c);
+const char* short_name(FpClass c);  // nan pinf ninf zero pos neg
 FpClass class_of(double v);
 z3::expr class_of(const SReal& x);  // the class of a binary64 term, as a 3-bit code
 z3::expr class_code(FpClass c);
@@ -265,18 +272,30 @@ class ClassModel {
   unsigned next_ = 0;
 };
 
-inline CReal operator+(const CReal& a, const CReal& b) { return ClassModel::active().apply(ClassOp::add, a, b); }
+inline CReal operator+(const CReal& a, const CReal& b) {
+  return ClassModel::active().apply(ClassOp::add, a, b);
+}
 inline CReal operator-(const CReal& a, const CReal& b) {
   return ClassModel::active().apply(z3::eq(a.id, b.id) ? ClassOp::sub_self : ClassOp::sub, a, b);
 }
 inline CReal operator*(const CReal& a, const CReal& b) {
   return ClassModel::active().apply(z3::eq(a.id, b.id) ? ClassOp::mul_self : ClassOp::mul, a, b);
 }
-inline SBool operator<(const CReal& a, const CReal& b) { return ClassModel::active().compare(ClassCmp::lt, a, b); }
-inline SBool operator<=(const CReal& a, const CReal& b) { return ClassModel::active().compare(ClassCmp::le, a, b); }
-inline SBool operator>(const CReal& a, const CReal& b) { return ClassModel::active().compare(ClassCmp::gt, a, b); }
-inline SBool operator>=(const CReal& a, const CReal& b) { return ClassModel::active().compare(ClassCmp::ge, a, b); }
-inline SBool operator==(const CReal& a, const CReal& b) { return ClassModel::active().compare(ClassCmp::eq, a, b); }
+inline SBool operator<(const CReal& a, const CReal& b) {
+  return ClassModel::active().compare(ClassCmp::lt, a, b);
+}
+inline SBool operator<=(const CReal& a, const CReal& b) {
+  return ClassModel::active().compare(ClassCmp::le, a, b);
+}
+inline SBool operator>(const CReal& a, const CReal& b) {
+  return ClassModel::active().compare(ClassCmp::gt, a, b);
+}
+inline SBool operator>=(const CReal& a, const CReal& b) {
+  return ClassModel::active().compare(ClassCmp::ge, a, b);
+}
+inline SBool operator==(const CReal& a, const CReal& b) {
+  return ClassModel::active().compare(ClassCmp::eq, a, b);
+}
 inline SBool operator!=(const CReal& a, const CReal& b) { return !(a == b); }
 // No unary minus, no division: no guard uses them (add a table and its ieee.* proof first).
 
@@ -293,6 +312,5 @@ struct Classes {
   static Bool ite(const Bool& c, const Bool& a, const Bool& b) { return Symbolic::ite(c, a, b); }
   static Word sub(const Word& a, const Word& b) { return Symbolic::sub(a, b); }
 };
-
 
 }  // namespace mer::proofs

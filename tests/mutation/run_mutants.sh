@@ -18,13 +18,14 @@ catalogue="$src/tests/mutation/mutants.txt"
 jobs=$(nproc 2>/dev/null || echo 2)
 start=$(date +%s)
 
-mutants=$(sed -n 's/^\([0-9][0-9]*\) |.*/\1/p' "$catalogue")
-guard_mutants=$(sed -n 's/^\([0-9][0-9]*\) |.*| guards\.hpp.*/\1/p' "$catalogue")
+mutants=$(sed -n 's/^\([0-9][0-9]*\) |.*/\1/p' "$catalogue" | tr '\n' ' ')
+guard_mutants=$(sed -n 's/^\([0-9][0-9]*\) |.*| guards\.hpp.*/\1/p' "$catalogue" | tr '\n' ' ')
 n=$(echo "$mutants" | wc -w)
 
 echo "== mutation: configuring $bld"
 cmake -S "$src" -B "$bld" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
-  -DMER_MUTATION_BUILD=ON -DCMAKE_SKIP_BUILD_RPATH=ON -DMER_BUILD_BENCH=OFF >"$bld.configure.log" 2>&1 ||
+  -DMER_MUTATION_BUILD=ON -DCMAKE_SKIP_BUILD_RPATH=ON -DMER_BUILD_BENCH=OFF \
+  -DCMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE=PRE_TEST >"$bld.configure.log" 2>&1 ||
   { cat "$bld.configure.log"; echo "mutation: configure failed"; exit 1; }
 targets="mer_kernel kernel_unit_test kernel_state_test kernel_exhaustive_test kernel_fcl_test kernel_to_promela"
 for k in $mutants; do targets="$targets mer_kernel_m$k"; done
@@ -70,7 +71,10 @@ check() {
   esac
 }
 
+# Check order: cheapest first. MER_MUTATION_FULL=1 runs every check on every mutant (for the
+# per-layer figures); by default fcl and spin run only on a mutant the others left alive.
 checks="unit exhaustive property fcl spin"
+full=${MER_MUTATION_FULL:-0}
 echo "== mutation: baseline (the real kernel) must pass every check"
 for c in $checks; do
   if ! check "$c" "$bld/kernel" "$bld/runs/baseline/$c" >"$bld/baseline.$c.log" 2>&1; then
@@ -92,6 +96,8 @@ for k in $mutants; do
   if echo " $guard_mutants " | grep -q " $k "; then mine="$mine z3:$k"; fi
   killers=""
   for c in $mine; do
+    # Fast mode (the default, as in CI): the slower checks run only for a mutant still alive.
+    case "$c" in fcl|spin) [ -z "$killers" ] || [ "$full" = 1 ] || continue ;; esac
     if ! check "$c" "$lib" "$bld/runs/m$k/${c%%:*}" >"$bld/m$k.${c%%:*}.log" 2>&1; then
       killers="$killers ${c%%:*}"
       by_check[${c%%:*}]=$(( ${by_check[${c%%:*}]:-0} + 1 ))

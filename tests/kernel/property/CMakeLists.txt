@@ -20,4 +20,4 @@ mer_strict_flags(kernel_state_test)
 gtest_discover_tests(kernel_state_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS property
-             ENVIRONMENT "RC_PARAMS=seed=2006 max_success=300")
+             ENVIRONMENT "RC_PARAMS=seed=2006 max_success=1000 max_size=200")

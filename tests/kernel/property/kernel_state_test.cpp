@@ -68,11 +68,9 @@ using testing::nominal_sample;
 using testing::pitched;
 using testing::rolled;
 
-// The model follows the documented rules except where a deviation has been reported and not yet
-// resolved (see Options and the DISABLED_ KnownDeviation tests at the end of this file). When the
-// kernel is fixed, switch the flag to the documented rule and enable the test.
-// MER_PROP_RULES=documented runs the property with every documented rule (no tolerated deviation).
-constexpr model::Options kModelOptions = model::Options::kernel_as_reviewed();
+// The model follows the documented rules (model::Options documents the one reading that was
+// rejected, D1). MER_PROP_RULES=documented selects the same rules explicitly.
+constexpr model::Options kModelOptions = model::Options::documented();
 
 model::Options model_options() {
   const char* rules = std::getenv("MER_PROP_RULES");
@@ -99,6 +97,7 @@ struct KernelSut {
   bool motion_uncleared = false;    // a Motion error was raised and not yet cleared
   bool saw_goal = false;
   bool saw_motion = false;
+  std::optional<Stamp> last;  // the stamp of the previous event
 };
 
 // What the generators reached, over every case run in this process (for the coverage test and
@@ -110,6 +109,8 @@ struct Coverage {
   std::uint64_t events = 0;
   std::uint64_t admits = 0;
   std::uint64_t completions = 0;
+  std::uint64_t wraps_while_active = 0;      // the 2^32 ms clock wrapped under a running command
+  std::uint64_t midnights_while_active = 0;  // local solar midnight passed under a running command
 };
 Coverage g_coverage;
 
@@ -311,9 +312,8 @@ std::vector<T> sorted(std::vector<T> v, K key) {
   return v;
 }
 
-// Does the event carry a non-finite number into what could be admitted? `before` is the kernel's
-// state before the event.
-bool carries_nonfinite(const Event& e, const KernelState& before) {
+// Does the event carry a non-finite number into what could be admitted?
+bool carries_nonfinite(const Event& e) {
   if (const auto* c = std::get_if<GroundCommand>(&e.body)) {
     const CommandBody& b = c->body;
     if (const auto* a = std::get_if<ArcCmd>(&b)) return !std::isfinite(a->curvature_per_m) || !std::isfinite(a->length_m);
@@ -324,7 +324,6 @@ bool carries_nonfinite(const Event& e, const KernelState& before) {
     return false;
   }
   if (const auto* p = std::get_if<Proposal>(&e.body)) {
-    static_cast<void>(before);
     return !finite_primitive(p->primitive) || !std::isfinite(p->map.origin_x_m) ||
            !std::isfinite(p->map.origin_y_m) || !std::isfinite(p->map.cell_m);
   }
@@ -422,6 +421,11 @@ void exchange(const PropModel& m, KernelSut& sut, const Event& ev) {
   sut.state = r.state;
 
   // Coverage.
+  if (sut.last && before_state.mode.index() >= 2U) {  // Stationary or Moving
+    if (ev.at.t_ms < sut.last->t_ms) g_coverage.wraps_while_active += 1;
+    if (ev.at.tod_ms < sut.last->tod_ms) g_coverage.midnights_while_active += 1;
+  }
+  sut.last = ev.at;
   g_coverage.events += 1;
   g_coverage.modes[static_cast<std::size_t>(after)] += 1;
   g_coverage.admits += obs.admits.size();
@@ -458,7 +462,7 @@ void exchange(const PropModel& m, KernelSut& sut, const Event& ev) {
     require(!sut.motion_uncleared, "motion admitted after a Motion error before CLEAR_MOTION_ERROR");
     require(after == ModeId::moving, "an admission did not leave the kernel Moving");
     require(finite_primitive(g.primitive()), "a non-finite primitive was admitted");
-    require(!carries_nonfinite(ev, before_state), "an event carrying NaN/inf led to an admission");
+    require(!carries_nonfinite(ev), "an event carrying NaN/inf led to an admission");
     if (finite_primitive(g.primitive())) {
       if (const auto why = gate_spot_check(before_state, ev, g.primitive())) {
         broken.push_back("the gate admitted what it must veto: " + *why);
@@ -1187,7 +1191,7 @@ void refinement_property() {
   RC_ASSERT(ref.has_value() == k0.has_value());
   RC_ASSERT(ref.has_value());
   PropModel m{*ref, *gen_initial_stamp(), 1};
-  KernelSut sut{*k0, {}, {}, false, false, false};
+  KernelSut sut{*k0, {}, {}, false, false, false, std::nullopt};
 
   // Set-up, checked like every other step: usually a ready rover, sometimes not quite.
   const auto setup = [&m, &sut](const EventBody& b) {
@@ -1223,7 +1227,9 @@ void refinement_property() {
 
 void print_coverage(std::ostream& os) {
   os << "coverage: " << g_coverage.events << " events, " << g_coverage.admits << " admissions, "
-     << g_coverage.completions << " completions\n  modes after a step:";
+     << g_coverage.completions << " completions; under a running command the clock wrapped "
+     << g_coverage.wraps_while_active << " times and midnight passed " << g_coverage.midnights_while_active
+     << " times\n  modes after a step:";
   for (std::size_t i = 0; i < kModeCount; ++i) os << ' ' << name(static_cast<ModeId>(i)) << '=' << g_coverage.modes[i];
   os << "\n  faults raised:";
   for (std::size_t i = 0; i < kFaultTypeCount; ++i) os << ' ' << name(static_cast<FaultType>(i)) << '=' << g_coverage.faults[i];
@@ -1266,29 +1272,30 @@ TEST(KernelStateProperty, GeneratorsReachEveryFaultTypeAndVetoReason) {
   for (std::size_t i = 0; i < kModeCount; ++i) {
     EXPECT_GT(g_coverage.modes[i], 0U) << "mode never reached: " << name(static_cast<ModeId>(i));
   }
+  EXPECT_GT(g_coverage.wraps_while_active, 0U) << "the mission clock never wrapped under a running command";
+  EXPECT_GT(g_coverage.midnights_while_active, 0U) << "midnight never passed under a running command";
 }
 
-// ---- known deviations ---------------------------------------------------------------------------
+// ---- resolved deviations -------------------------------------------------------------------
 //
-// Each test below is the shrunk counterexample the property found when the model followed the
-// documented rule, asserting that rule. They are DISABLED_ while the deviation stands (the
-// property above tolerates exactly these through kModelOptions). Once the kernel (or its
-// documentation) is fixed: enable the test, and switch the matching Options flag in kModelOptions.
+// The shrunk counterexamples of deviations the property found, kept as regression tests of the
+// rule as now documented.
 
-// kernel.hpp, step_timeout_ms: "a directed command's own timeout, when set, caps it".
-TEST(KnownDeviation, DISABLED_D1_DirectedCommandTimeoutCapsTheStepTimeout) {
+// Regression (was deviation D1, resolved in kernel.hpp's documentation): a directed command's
+// own timeout does not cap the step timeout; reaching it is WAYPT_TIMEOUT, a Goal error.
+TEST(KernelStateRegression, D1_CommandTimeoutIsAGoalErrorIndependentOfTheStepTimeout) {
   testing::KernelDriver k = testing::KernelDriver::ready();
   const ActionList a = k.command(1, ArcCmd{0.0, 1.0, DrivingMode::directed}, /*timeout_ms=*/5000);
   const AdmitMotion* admit = a.find<AdmitMotion>();
   ASSERT_NE(admit, nullptr);
-  EXPECT_LE(admit->grant.step_timeout_ms(), 5000U) << "the grant ignores the command's 5 s timeout";
-  // At the command's timeout the capped step timeout expires too: DRIVE_TIMEOUT, a Motion error.
+  EXPECT_EQ(admit->grant.step_timeout_ms(),
+            step_timeout_ms(admit->grant.primitive(), k.state().limits));
   k.advance(5000);
   const ActionList t = k.tick();
   const FaultRaised* f = t.find<FaultRaised>();
   ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->type, FaultType::DRIVE_TIMEOUT) << "raised " << name(f->type);
-  EXPECT_EQ(k.mode(), ModeId::latched);
+  EXPECT_EQ(f->type, FaultType::WAYPT_TIMEOUT) << "raised " << name(f->type);
+  EXPECT_EQ(k.mode(), ModeId::idle);
 }
 
 // Regression (was deviation D2: a non-finite map header was vetoed bad_map, and a guarded arc

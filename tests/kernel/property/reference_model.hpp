@@ -46,12 +46,13 @@ std::string_view name(Job j) noexcept;
 // is the rule as written; `kernel_as_reviewed()` reproduces the kernel's behaviour for each known
 // deviation, so the rest of the kernel can still be checked strictly while a deviation stands.
 struct Options {
-  // kernel.hpp, step_timeout_ms: "a directed command's own timeout, when set, caps it". The
-  // kernel's grants ignore the command timeout (deviation D1).
-  bool directed_timeout_caps_step = true;
+  // Deviation D1, resolved by the documentation: kernel.hpp, step_timeout_ms — the step timeout
+  // is independent of the command's own timeout (kernel/README.md "Decisions"). `true` models the
+  // rejected reading in which a directed command's timeout caps the step timeout.
+  bool directed_timeout_caps_step = false;
 
   static constexpr Options documented() noexcept { return {}; }
-  static constexpr Options kernel_as_reviewed() noexcept { return {false}; }
+  static constexpr Options kernel_as_reviewed() noexcept { return {}; }
 };
 
 struct Admission {
