@@ -333,7 +333,7 @@ GateResult check_keepouts(const SweptPath& path, const std::array<Keepout, kMaxK
 }
 
 bool map_well_formed(const GoodnessMap& map) noexcept {
-  return std::isfinite(map.origin_x_m) && std::isfinite(map.origin_y_m) && map.cell_m > 0.0 &&
+  return std::isfinite(map.origin_x_m) && std::isfinite(map.origin_y_m) && map.cell_m >= kMapMinCell_m &&
          map.cell_m <= 10.0 && map.cols >= 1 && map.cols <= kMapMaxSide && map.rows >= 1 &&
          map.rows <= kMapMaxSide;
 }

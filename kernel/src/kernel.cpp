@@ -46,19 +46,19 @@ constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
-std::uint32_t step_timeout_ms(const Primitive& p, const Limits& l) noexcept {
-  const double steer_s = static_cast<double>(l.steer_time_ms) / 1000.0;
+std::uint32_t step_timeout_ms(const Primitive& p, const Limits& limits) noexcept {
+  const double steer_s = static_cast<double>(limits.steer_time_ms) / 1000.0;
   double expected_s = steer_s;
   switch (p.kind) {
-    case PrimitiveKind::arc: expected_s += std::fabs(p.length_m) / l.nominal_speed_mps; break;
+    case PrimitiveKind::arc: expected_s += std::fabs(p.length_m) / limits.nominal_speed_mps; break;
     case PrimitiveKind::turn_in_place:
-      expected_s += std::fabs(p.turn_rad) / l.nominal_turn_rate_rps;
+      expected_s += std::fabs(p.turn_rad) / limits.nominal_turn_rate_rps;
       break;
     case PrimitiveKind::steer: break;
     case PrimitiveKind::cal_steering: expected_s = 4.0 * steer_s; break;
   }
-  const double ms = expected_s * l.step_timeout_factor * 1000.0 +
-                    static_cast<double>(l.step_timeout_margin_ms);
+  const double ms = expected_s * limits.step_timeout_factor * 1000.0 +
+                    static_cast<double>(limits.step_timeout_margin_ms);
   constexpr double kCap = 2147483648.0;  // 2^31 ms: keeps the modular comparison meaningful
   if (!(ms < kCap)) return static_cast<std::uint32_t>(kCap);
   return static_cast<std::uint32_t>(ms);
@@ -97,9 +97,11 @@ struct Transitions {
   // Ends the active command with `f`: motors stop in this very step, the command gets its one
   // completion, and a Motion error latches.
   Mode end_with(const ActiveCommand& cmd, FaultType f) noexcept {
-    // Mutant 6 "stops a cycle late": the reactive faults end the command without the stop.
-    const bool reactive = f == FaultType::TILT || f == FaultType::SUSPENSION || f == FaultType::MOT;
-    if (!(MER_MUTANT(6) && reactive)) out.push(StopAllMotors{});
+#if MER_MUTANT(6)  // mutant 6 "stops a cycle late": the reactive faults end without the stop
+    if (f != FaultType::TILT && f != FaultType::SUSPENSION && f != FaultType::MOT) out.push(StopAllMotors{});
+#else
+    out.push(StopAllMotors{});
+#endif
     out.push(FaultRaised{f, class_of(f)});
     complete(cmd.id, outcome_of(f), f);
     if (class_of(f) == FaultClass::motion && !MER_MUTANT(2)) return Latched{f};  // 2: no latch
@@ -125,8 +127,9 @@ struct Transitions {
 
   // ---- predicates ---------------------------------------------------------------------------
 
-  // Conditions under which no mobility command may run (checked at start and on every event
-  // while one runs).
+  // Conditions under which no mobility command may run: checked at its start, on every proposal,
+  // sample, resource change, report and tick while it runs (not on a BUSY ground command or a
+  // proposal refused while Moving, which change nothing; the next 8 Hz event checks).
   FaultSet resource_faults() const noexcept {
     FaultSet f;
     const Resources& r = s.resources;
@@ -457,6 +460,36 @@ struct Transitions {
   Mode on(const Idle& m, const Proposal& /*p*/) noexcept { return not_awaiting(m); }
   Mode on(const Latched& m, const Proposal& /*p*/) noexcept { return not_awaiting(m); }
   Mode on(const Moving& m, const Proposal& /*p*/) noexcept { return not_awaiting(m); }
+  // Does a proposed primitive belong to the active command? A step of a commanded arc has the
+  // same curvature and direction and goes no further than the rest.
+  static bool fits_command(const ActiveCommand& cmd, const Primitive& prim) noexcept {
+    switch (cmd.kind) {
+      case CommandKind::go_to_waypoint:
+        return prim.kind == PrimitiveKind::arc || prim.kind == PrimitiveKind::turn_in_place;
+      case CommandKind::turn_to_rock: return prim.kind == PrimitiveKind::turn_in_place;
+      case CommandKind::arc:
+        return prim.kind == PrimitiveKind::arc && prim.curvature_per_m == cmd.curvature_per_m &&
+               (prim.length_m > 0.0) == (cmd.remaining_m > 0.0) &&
+               std::fabs(prim.length_m) <= std::fabs(cmd.remaining_m) + kStepTolerance_m;
+      case CommandKind::turn_in_place:
+      case CommandKind::steer:
+      case CommandKind::cal_steering: return false;
+    }
+    return false;
+  }
+
+  // The veto reason for a gate verdict other than clear (check_goodness never says keepout).
+  static VetoReason veto_of(GateResult g) noexcept {
+    switch (g) {
+      case GateResult::goodness: return VetoReason::goodness;
+      case GateResult::bad_map: return VetoReason::bad_map;
+      case GateResult::keepout: return VetoReason::keepout;
+      case GateResult::unknown_terrain:
+      case GateResult::clear: break;
+    }
+    return VetoReason::unknown_terrain;
+  }
+
   Mode on(const Stationary& m, const Proposal& p) noexcept {
     const Mode current{m};
     const ActiveCommand& cmd = m.cmd;
@@ -474,23 +507,7 @@ struct Transitions {
         !std::isfinite(p.map.origin_y_m) || !std::isfinite(p.map.cell_m)) {
       return veto(VetoReason::nonfinite);
     }
-    bool fits = false;
-    switch (cmd.kind) {
-      case CommandKind::go_to_waypoint:
-        fits = prim.kind == PrimitiveKind::arc || prim.kind == PrimitiveKind::turn_in_place;
-        break;
-      case CommandKind::turn_to_rock: fits = prim.kind == PrimitiveKind::turn_in_place; break;
-      case CommandKind::arc:
-        // A step of the commanded arc: same curvature, same direction, no further than the rest.
-        fits = prim.kind == PrimitiveKind::arc && prim.curvature_per_m == cmd.curvature_per_m &&
-               (prim.length_m > 0.0) == (cmd.remaining_m > 0.0) &&
-               std::fabs(prim.length_m) <= std::fabs(cmd.remaining_m) + kStepTolerance_m;
-        break;
-      case CommandKind::turn_in_place:
-      case CommandKind::steer:
-      case CommandKind::cal_steering: fits = false; break;
-    }
-    if (!fits) return veto(VetoReason::mismatch);
+    if (!fits_command(cmd, prim)) return veto(VetoReason::mismatch);
     if (!in_envelope(prim, cmd.mode)) return veto(VetoReason::envelope);
     if (!s.pose.has_value()) return veto(VetoReason::pose_unknown);
     if (enters_keepout(prim)) return veto(VetoReason::keepout);
@@ -500,19 +517,10 @@ struct Transitions {
       if (g != GateResult::clear) {
         // Guarded directed driving: the rover vetoes the ground's own arc and the command ends.
         if (cmd.kind == CommandKind::arc) {
-          out.push(Veto{g == GateResult::goodness ? VetoReason::goodness
-                        : g == GateResult::bad_map ? VetoReason::bad_map
-                                                   : VetoReason::unknown_terrain,
-                        std::nullopt});
+          out.push(Veto{veto_of(g), std::nullopt});
           return end_with(cmd, FaultType::NO_PATH);
         }
-        switch (g) {
-          case GateResult::goodness: return veto(VetoReason::goodness);
-          case GateResult::unknown_terrain: return veto(VetoReason::unknown_terrain);
-          case GateResult::bad_map: return veto(VetoReason::bad_map);
-          case GateResult::keepout: return veto(VetoReason::keepout);
-          case GateResult::clear: break;
-        }
+        return veto(veto_of(g));
       }
     }
     ActiveCommand next = cmd;
@@ -636,8 +644,8 @@ struct Transitions {
   }
 
   // Tick
-  Mode on(const Idle& m, const Tick& /*t*/) noexcept { return m; }
-  Mode on(const Latched& m, const Tick& /*t*/) noexcept {
+  static Mode on(const Idle& m, const Tick& /*t*/) noexcept { return m; }
+  static Mode on(const Latched& m, const Tick& /*t*/) noexcept {
     if (MER_MUTANT(13)) return Idle{};  // mutant 13: the latch wears off with time
     return m;
   }

@@ -123,40 +123,40 @@ bool KernelParams::set(std::string_view param_name, double value) noexcept {
   return true;
 }
 
-ParamCheck make_limits(const KernelParams& p) noexcept {
+ParamCheck make_limits(const KernelParams& params) noexcept {
   ParamCheck check;
   for (const ParamDesc& d : kParamTable) {
-    if (!in_range(d, p.*(d.field))) {
+    if (!in_range(d, params.*(d.field))) {
       check.bad = &d;
       return check;
     }
   }
   Limits& l = check.limits;
-  l.cos_tilt_limit = std::cos(deg_to_rad(p.tilt_limit_deg));
-  l.north_check = p.north_check_enabled != 0.0;
-  l.sin_north_min = std::sin(deg_to_rad(p.north_tilt_min_deg));
-  l.attitude_norm_tol = p.attitude_norm_tolerance;
-  l.rocker_limit_rad = deg_to_rad(p.rocker_limit_deg);
-  l.bogie_limit_rad = deg_to_rad(p.bogie_limit_deg);
-  l.drive_current_limit_a = p.drive_current_limit_a;
-  l.steer_current_limit_a = p.steer_current_limit_a;
-  l.max_curvature_per_m = 1.0 / p.min_turn_radius_m;
-  l.max_blind_step_m = p.max_blind_step_m;
-  l.max_image_step_m = p.max_image_step_m;
-  l.max_turn_rad = deg_to_rad(p.max_turn_deg);
-  l.max_steer_rad = deg_to_rad(p.max_steer_deg);
-  l.nominal_speed_mps = p.nominal_speed_mps;
-  l.nominal_turn_rate_rps = deg_to_rad(p.nominal_turn_rate_dps);
-  l.steer_time_ms = static_cast<std::uint32_t>(p.steer_time_s * 1000.0);
-  l.step_timeout_factor = p.step_timeout_factor;
-  l.step_timeout_margin_ms = static_cast<std::uint32_t>(p.step_timeout_margin_s * 1000.0);
-  l.max_visodom_failures = static_cast<std::uint32_t>(p.max_visodom_failures);
-  l.drive_tables_enabled = p.drive_tables_enabled != 0.0;
-  l.rover_disc_radius_m = p.rover_disc_radius_m;
-  l.keepout_margin_m = p.keepout_margin_m;
-  l.map_path_radius_m = p.map_path_radius_m;
-  l.goodness_threshold = static_cast<std::uint8_t>(p.goodness_threshold);
-  l.unknown_vetoes = p.unknown_vetoes != 0.0;
+  l.cos_tilt_limit = std::cos(deg_to_rad(params.tilt_limit_deg));
+  l.north_check = params.north_check_enabled != 0.0;
+  l.sin_north_min = std::sin(deg_to_rad(params.north_tilt_min_deg));
+  l.attitude_norm_tol = params.attitude_norm_tolerance;
+  l.rocker_limit_rad = deg_to_rad(params.rocker_limit_deg);
+  l.bogie_limit_rad = deg_to_rad(params.bogie_limit_deg);
+  l.drive_current_limit_a = params.drive_current_limit_a;
+  l.steer_current_limit_a = params.steer_current_limit_a;
+  l.max_curvature_per_m = 1.0 / params.min_turn_radius_m;
+  l.max_blind_step_m = params.max_blind_step_m;
+  l.max_image_step_m = params.max_image_step_m;
+  l.max_turn_rad = deg_to_rad(params.max_turn_deg);
+  l.max_steer_rad = deg_to_rad(params.max_steer_deg);
+  l.nominal_speed_mps = params.nominal_speed_mps;
+  l.nominal_turn_rate_rps = deg_to_rad(params.nominal_turn_rate_dps);
+  l.steer_time_ms = static_cast<std::uint32_t>(params.steer_time_s * 1000.0);
+  l.step_timeout_factor = params.step_timeout_factor;
+  l.step_timeout_margin_ms = static_cast<std::uint32_t>(params.step_timeout_margin_s * 1000.0);
+  l.max_visodom_failures = static_cast<std::uint32_t>(params.max_visodom_failures);
+  l.drive_tables_enabled = params.drive_tables_enabled != 0.0;
+  l.rover_disc_radius_m = params.rover_disc_radius_m;
+  l.keepout_margin_m = params.keepout_margin_m;
+  l.map_path_radius_m = params.map_path_radius_m;
+  l.goodness_threshold = static_cast<std::uint8_t>(params.goodness_threshold);
+  l.unknown_vetoes = params.unknown_vetoes != 0.0;
   check.ok = true;
   return check;
 }

@@ -37,7 +37,7 @@ printf '%s\n' "${files[@]}" | xargs -P "$jobs" -I{} bash -c '
   fi'
 
 findings=$(cat "$logs"/*.log | grep -E '^[^ ].*:[0-9]+:[0-9]+: (warning|error):' | sort -u || true)
-failed=$(grep -l failed "$logs"/*.rc 2>/dev/null | wc -l)
+failed=$(cat "$logs"/*.rc | grep -c failed || true)
 if [ -n "$findings" ] || [ "$failed" -ne 0 ]; then
   cat "$logs"/*.log | grep -v '^[0-9]* warnings\? generated' || true
   n=$(printf '%s\n' "$findings" | grep -c . || true)

@@ -6,7 +6,7 @@
 // payload, signalling NaN, ±inf, ±0, denormals, DBL_MIN/MAX, powers of two, the kernel's limits and
 // the values just either side of them), from a grid of ordinary values, or as raw 8-byte doubles.
 // Each event is stepped through the kernel and through the reference model the rapidcheck test
-// uses (tests/kernel/property/reference_model.hpp, same Options as kernel_state_test.cpp), and
+// uses (tests/kernel/property/reference_model.hpp, documented rules, as kernel_state_test.cpp), and
 // after every step the oracle checks:
 //   * the kernel's actions are the model's: next mode, completions, vetoes, the fault raised,
 //     StopAllMotors, the admission and its grant (command, serial, primitive, step timeout), plus
@@ -81,8 +81,8 @@ namespace {
 using model::Expected;
 using model::ReferenceModel;
 
-// The same model options as kernel_state_test.cpp (the known, reported deviations D1, D2).
-constexpr model::Options kModelOptions = model::Options::kernel_as_reviewed();
+// The same model options as kernel_state_test.cpp: the documented rules.
+constexpr model::Options kModelOptions = model::Options::documented();
 constexpr std::size_t kMaxEvents = 512;
 
 // ---- decoding -----------------------------------------------------------------------------------

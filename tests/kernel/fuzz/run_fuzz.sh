@@ -60,8 +60,8 @@ log="$bin/fuzz.log"
 echo "run_fuzz: fuzzing for $seconds s: $exe ${args[*]} ${extra[*]} $bin/corpus $here/corpus"
 status=0
 "$exe" "${args[@]}" "${extra[@]}" "$bin/corpus" "$here/corpus" > "$log" 2>&1 || status=$?
-execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{ s += $2 } END { print s + 0 }')
-rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | awk '{ s += $2 } END { print s + 0 }')
+execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{ s += $2 } END { print s + 0 }' || true)
+rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | awk '{ s += $2 } END { print s + 0 }' || true)
 cov=$(grep -Eo 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' "$log" | tail -1 || true)
 if [ "$status" -ne 0 ]; then
   echo "run_fuzz: FAILED (exit $status): a crash, a sanitizer report or an oracle failure"

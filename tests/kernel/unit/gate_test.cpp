@@ -118,6 +118,12 @@ TEST(Gate, MalformedMapsAreRejected) {
   m = uniform_map(255);
   m.origin_x_m = std::nan("");
   EXPECT_EQ(check_goodness(path, m, true, l), GateResult::bad_map);
+  // Found by the fuzzer: a denormal cell size made 1/cell infinite and a NaN cell index.
+  m = uniform_map(255);
+  m.cell_m = 4.9e-324;
+  EXPECT_EQ(check_goodness(path, m, true, l), GateResult::bad_map);
+  m.cell_m = kMapMinCell_m;
+  EXPECT_NE(check_goodness(path, m, true, l), GateResult::bad_map);
 }
 
 TEST(Gate, NearlyStraightArcUsesAWidenedChord) {

@@ -86,7 +86,11 @@ GateResult check_keepouts(const SweptPath& path, const std::array<Keepout, kMaxK
 GateResult check_goodness(const SweptPath& path, const GoodnessMap& map, bool require_known,
                           const Limits& limits) noexcept;
 
-// True when the map header is usable: finite origin, 0 < cell ≤ 10 m, 1 ≤ rows/cols ≤ 64.
+// Smallest cell a snapshot may have. Below ~5.6e-309 m, 1 / cell overflows to infinity and the
+// cell-index arithmetic of check_goodness yields NaN (then an out-of-range index).
+inline constexpr double kMapMinCell_m = 1e-3;
+
+// True when the map header is usable: finite origin, 1 mm ≤ cell ≤ 10 m, 1 ≤ rows/cols ≤ 64.
 bool map_well_formed(const GoodnessMap& map) noexcept;
 
 }  // namespace mer::kernel

@@ -40,6 +40,8 @@ struct Concrete {
 // A finite double: x - x is 0 for finite x and NaN for ±inf and NaN.
 template <class D>
 typename D::Bool finite(typename D::Real x) {
+  // x - x is 0 for finite x and NaN for ±inf and NaN: the branch-free finiteness test that also
+  // works for z3::expr. NOLINTNEXTLINE(misc-redundant-expression): deliberate, see above.
   return (x - x) == D::lit(0.0);
 }
 
