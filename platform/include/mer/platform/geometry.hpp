@@ -1,0 +1,72 @@
+// mer/platform/geometry.hpp — the MER mobility geometry, as DRIVE knows it (paper §1, §4).
+//
+// Rover frame R: x forward, y left, z up; the origin is the turn-in-place point, midway between
+// the two middle wheels. Six 25 cm wheels; the four corners steer. The paper gives the wheel
+// baseline as "roughly 1 m side-to-side and 1.25 m front-to-back"; the defaults place the corner
+// wheels symmetrically at x = ±0.625 m and all wheels at y = ±0.5 m (the flight rover's middle
+// wheels sit a little aft of centre; this model does not claim that detail).
+//
+// DRIVE is the only code that knows these numbers (paper §4): nothing outside platform/ may
+// include this header to reason about wheels.
+//
+//   const MobilityGeometry geometry;                        // the paper's rover
+//   double r_m = geometry.wheels[index(Wheel::lf)].y_m;     // 0.5
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+
+namespace mer::platform {
+
+// The six wheels, in the order of the kernel's drive motors (kernel::Motor::wheel_lf …).
+enum class Wheel : std::uint8_t { lf, lm, lr, rf, rm, rr };
+inline constexpr std::size_t kWheelCount = 6;
+
+// The four steered corners, in the order of kernel::Primitive::steer_rad: lf, lr, rf, rr.
+enum class Corner : std::uint8_t { lf, lr, rf, rr };
+inline constexpr std::size_t kCornerCount = 4;
+
+constexpr std::size_t index(Wheel wheel) noexcept { return static_cast<std::size_t>(wheel); }
+constexpr std::size_t index(Corner corner) noexcept { return static_cast<std::size_t>(corner); }
+
+// The wheel each corner steers.
+constexpr Wheel wheel_of(Corner corner) noexcept {
+  switch (corner) {
+    case Corner::lf: return Wheel::lf;
+    case Corner::lr: return Wheel::lr;
+    case Corner::rf: return Wheel::rf;
+    case Corner::rr: return Wheel::rr;
+  }
+  return Wheel::lf;  // unreachable for valid enumerators
+}
+
+// One wheel's contact point p_RW in the rover frame, and whether it has a steering actuator.
+struct WheelMount {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool steered = false;
+};
+
+struct MobilityGeometry {
+  double wheel_radius_m = 0.125;  // 25 cm diameter
+  std::array<WheelMount, kWheelCount> wheels{{
+      {.x_m = 0.625, .y_m = 0.5, .steered = true},    // lf
+      {.x_m = 0.0, .y_m = 0.5, .steered = false},     // lm
+      {.x_m = -0.625, .y_m = 0.5, .steered = true},   // lr
+      {.x_m = 0.625, .y_m = -0.5, .steered = true},   // rf
+      {.x_m = 0.0, .y_m = -0.5, .steered = false},    // rm
+      {.x_m = -0.625, .y_m = -0.5, .steered = true},  // rr
+  }};
+  double min_turn_radius_m = 1.0;             // tightest arc, measured at the rover origin
+  double nominal_speed_m_per_s = 0.0375;      // straight-line driving speed (3.75 cm/s)
+  double turn_rate_rad_per_s = 2.1 * std::numbers::pi / 180.0;  // turn in place, ~2.1 deg/s
+
+  constexpr const WheelMount& mount(Wheel wheel) const noexcept { return wheels[index(wheel)]; }
+  constexpr const WheelMount& mount(Corner corner) const noexcept {
+    return wheels[index(wheel_of(corner))];
+  }
+};
+
+}  // namespace mer::platform
