@@ -317,7 +317,9 @@ struct Transitions {
       return refuse(current, c.id, VetoReason::envelope);
     }
     // TURN_TO_A_ROCK uses the terrain-assessment maps to find its rock: autonav traits.
-    const ActiveCommand cmd = activate(c, CommandKind::turn_to_rock, DrivingMode::autonav);
+    ActiveCommand cmd = activate(c, CommandKind::turn_to_rock, DrivingMode::autonav);
+    cmd.wedge_min_rad = t.wedge_min_rad;
+    cmd.wedge_max_rad = t.wedge_max_rad;
     if (const auto blocked = start_blockers(current, c, cmd, true)) return *blocked;
     return Stationary{cmd};
   }
@@ -466,7 +468,12 @@ struct Transitions {
     switch (cmd.kind) {
       case CommandKind::go_to_waypoint:
         return prim.kind == PrimitiveKind::arc || prim.kind == PrimitiveKind::turn_in_place;
-      case CommandKind::turn_to_rock: return prim.kind == PrimitiveKind::turn_in_place;
+      case CommandKind::turn_to_rock: {
+        // Its turns, added up, stay inside the commanded yaw wedge.
+        const double heading = cmd.turned_rad + prim.turn_rad;
+        return prim.kind == PrimitiveKind::turn_in_place && heading >= cmd.wedge_min_rad &&
+               heading <= cmd.wedge_max_rad;
+      }
       case CommandKind::arc:
         return prim.kind == PrimitiveKind::arc && prim.curvature_per_m == cmd.curvature_per_m &&
                (prim.length_m > 0.0) == (cmd.remaining_m > 0.0) &&
@@ -525,6 +532,7 @@ struct Transitions {
     }
     ActiveCommand next = cmd;
     next.steps += 1U;
+    if (cmd.kind == CommandKind::turn_to_rock) next.turned_rad += prim.turn_rad;
     return admit(next, prim);
   }
 

@@ -338,6 +338,8 @@ Expected ReferenceModel::start_motion(Stamp at, const GroundCommand& c) {
   Primitive p{};
   double curvature = 0.0;
   double length = 0.0;
+  double wedge_min = 0.0;  // TURN_TO_A_ROCK
+  double wedge_max = 0.0;
 
   if (const auto* a = std::get_if<ArcCmd>(&b)) {
     if (!fin(a->curvature_per_m) || !fin(a->length_m)) {
@@ -424,6 +426,8 @@ Expected ReferenceModel::start_motion(Stamp at, const GroundCommand& c) {
     }
     new_job = Job::turn_to_rock;
     new_mode = DrivingMode::autonav;  // it finds its rock in the terrain-assessment maps
+    wedge_min = r->wedge_min_rad;
+    wedge_max = r->wedge_max_rad;
     waits = true;
   }
 
@@ -455,6 +459,9 @@ Expected ReferenceModel::start_motion(Stamp at, const GroundCommand& c) {
   tod_start_ms = at.tod_ms;
   tod_limit_ms = c.tod_limit_ms;
   visodom_failures = 0;
+  wedge_min_rad = wedge_min;
+  wedge_max_rad = wedge_max;
+  turned_rad = 0.0;
   if (const auto f = most_urgent(resource_fault_bits() | timing_fault_bits(at, false))) {
     end_command(e, *f);  // Idle → Idle (goal) or Latched (motion)
     e.next = mode;
@@ -584,7 +591,12 @@ Expected ReferenceModel::on_proposal(Stamp at, const Proposal& pr) {
     case Job::go_to_waypoint:
       part_of_command = p.kind == PrimitiveKind::arc || p.kind == PrimitiveKind::turn_in_place;
       break;
-    case Job::turn_to_rock: part_of_command = p.kind == PrimitiveKind::turn_in_place; break;
+    case Job::turn_to_rock:
+      // TURN_TO_A_ROCK: its turns, summed from the start heading, stay inside the yaw wedge.
+      part_of_command = p.kind == PrimitiveKind::turn_in_place &&
+                        turned_rad + p.turn_rad >= wedge_min_rad &&
+                        turned_rad + p.turn_rad <= wedge_max_rad;
+      break;
     case Job::arc:
       // One step of the commanded arc: its curvature, its direction, no further than what is left.
       part_of_command = p.kind == PrimitiveKind::arc && p.curvature_per_m == arc_curvature_per_m &&
@@ -618,6 +630,7 @@ Expected ReferenceModel::on_proposal(Stamp at, const Proposal& pr) {
       return e;
     }
   }
+  if (job == Job::turn_to_rock) turned_rad += p.turn_rad;
   admit(e, at, p);
   e.next = mode;
   return e;

@@ -103,6 +103,9 @@ struct ReferenceModel {
   SolTimeMs tod_start_ms = 0;
   SolTimeMs tod_limit_ms = 0;
   std::uint32_t visodom_failures = 0;
+  double wedge_min_rad = 0.0;  // TURN_TO_A_ROCK: commanded yaw wedge, relative to the start
+  double wedge_max_rad = 0.0;
+  double turned_rad = 0.0;     // TURN_TO_A_ROCK: sum of the admitted turns
 
   // ---- the executing primitive (Moving)
   Primitive primitive{};

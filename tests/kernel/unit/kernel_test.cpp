@@ -467,6 +467,21 @@ TEST(Goal, BlindModesIgnoreTheMapButKeepTheBlindStepBound) {
   EXPECT_EQ(k.propose(Primitive::arc(0.0, 25.0)).find<Veto>()->reason, VetoReason::envelope);
 }
 
+TEST(Goal, TurnToARockTurnsOnlyInsideItsWedge) {
+  KernelDriver k = KernelDriver::ready();
+  k.command(1, TurnToRockCmd{deg(-30.0), deg(45.0)});
+  ASSERT_EQ(k.mode(), ModeId::stationary);
+  EXPECT_EQ(k.propose(Primitive::arc(0.0, 0.5)).find<Veto>()->reason, VetoReason::mismatch);
+  EXPECT_EQ(k.propose(Primitive::turn(deg(-31.0))).find<Veto>()->reason, VetoReason::mismatch);
+  EXPECT_EQ(k.propose(Primitive::turn(deg(30.0))).count<AdmitMotion>(), 1U);
+  k.report(Report::primitive_done);
+  // 30° turned already: another 20° would leave the wedge, 15° does not.
+  EXPECT_EQ(k.propose(Primitive::turn(deg(20.0))).find<Veto>()->reason, VetoReason::mismatch);
+  EXPECT_EQ(k.propose(Primitive::turn(deg(15.0))).count<AdmitMotion>(), 1U);
+  k.report(Report::primitive_done);
+  EXPECT_EQ(completion_of(k.report(Report::goal_reached), 1)->outcome, Outcome::success);
+}
+
 TEST(Goal, ProposalsOutsideAStationaryCommandAreRefused) {
   KernelDriver k = KernelDriver::ready();
   const auto a = k.propose(Primitive::arc(0.0, 1.0));

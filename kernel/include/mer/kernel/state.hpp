@@ -51,6 +51,9 @@ struct ActiveCommand {
   SolTimeMs tod_limit_ms = 0;
   std::uint32_t visodom_failures = 0;
   std::uint32_t steps = 0;
+  double wedge_min_rad = 0.0;  // TURN_TO_A_ROCK: the yaw wedge, relative to the start heading
+  double wedge_max_rad = 0.0;
+  double turned_rad = 0.0;     // TURN_TO_A_ROCK: the turns admitted so far
 };
 
 struct Idle {};
