@@ -67,21 +67,23 @@ bool geometry_valid(const MobilityGeometry& geometry) noexcept {
   if (!finite(geometry.wheel_radius_m) || geometry.wheel_radius_m <= 0.0) return false;
   if (!finite(geometry.min_turn_radius_m) || geometry.min_turn_radius_m <= 0.0) return false;
   if (!finite(geometry.nominal_speed_m_per_s) || geometry.nominal_speed_m_per_s < 0.0) return false;
-  for (const WheelMount& mount : geometry.wheels) {
-    if (!finite(mount.x_m) || !finite(mount.y_m)) return false;
-    // Keeps 1 − κy > 0 for every admissible κ, so no wheel's axle passes the turn centre.
-    if (std::abs(mount.y_m) >= geometry.min_turn_radius_m) return false;
-  }
+  // |y| < R_min keeps 1 − κy > 0 for every admissible κ: no wheel sits at or past the turn centre.
+  const bool mounts_ok =
+      std::all_of(geometry.wheels.begin(), geometry.wheels.end(), [&](const WheelMount& mount) {
+        return finite(mount.x_m) && finite(mount.y_m) &&
+               std::abs(mount.y_m) < geometry.min_turn_radius_m;
+      });
+  if (!mounts_ok) return false;
   for (std::size_t c = 0; c < kCornerCount; ++c) {
     const WheelMount& mount = geometry.mount(static_cast<Corner>(c));
     if (!mount.steered || mount.y_m == 0.0) return false;
   }
   // Unsteered wheels must lie on the y axis: they cannot align with an arc elsewhere.
-  for (const Wheel wheel : {Wheel::lm, Wheel::rm}) {
+  const auto on_y_axis = [&](Wheel wheel) {
     const WheelMount& mount = geometry.mount(wheel);
-    if (mount.steered || mount.x_m != 0.0 || mount.y_m == 0.0) return false;
-  }
-  return true;
+    return !mount.steered && mount.x_m == 0.0 && mount.y_m != 0.0;
+  };
+  return on_y_axis(Wheel::lm) && on_y_axis(Wheel::rm);
 }
 
 tl::expected<ArcPlan, KinematicsError> plan_arc(const MobilityGeometry& geometry,

@@ -1,6 +1,7 @@
 // Drive look-up tables and their CRC-32; see drive_tables.hpp.
 #include "mer/platform/drive_tables.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -78,12 +79,17 @@ std::optional<double> interpolate(const LookupTable& table, double x) noexcept {
   if (x <= table.x[0]) return table.y[0];
   if (x >= table.x[last]) return table.y[last];
   for (std::size_t i = 1; i <= last; ++i) {
-    if (x <= table.x[i]) {
+    if (x == table.x[i]) return table.y[i];  // exact at every knot
+    if (x < table.x[i]) {
       const double x0 = table.x[i - 1];
       const double y0 = table.y[i - 1];
-      const double t = (x - x0) / (table.x[i] - x0);  // in (0, 1]
-      // y0 + t·(y1 − y0) would round past y1 for t = 1; this form is exact at both knots.
-      return (1.0 - t) * y0 + t * table.y[i];
+      const double y1 = table.y[i];
+      const double t = (x - x0) / (table.x[i] - x0);  // in (0, 1)
+      // y0 + t·(y1 − y0) is monotone in t under rounding (each operation is); bounding it by the
+      // segment's end values only removes a rounding overshoot past y1, which would otherwise
+      // break monotonicity across the knot. It is never a clamp of an out-of-range input.
+      const double value = y0 + t * (y1 - y0);
+      return std::clamp(value, std::min(y0, y1), std::max(y0, y1));
     }
   }
   return table.y[last];  // unreachable: x < x[last] is bracketed above

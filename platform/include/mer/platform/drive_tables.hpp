@@ -41,7 +41,7 @@ struct DriveTables {
 };
 
 // Bytes of the canonical image: per table, count (4 bytes) then x and y (8 bytes per double).
-inline constexpr std::size_t kTableImageBytes = 4 + 2 * 8 * kMaxTableKnots;
+inline constexpr std::size_t kTableImageBytes = std::size_t{4} + std::size_t{16} * kMaxTableKnots;
 inline constexpr std::size_t kDriveTablesImageBytes = (kCornerCount + 1) * kTableImageBytes;
 
 // CRC-32 (IEEE) of bytes; crc32 of "123456789" is 0xCBF43926.

@@ -68,8 +68,9 @@ struct Rock {
 // and the cumulative count per m^2 of rocks with D in [max(D, d_min_m), d_max_m]:
 //   N(D) = integral_D^d_max n(s) ds.
 // The integral diverges as D -> 0 (1/D^2), so the model is truncated to [d_min_m, d_max_m]; rocks
-// smaller than d_min_m belong to the height field's roughness, and VL-I-like terrain has so few
-// rocks above 2 m that the default d_max_m cuts off less than 1e-3 of the D >= 1 m count. N is
+// smaller than d_min_m belong to the height field's roughness. The default d_max_m = 2 m cuts off
+// 0.6 % of the untruncated D >= 1 m count at k = 0.07 (2.4 % at k = 0.2); expectations and draws
+// use the same truncated model, so they stay consistent. N is
 // integrated numerically: composite Simpson in t = ln s (integrand 4 k q exp(-q s) / (pi s), smooth
 // in t), 1024 intervals — relative error far below 1e-9 here.
 //
