@@ -30,6 +30,10 @@ bool in_closed(double value, double low, double high) {
   return std::isfinite(value) && value >= low && value <= high;
 }
 
+bool positive(double value) { return std::isfinite(value) && value > 0.0; }
+
+bool finite_point(double x_m, double y_m) { return std::isfinite(x_m) && std::isfinite(y_m); }
+
 // The integrand of N in t = ln s: n(s) * s = 4 k q exp(-q s) / (pi s).
 double log_integrand(const GolombekRapp& model, double t) {
   const double s = std::exp(t);
@@ -230,7 +234,7 @@ tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, st
   if (!(std::isfinite(spec.size_y_m) && spec.size_y_m > 0.0 && spec.size_y_m <= 1e5)) {
     return fail("terrain.size_m[1]", spec.size_y_m, "must be in (0, 1e5]");
   }
-  if (!(std::isfinite(spec.resolution_m) && spec.resolution_m > 0.0)) {
+  if (!positive(spec.resolution_m)) {
     return fail("terrain.resolution_m", spec.resolution_m, "must be finite and > 0");
   }
   const double grid_points = (std::floor(spec.size_x_m / spec.resolution_m) + 2.0) *
@@ -245,18 +249,18 @@ tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, st
     return fail("terrain.slope_direction_deg", spec.slope_direction_deg, "must be finite");
   }
   for (const Hill& hill : spec.hills) {
-    if (!(std::isfinite(hill.x_m) && std::isfinite(hill.y_m) && std::isfinite(hill.height_m))) {
+    if (!(finite_point(hill.x_m, hill.y_m) && std::isfinite(hill.height_m))) {
       return fail("terrain.hills[].height_m", hill.height_m, "x, y, height must be finite");
     }
-    if (!(std::isfinite(hill.radius_m) && hill.radius_m > 0.0)) {
+    if (!positive(hill.radius_m)) {
       return fail("terrain.hills[].radius_m", hill.radius_m, "must be finite and > 0");
     }
   }
   for (const SoilPatch& soil : spec.soils) {
-    if (!(std::isfinite(soil.x_m) && std::isfinite(soil.y_m))) {
+    if (!finite_point(soil.x_m, soil.y_m)) {
       return fail("terrain.soils[].x_m", soil.x_m, "x, y must be finite");
     }
-    if (!(std::isfinite(soil.radius_m) && soil.radius_m > 0.0)) {
+    if (!positive(soil.radius_m)) {
       return fail("terrain.soils[].radius_m", soil.radius_m, "must be finite and > 0");
     }
     if (!in_closed(soil.slip, 0.0, 1.0)) {
@@ -264,13 +268,13 @@ tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, st
     }
   }
   for (const Rock& rock : spec.rock_list) {
-    if (!(std::isfinite(rock.x_m) && std::isfinite(rock.y_m))) {
+    if (!finite_point(rock.x_m, rock.y_m)) {
       return fail("terrain.rock_list[].x", rock.x_m, "x, y must be finite");
     }
-    if (!(std::isfinite(rock.diameter_m) && rock.diameter_m > 0.0)) {
+    if (!positive(rock.diameter_m)) {
       return fail("terrain.rock_list[].diameter_m", rock.diameter_m, "must be finite and > 0");
     }
-    if (!(std::isfinite(rock.height_m) && rock.height_m > 0.0)) {
+    if (!positive(rock.height_m)) {
       return fail("terrain.rock_list[].height_m", rock.height_m, "must be finite and > 0");
     }
   }
