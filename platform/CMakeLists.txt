@@ -3,10 +3,12 @@
 set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/geometry.hpp
   include/mer/platform/ackermann.hpp
-  include/mer/platform/drive_tables.hpp)
+  include/mer/platform/drive_tables.hpp
+  include/mer/platform/registry.hpp)
 set(MER_PLATFORM_SOURCES
   src/ackermann.cpp
-  src/drive_tables.cpp)
+  src/drive_tables.cpp
+  src/registry.cpp)
 
 add_library(mer_platform STATIC ${MER_PLATFORM_SOURCES} ${MER_PLATFORM_PUBLIC_HEADERS})
 target_include_directories(mer_platform PUBLIC include)

@@ -51,6 +51,10 @@ struct SoilPatch {
   double slip = 0.0;      // [0, 1]
 };
 
+// How a rock's convex hull is built (rock_shape.hpp): a dome (a flattened half-ellipsoid, the
+// default and what the generator draws) or a block (a vertical-sided prism, for step tests).
+enum class RockShape : std::uint8_t { dome, block };
+
 // A rock: a body of the given diameter and exposed height standing on the terrain at (x_m, y_m).
 struct Rock {
   double x_m = 0.0;
@@ -58,6 +62,7 @@ struct Rock {
   double diameter_m = 0.0;  // > 0
   double height_m = 0.0;    // > 0, exposed height above the local ground
   bool generated = false;   // true: drawn from the size-frequency model; false: from rock_list
+  RockShape shape = RockShape::dome;
 };
 
 // Golombek & Rapp (1997) rock size-frequency model ([9] in the paper): the cumulative fractional

@@ -1,0 +1,161 @@
+// run_record.hpp — everything one simulated sol produced, in the form the outputs are written
+// from (report.json, telemetry.csv, map.png, report.html; SPEC.md "Outputs"). The scenario runner
+// fills it; outputs.hpp writes it. Plain data, no behaviour.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mer/kernel/types.hpp"
+
+namespace mer::sim {
+
+// A pose in the site frame: right-handed, z up, heading counter-clockwise from +x.
+struct Pose6 {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;
+  double heading_rad = 0.0;
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+};
+
+struct CommandRecord {
+  int index = 0;                    // 0-based position in the sequence (realtime: after them)
+  std::string cmd;                  // "ARC", "GO_TO_WAYPOINT", ...
+  std::string outcome;              // success | goal_error | motion_error | vetoed | not_run
+  std::optional<std::string> fault; // Table 1 type name ("TILT"), when the outcome is an error
+  std::optional<std::string> veto;  // the kernel's veto reason, when vetoed
+  double start_s = 0.0;             // seconds after the sol's start; not_run: 0
+  double end_s = 0.0;
+  bool realtime = false;
+};
+
+struct FaultRecord {
+  double t_s = 0.0;
+  std::string type;   // Table 1 name
+  std::string cls;    // "goal" | "motion"
+};
+
+// One drive primitive the flight software asked for (admitted or vetoed).
+struct StepRecord {
+  int index = 0;          // 1-based: the Nth drive primitive of the sol
+  double t_s = 0.0;       // when it was proposed
+  int command_index = 0;
+  std::string kind;       // arc | turn_in_place | steer | cal_steering
+  double curvature_per_m = 0.0;
+  double length_m = 0.0;
+  double turn_deg = 0.0;
+  bool admitted = false;
+  std::string veto;       // the reason when vetoed
+  double end_s = 0.0;     // admitted: when the primitive ended
+  double true_distance_m = 0.0;  // admitted: distance the rover's centre actually moved
+  double odometry_distance_m = 0.0;
+  double max_tilt_deg = 0.0;
+};
+
+// One 8 Hz cycle.
+struct TelemetryRow {
+  double t_s = 0.0;
+  Pose6 true_pose;
+  kernel::Pose2 est_pose;
+  double tilt_deg = 0.0;
+  double rocker_deg = 0.0;
+  double bogie_left_deg = 0.0;
+  double bogie_right_deg = 0.0;
+  std::array<double, kernel::kMotorCount> current_a{};
+  std::string kernel_mode;  // idle latched stationary moving
+  std::string primitive;    // "" | arc | turn_in_place | steer | cal_steering
+};
+
+// A ground-truth contact event (FCL): which part, against what, where.
+struct HazardEvent {
+  double t_s = 0.0;
+  std::string part;   // "body", "wheel_lf", ...
+  std::string what;   // "terrain" | "rock"
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+struct SafetyRecord {
+  std::uint32_t hazard_contacts = 0;   // distinct contact episodes (rising edges) per part
+  std::uint32_t keepout_entries = 0;   // rising edges of "the rover footprint overlaps a keep-out"
+  double max_tilt_deg = 0.0;
+  double min_clearance_m = 0.0;        // smallest body-to-(terrain|rock) distance seen
+  std::vector<HazardEvent> events;
+};
+
+struct DriveRecord {
+  double odometry_distance_m = 0.0;
+  double true_distance_m = 0.0;
+  std::uint32_t steps = 0;          // admitted drive primitives
+  std::uint32_t autonav_steps = 0;  // admitted primitives chosen by path selection
+  Pose6 final_pose_true;
+  Pose6 final_pose_estimated;
+  double position_error_m = 0.0;    // horizontal distance true - estimated
+};
+
+struct KernelRecord {
+  std::uint32_t admitted = 0;
+  std::map<std::string, std::uint32_t> vetoed;  // by reason name
+  std::vector<FaultRecord> faults;
+};
+
+struct VisodomRecord {
+  std::uint32_t updates = 0;
+  std::uint32_t failures = 0;
+  double max_slip = 0.0;
+};
+
+struct TimingRecord {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;
+  double physics_wall_s = 0.0;      // where the time went
+  double ground_truth_wall_s = 0.0;
+  double flight_software_wall_s = 0.0;
+  std::uint64_t physics_steps = 0;
+};
+
+struct TerrainRecord {
+  double area_m2 = 0.0;
+  std::size_t rocks_total = 0;
+  std::array<std::size_t, 5> rocks_by_min_diameter{};  // keys kReportMinDiameterKeys
+};
+
+// An optional goodness map to draw (autonomy's last map; absent in blind modes).
+struct MapLayer {
+  double origin_x_m = 0.0;   // world position of cell (0, 0)'s lower-left corner
+  double origin_y_m = 0.0;
+  double cell_m = 0.2;
+  int cols = 0;
+  int rows = 0;
+  std::vector<std::uint8_t> goodness;  // row-major, 0 obstacle .. 255 safe
+  std::vector<std::uint8_t> known;     // 1 known, 0 unknown
+};
+
+struct RunRecord {
+  std::string scenario;      // scenario name
+  std::string scenario_file;
+  std::uint64_t seed = 0;
+  std::string profile;
+  std::string version;
+  std::vector<CommandRecord> commands;
+  DriveRecord drive;
+  KernelRecord kernel;
+  SafetyRecord safety;
+  VisodomRecord visodom;
+  TimingRecord timing;
+  TerrainRecord terrain;
+  std::vector<StepRecord> steps;
+  std::vector<TelemetryRow> telemetry;
+  std::vector<kernel::Keepout> keepouts;  // every zone that was ever active
+  std::optional<MapLayer> map;
+  std::vector<std::string> messages;      // notable events in time order ("t=12.3 s: TILT ...")
+};
+
+}  // namespace mer::sim

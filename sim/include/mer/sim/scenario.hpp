@@ -1,0 +1,166 @@
+// scenario.hpp — one sol, as a scenario file (SPEC.md "Scenario files") describes it.
+//
+// Loading is strict: unknown keys, wrong types, out-of-range values, NaN/inf, unknown commands,
+// modes, fault kinds or motor names, YAML syntax errors, empty or binary files are a
+// ScenarioError naming the file, the 1-based line and the problem. Nothing is ever clamped or
+// defaulted silently: a value that is absent takes the documented default below; a value that is
+// present must be valid.
+//
+// Units in the structs are SI and radians (the file speaks degrees where SPEC.md says `_deg`);
+// times of day are milliseconds since local midnight.
+//
+//   auto s = mer::sim::load_scenario("scenarios/vl1.yaml");
+//   if (!s) { std::cerr << s.error().text() << "\n"; return 2; }
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <tl/expected.hpp>
+
+#include "mer/kernel/types.hpp"
+#include "mer/sim/terrain.hpp"
+
+namespace mer::sim {
+
+// ---- commands -------------------------------------------------------------------------------
+
+struct ArcCommand {
+  double length_m = 0.0;        // signed; negative backs up
+  double curvature_per_m = 0.0; // from radius_m (1/r) or curvature_per_m; 0 = straight
+  kernel::DrivingMode mode = kernel::DrivingMode::directed;  // directed visodom guarded guarded_visodom
+};
+struct TurnInPlaceCommand {
+  bool absolute = false;  // heading_deg (absolute, site frame) or by_deg (relative)
+  double angle_rad = 0.0;
+};
+struct SteerCommand {
+  std::array<double, 4> angles_rad{};  // lf, lr, rf, rr
+};
+struct GoToWaypointCommand {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double tolerance_m = 0.5;
+  kernel::DrivingMode mode = kernel::DrivingMode::blind_goto;  // blind_goto visodom_goto autonav autonav_visodom
+};
+struct TurnToRockCommand {
+  double wedge_min_rad = 0.0;
+  double wedge_max_rad = 0.0;
+};
+struct StopDrivingCommand {};
+struct CalSteeringCommand {};
+struct KeepoutCommand {
+  bool clear = false;                   // `clear: true`
+  std::vector<kernel::Keepout> add;     // `add: [{x, y, radius_m}]`
+};
+struct ClearMotionErrorCommand {};
+struct SetParamCommand {
+  std::string name;  // checked against the parameter registry at load time
+  double value = 0.0;
+};
+struct WaitCommand {
+  double duration_s = 0.0;
+};
+
+using CommandSpec =
+    std::variant<ArcCommand, TurnInPlaceCommand, SteerCommand, GoToWaypointCommand,
+                 TurnToRockCommand, StopDrivingCommand, CalSteeringCommand, KeepoutCommand,
+                 ClearMotionErrorCommand, SetParamCommand, WaitCommand>;
+
+struct SequencedCommand {
+  CommandSpec body;
+  std::string cmd;            // the name as written (ARC, TURN_IN_PLACE, ...), for reports
+  std::optional<double> timeout_s;  // > 0 when present
+  int line = 0;               // where it is in the file
+};
+
+struct RealtimeCommand {
+  double at_s = 0.0;          // seconds after the sol's start
+  SequencedCommand command;   // only STOP_DRIVING, KEEPOUT, CLEAR_MOTION_ERROR, SET_PARAM
+};
+
+// ---- faults ---------------------------------------------------------------------------------
+
+enum class FaultKind : std::uint8_t {
+  motor_stall, motor_overheat, encoder_loss, pot_bad, imu_dropout, imu_bias, imu_spike,
+  camera_fail, image_corrupt, tables_corrupt, idd_unstow, contact_switch, arb_rescind,
+  acm_not_ok, sw_disable, message_loss, message_delay,
+};
+inline constexpr std::size_t kFaultKindCount = 17;
+std::string_view name(FaultKind kind) noexcept;            // "motor_stall", ...
+std::optional<FaultKind> parse_fault_kind(std::string_view text) noexcept;
+
+struct FaultSpec {
+  FaultKind kind = FaultKind::motor_stall;
+  std::optional<double> at_s;           // exactly one of at_s / at_step
+  std::optional<std::uint32_t> at_step; // the Nth drive primitive of the sol (1-based)
+  std::string target;                   // motor name (wheel_lf ... steer_rr), camera, or route;
+                                        // empty = the kind's default (see sim/README.md)
+  std::optional<double> duration_s;     // absent = until the end of the sol
+  std::optional<double> magnitude;      // kind-specific (imu_bias: deg/s; imu_spike: deg; ...)
+  int line = 0;
+};
+
+// ---- the scenario ---------------------------------------------------------------------------
+
+enum class ProfileName : std::uint8_t { spirit, opportunity };
+
+struct RoverStart {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double heading_rad = 0.0;
+};
+
+struct SolSpec {
+  kernel::SolTimeMs start_ms = 11u * 3'600'000u;        // "11:00"
+  std::optional<kernel::SolTimeMs> tod_limit_ms;        // "15:30"; absent = no TOD limit
+};
+
+struct ParamOverride {
+  std::string name;
+  double value = 0.0;
+  int line = 0;
+};
+
+struct Scenario {
+  std::string file;           // the path it was loaded from ("<built-in>" for the default)
+  std::string name;
+  std::uint64_t seed = 0;
+  ProfileName profile = ProfileName::spirit;
+  std::vector<ParamOverride> params;   // checked against the registry's ranges at load time
+  TerrainSpec terrain;                 // size_m -> size, origin so the field is centred on
+                                       // the rover's start in y and starts 5 m behind it in x
+                                       // unless `origin: [x, y]` is given
+  RoverStart rover;
+  SolSpec sol;
+  std::vector<SequencedCommand> sequence;
+  std::vector<RealtimeCommand> realtime;
+  std::vector<FaultSpec> faults;
+};
+
+struct ScenarioError {
+  std::string file;
+  int line = 0;        // 1-based; 0 when the problem is the file as a whole
+  std::string message; // what is wrong, naming the key
+  // "file:line: message" (or "file: message" when line == 0)
+  std::string text() const;
+};
+
+// Reads and validates a file. Errors: unreadable, empty, binary (a NUL byte or invalid UTF-8),
+// YAML syntax (with yaml-cpp's line), schema (unknown key, missing key, wrong type, out of range,
+// non-finite, unknown enum text).
+tl::expected<Scenario, ScenarioError> load_scenario(const std::string& path);
+// The same from text; `file` is used in messages.
+tl::expected<Scenario, ScenarioError> parse_scenario(std::string_view text, const std::string& file);
+
+// The built-in default (`rover drive` with no SCENARIO): a 100 m drive across VL-I-like terrain
+// (k = 0.07), 130 x 40 m field, GO_TO_WAYPOINT to (100, 0). Its YAML text, parsed by the same
+// loader.
+std::string_view default_scenario_yaml() noexcept;
+
+}  // namespace mer::sim
