@@ -7,3 +7,9 @@ add_executable(kernel_bench kernel_bench.cpp)
 target_include_directories(kernel_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/kernel/support)
 target_link_libraries(kernel_bench PRIVATE mer_kernel benchmark::benchmark)
 mer_strict_flags(kernel_bench)
+
+# physics_bench: one 0.125 s SimHardware::exchange() vs height-field resolution, wheel shape and
+# solver iterations (µs per physics step, real-time factor).
+add_executable(physics_bench physics_bench.cpp)
+target_link_libraries(physics_bench PRIVATE mer_sim_physics benchmark::benchmark)
+mer_strict_flags(physics_bench)

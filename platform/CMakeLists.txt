@@ -4,14 +4,22 @@ set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/geometry.hpp
   include/mer/platform/ackermann.hpp
   include/mer/platform/drive_tables.hpp
-  include/mer/platform/registry.hpp)
+  include/mer/platform/registry.hpp
+  include/mer/platform/hardware.hpp
+  include/mer/platform/messages.hpp
+  include/mer/platform/scheduler.hpp
+  include/mer/platform/flight_software.hpp)
 set(MER_PLATFORM_SOURCES
   src/ackermann.cpp
   src/drive_tables.cpp
-  src/registry.cpp)
+  src/registry.cpp
+  src/scheduler.cpp
+  src/objects_motion.cpp
+  src/objects_command.cpp
+  src/flight_software.cpp)
 
 add_library(mer_platform STATIC ${MER_PLATFORM_SOURCES} ${MER_PLATFORM_PUBLIC_HEADERS})
 target_include_directories(mer_platform PUBLIC include)
-target_link_libraries(mer_platform PUBLIC mer_kernel)
+target_link_libraries(mer_platform PUBLIC mer_kernel tl::expected)
 target_compile_features(mer_platform PUBLIC cxx_std_20)
 mer_strict_flags(mer_platform)

@@ -1,47 +1,155 @@
-// drive.cpp — `rover drive`: one simulated sol (SPEC.md). The simulator does not exist yet, so
-// for now it says so on stderr and runs the kernel demonstration; it accepts no arguments rather
-// than pretend to honour a scenario, --seed or --out it cannot run.
+// drive.cpp — `rover drive [SCENARIO] [--out DIR] [--seed N] [--profile P] [--param NAME=VALUE]…`:
+// one simulated sol (SPEC.md). Loads the scenario (or the built-in default), runs it through the
+// simulator (sim/runner.hpp), writes report.json, telemetry.csv, map.png and report.html into
+// DIR (default: ./rover-out), prints a one-screen summary on stdout and progress on stderr.
+//
+// Exit: 0 the run completed (whatever the drive's outcome); 2 bad input (nothing written);
+// 1 internal error; 3 the run completed but the scenario's own `expect:` block was not met.
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <optional>
 #include <string>
+#include <system_error>
 
 #include "commands.hpp"
+#include "mer/sim/outputs.hpp"
+#include "mer/sim/runner.hpp"
+#include "mer/sim/scenario.hpp"
 
 namespace mer::rover {
 
 namespace {
 
+constexpr int kExitExpectationMissed = 3;
+
+int bad(const std::string& message) {
+  std::fprintf(stderr, "rover drive: %s\n", message.c_str());
+  return kExitBadInput;
+}
+
+std::optional<double> parse_double(std::string_view text) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 int run_drive(Args args) {
-  if (!args.empty()) {
-    const std::string arg(args.front());
-    std::fprintf(stderr,
-                 "rover drive: '%s' is not supported yet: scenarios and drive options arrive with "
-                 "the simulator work (see 'rover drive --help')\n",
-                 arg.c_str());
+  std::optional<std::string> scenario_path;
+  std::string out_dir = "rover-out";
+  sim::RunOptions options;
+  options.progress = true;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    auto value = [&](std::string_view flag) -> std::optional<std::string_view> {
+      if (a == flag) {
+        if (i + 1 == args.size()) return std::nullopt;
+        return args[++i];
+      }
+      return a.substr(flag.size() + 1);  // --flag=value
+    };
+    auto is = [&](std::string_view flag) { return a == flag || a.starts_with(std::string(flag) + "="); };
+    if (is("--out")) {
+      const auto v = value("--out");
+      if (!v || v->empty()) return bad("--out needs a directory");
+      out_dir = std::string(*v);
+    } else if (is("--seed")) {
+      const auto v = value("--seed");
+      std::uint64_t seed = 0;
+      if (!v) return bad("--seed needs a value");
+      const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), seed);
+      if (ec != std::errc{} || end != v->data() + v->size()) {
+        return bad("--seed '" + std::string(*v) + "' is not a non-negative integer");
+      }
+      options.seed = seed;
+    } else if (is("--profile")) {
+      const auto v = value("--profile");
+      if (!v) return bad("--profile needs a value (spirit or opportunity)");
+      if (*v == "spirit") {
+        options.profile = sim::ProfileName::spirit;
+      } else if (*v == "opportunity") {
+        options.profile = sim::ProfileName::opportunity;
+      } else {
+        return bad("unknown profile '" + std::string(*v) + "' (known: spirit, opportunity)");
+      }
+    } else if (is("--param")) {
+      const auto v = value("--param");
+      if (!v) return bad("--param needs NAME=VALUE");
+      const auto eq = v->find('=');
+      const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(v->substr(eq + 1));
+      if (!num) return bad("--param '" + std::string(*v) + "' is not NAME=NUMBER");
+      options.params.emplace_back(std::string(v->substr(0, eq)), *num);
+    } else if (a == "--quiet") {
+      options.progress = false;
+    } else if (a.starts_with("-")) {
+      return bad("unknown option '" + std::string(a) + "' (see 'rover drive --help')");
+    } else if (scenario_path) {
+      return bad("one SCENARIO at a time ('" + std::string(a) + "' is a second one)");
+    } else {
+      scenario_path = std::string(a);
+    }
+  }
+
+  auto scenario = scenario_path ? sim::load_scenario(*scenario_path)
+                                : sim::parse_scenario(sim::default_scenario_yaml(), "<built-in default>");
+  if (!scenario) {
+    std::fprintf(stderr, "%s\n", scenario.error().text().c_str());
     return kExitBadInput;
   }
-  std::fputs(
-      "rover drive: the Bullet simulator arrives with the simulator work; until then this runs "
-      "the kernel demonstration (rover kernel-demo)\n",
-      stderr);
-  return run_kernel_demo();
+  if (options.progress) {
+    std::fprintf(stderr, "rover: %s (%s), seed %llu\n", scenario->name.c_str(), scenario->file.c_str(),
+                 static_cast<unsigned long long>(options.seed.value_or(scenario->seed)));
+  }
+  auto run = sim::run_scenario(*scenario, options);
+  if (!run) {
+    std::fprintf(stderr, "rover drive: %s\n", run.error().message.c_str());
+    return run.error().bad_input ? kExitBadInput : kExitInternalError;
+  }
+  if (auto written = sim::write_outputs(run->record, run->terrain, out_dir); !written) {
+    std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
+    return kExitInternalError;
+  }
+  std::fputs(sim::summary_text(run->record).c_str(), stdout);
+  std::printf("outputs: %s/{report.json,telemetry.csv,map.png,report.html}\n", out_dir.c_str());
+  if (!run->expectation_failures.empty()) {
+    std::printf("expect: NOT MET\n");
+    for (const std::string& f : run->expectation_failures) std::printf("  - %s\n", f.c_str());
+    return kExitExpectationMissed;
+  }
+  if (!scenario->expect.empty()) std::printf("expect: met\n");
+  return kExitOk;
 }
 
 }  // namespace
 
 const Subcommand kDriveCommand{
     "drive",
-    "one simulated sol (for now: the kernel demonstration)",
-    "usage: rover drive\n"
+    "one simulated sol: terrain, flight software, faults, report",
+    "usage: rover drive [SCENARIO] [--out DIR] [--seed N] [--profile spirit|opportunity]\n"
+    "                   [--param NAME=VALUE]... [--quiet]\n"
     "\n"
-    "One simulated sol: terrain, the scenario's command sequence through the flight software,\n"
-    "its faults, and a report.\n"
+    "One simulated sol: builds the scenario's terrain, runs its command sequence through the flight\n"
+    "software (platform objects, the safety kernel, path selection) against the Bullet rover,\n"
+    "injects its faults, and writes DIR/report.json, telemetry.csv, map.png and report.html.\n"
+    "Progress goes to stderr, a one-screen summary to stdout.\n"
     "\n"
-    "Not yet: the Bullet simulator arrives with the simulator work. Until then 'rover drive'\n"
-    "takes no arguments, says so on stderr and runs 'rover kernel-demo'. SCENARIO, --out DIR,\n"
-    "--seed N, --profile P and --param NAME=VALUE (SPEC.md) arrive with the simulator.\n"
+    "With no SCENARIO it runs the built-in default: a 100 m GO_TO_WAYPOINT across Viking-Lander-1-\n"
+    "like terrain (Golombek-Rapp rocks, k = 0.07). Terrain assessment (stereo, GESTALT) is not built\n"
+    "yet, so that drive is blind (mode blind_goto): the report shows honestly what it hits.\n"
     "\n"
     "options:\n"
-    "  -h, --help   this text\n",
+    "  --out DIR           output directory (default ./rover-out); created if missing\n"
+    "  --seed N            overrides the scenario's seed (terrain and sensor noise)\n"
+    "  --profile P         spirit or opportunity (parameter profile, the paper's Table 3)\n"
+    "  --param NAME=VALUE  overrides a parameter (see 'rover params'); checked against its range\n"
+    "  --quiet             no progress on stderr\n"
+    "  -h, --help          this text\n"
+    "\n"
+    "exit status: 0 the run completed (whatever the drive's outcome: the report says); 2 bad input\n"
+    "(the message names the file, line and problem; nothing is written); 1 internal error;\n"
+    "3 the run completed but the scenario's own expect: block was not met.\n",
     &run_drive,
 };
 

@@ -37,8 +37,8 @@ const Subcommand kKernelDemoCommand{
     &run_kernel_demo_command,
 };
 
-const std::array<const Subcommand*, 3> kSubcommands = {&kDriveCommand, &kParamsCommand,
-                                                       &kKernelDemoCommand};
+const std::array<const Subcommand*, 4> kSubcommands = {&kDriveCommand, &kCheckCommand,
+                                                       &kParamsCommand, &kKernelDemoCommand};
 
 bool is_help(std::string_view arg) noexcept { return arg == "--help" || arg == "-h"; }
 

@@ -1,9 +1,8 @@
-// params.cpp — `rover params [--profile P]`: every parameter as an aligned table (name, type,
-// unit, range, default, profile value, doc). Today the parameters are the kernel's
-// (mer::kernel::kParamTable); platform and autonomy parameters join when those layers exist.
-// The Spirit and Opportunity profiles (the paper's Table 3) do not change any kernel parameter
-// yet, and the output says so rather than print invented values.
-#include "mer/kernel/params.hpp"
+// params.cpp — `rover params [--profile P]`: every parameter of the registry
+// (platform/registry.hpp) as an aligned table: name, group, type, unit, range, default, the
+// profile's value, doc. Under --profile the range shown is the profile's (Table 3 narrows two) and
+// values or ranges that differ from the default are marked with '*'.
+#include "mer/platform/registry.hpp"
 
 #include <algorithm>
 #include <array>
@@ -12,30 +11,15 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <span>
 #include <system_error>
+#include <vector>
 
 #include "commands.hpp"
 
 namespace mer::rover {
 
 namespace {
-
-enum class Profile : unsigned char { spirit, opportunity };
-
-constexpr std::string_view name(Profile p) noexcept {
-  switch (p) {
-    case Profile::spirit: return "spirit";
-    case Profile::opportunity: return "opportunity";
-  }
-  return "?";
-}
-
-std::optional<Profile> parse_profile(std::string_view text) noexcept {
-  for (const Profile p : {Profile::spirit, Profile::opportunity}) {
-    if (text == name(p)) return p;
-  }
-  return std::nullopt;
-}
 
 // Shortest text that reads back as the same double ("30", "0.0375", "1e-09").
 std::string format_number(double value) {
@@ -45,40 +29,41 @@ std::string format_number(double value) {
   return {buffer.data(), end};
 }
 
-constexpr std::size_t kColumns = 8;
+constexpr std::size_t kColumns = 9;
 using Row = std::array<std::string, kColumns>;
 
-void print_table(const std::optional<Profile> profile) {
-  const std::string profile_title = profile ? std::string(name(*profile)) : std::string();
-  std::array<Row, kernel::kParamCount + 1> rows{};
-  rows[0] = {"name", "type", "unit", "min", "max", "default", profile_title, "doc"};
-  for (std::size_t i = 0; i < kernel::kParamCount; ++i) {
-    const kernel::ParamDesc& d = kernel::kParamTable[i];
-    const std::string default_text = format_number(d.default_value);
-    // Profiles equal the defaults for every kernel parameter today.
-    rows[i + 1] = {std::string(d.name),
-                   std::string(kernel::name(d.type)),
-                   std::string(d.unit),
-                   format_number(d.min),
-                   format_number(d.max),
-                   default_text,
-                   profile ? default_text : std::string(),
-                   std::string(d.doc)};
+void print_table(const std::optional<platform::Profile> profile) {
+  const std::span<const platform::ParamInfo> all = platform::registry();
+  std::vector<Row> rows;
+  rows.push_back({"name", "group", "type", "unit", "min", "max", "default",
+                  profile ? std::string(platform::name(*profile)) : std::string(), "doc"});
+  std::size_t differing = 0;
+  for (const platform::ParamInfo& d : all) {
+    const platform::Range r = profile ? d.range_for(*profile) : d.range;
+    std::string value;
+    if (profile) {
+      value = format_number(d.value(*profile));
+      if (d.value(*profile) != d.default_value || r.min != d.range.min || r.max != d.range.max) {
+        value += " *";
+        ++differing;
+      }
+    }
+    rows.push_back({std::string(d.name), std::string(platform::name(d.group)),
+                    std::string(kernel::name(d.type)), std::string(d.unit), format_number(r.min),
+                    format_number(r.max), format_number(d.default_value), value, std::string(d.doc)});
   }
-
   std::array<std::size_t, kColumns> width{};
   for (const Row& row : rows) {
     for (std::size_t c = 0; c < kColumns; ++c) width[c] = std::max(width[c], row[c].size());
   }
-
-  std::printf(
-      "# %zu kernel parameters (platform and autonomy parameters arrive with those "
-      "layers).\n",
-      kernel::kParamCount);
-  std::printf(
-      "# Profiles spirit and opportunity currently equal the defaults for kernel "
-      "parameters%s.\n",
-      profile ? "; the profile column shows the value in use" : "");
+  std::printf("# %zu parameters (kernel, drive, sapp, nav, sim); 'rover drive --param NAME=VALUE' "
+              "or a scenario's params: sets one, checked against its range.\n",
+              all.size());
+  if (profile) {
+    std::printf("# profile %s: %zu parameters differ from the default in value or range (marked *; "
+                "min/max show the profile's range, after the paper's Table 3).\n",
+                std::string(platform::name(*profile)).c_str(), differing);
+  }
   for (const Row& row : rows) {
     std::string line;
     for (std::size_t c = 0; c < kColumns; ++c) {
@@ -91,7 +76,7 @@ void print_table(const std::optional<Profile> profile) {
 }
 
 int run_params(Args args) {
-  std::optional<Profile> profile;
+  std::optional<platform::Profile> profile;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     std::string_view value;
@@ -108,7 +93,7 @@ int run_params(Args args) {
                    std::string(arg).c_str());
       return kExitBadInput;
     }
-    profile = parse_profile(value);
+    profile = platform::parse_profile(value);
     if (!profile) {
       std::fprintf(stderr, "rover params: unknown profile '%s' (known: spirit, opportunity)\n",
                    std::string(value).c_str());
@@ -126,10 +111,11 @@ const Subcommand kParamsCommand{
     "every parameter: name, type, unit, range, default, profile value, doc",
     "usage: rover params [--profile spirit|opportunity]\n"
     "\n"
-    "Prints every parameter as an aligned table: name, type (real, count, flag), unit, min, max,\n"
-    "default, the value under --profile when one is given, and one line of doc. Today these are\n"
-    "the safety kernel's parameters; the spirit and opportunity profiles do not change any of\n"
-    "them yet, and the output says so.\n"
+    "Prints every parameter of the parameter registry as an aligned table: name, group (kernel,\n"
+    "drive, sapp, nav, sim), type (real, count, flag), unit, min, max, default, the value under\n"
+    "--profile when one is given, and one line of doc. The Spirit and Opportunity profiles follow\n"
+    "the paper's Table 3: grid size, stereo range and autonav camera differ in value; the max\n"
+    "distance between image acquisitions and the max Visodom failures differ in range.\n"
     "\n"
     "options:\n"
     "  --profile P  spirit or opportunity (the paper's Table 3); anything else is exit 2\n"

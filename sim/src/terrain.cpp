@@ -311,7 +311,14 @@ tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, st
   if (!generated) {
     return tl::unexpected(generated.error());
   }
-  terrain.rocks_.insert(terrain.rocks_.end(), generated->begin(), generated->end());
+  // Generated rocks never stand in a clear zone (the rover's start: a sol begins from a pose the
+  // ground knows is safe). Drawn first, dropped after, so the other rocks do not move.
+  for (const Rock& rock : *generated) {
+    const bool blocked = std::any_of(spec.clear_zones.begin(), spec.clear_zones.end(), [&](const ClearZone& z) {
+      return std::hypot(rock.x_m - z.x_m, rock.y_m - z.y_m) < z.radius_m + 0.5 * rock.diameter_m;
+    });
+    if (!blocked) terrain.rocks_.push_back(rock);
+  }
   return terrain;
 }
 

@@ -139,28 +139,40 @@ TEST(RoverCli, ParamsListsEveryKernelParameterOnce) {
   }
 }
 
-TEST(RoverCli, ParamsShowsTiltLimitTypeUnitRangeAndDefault) {
+TEST(RoverCli, ParamsShowsTiltLimitGroupTypeUnitRangeAndDefault) {
   const RoverResult r = rover("params");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> row = param_row(r.out, "tilt_limit_deg");
-  ASSERT_GE(row.size(), 7U) << r.out;
-  EXPECT_EQ(row[1], "real");
-  EXPECT_EQ(row[2], "deg");
-  EXPECT_EQ(row[3], "0");
-  EXPECT_EQ(row[4], "45");
-  EXPECT_EQ(row[5], "30");
+  ASSERT_GE(row.size(), 8U) << r.out;
+  EXPECT_EQ(row[1], "kernel");
+  EXPECT_EQ(row[2], "real");
+  EXPECT_EQ(row[3], "deg");
+  EXPECT_EQ(row[4], "0");
+  EXPECT_EQ(row[5], "45");
+  EXPECT_EQ(row[6], "30");
+}
+
+TEST(RoverCli, ParamsListsThePlatformAutonomyAndSimulatorParameters) {
+  const RoverResult r = rover("params");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string name : {"drive.steer_rate_dps", "sapp.imu_timeout_s", "nav.arc_vote_sigma",
+                                 "nav.point_turn_sigma_deg", "sim.dt_s"}) {
+    EXPECT_FALSE(param_row(r.out, name).empty()) << name;
+  }
+  const std::vector<std::string> sigma = param_row(r.out, "nav.arc_vote_sigma");
+  ASSERT_GE(sigma.size(), 7U);
+  EXPECT_EQ(sigma[6], "3.2");  // paper §5: nominally 3.2 curvature units
 }
 
 class RoverCliProfile : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(RoverCliProfile, SaysProfilesEqualDefaultsAndShowsTheValue) {
+TEST_P(RoverCliProfile, ShowsTheProfileValueColumn) {
   const RoverResult r = rover("params --profile " + GetParam());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, "currently equal the defaults")) << r.out;
   const std::vector<std::string> row = param_row(r.out, "tilt_limit_deg");
-  ASSERT_GE(row.size(), 8U) << r.out;
-  EXPECT_EQ(row[5], "30");  // default
-  EXPECT_EQ(row[6], "30");  // the profile's value
+  ASSERT_GE(row.size(), 9U) << r.out;
+  EXPECT_EQ(row[6], "30");  // default
+  EXPECT_EQ(row[7], "30");  // the profile's value, equal to the default
 }
 
 TEST_P(RoverCliProfile, AcceptsEqualsForm) {
@@ -169,6 +181,20 @@ TEST_P(RoverCliProfile, AcceptsEqualsForm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, RoverCliProfile, ::testing::Values("spirit", "opportunity"));
+
+// Table 3: the grid is 10 m on Spirit and 12 m on Opportunity; the max distance between image
+// acquisitions is 0.5-1.5 m on Spirit and 0.5-2 m on Opportunity.
+TEST(RoverCli, ProfilesFollowTable3) {
+  const RoverResult spirit = rover("params --profile spirit");
+  const RoverResult opportunity = rover("params --profile opportunity");
+  ASSERT_EQ(spirit.exit_code, 0);
+  ASSERT_EQ(opportunity.exit_code, 0);
+  EXPECT_EQ(param_row(spirit.out, "nav.grid_size_m").at(7), "10");
+  EXPECT_EQ(param_row(opportunity.out, "nav.grid_size_m").at(7), "12");
+  EXPECT_EQ(param_row(opportunity.out, "nav.grid_size_m").at(8), "*");  // differs from the default
+  EXPECT_EQ(param_row(spirit.out, "max_image_step_m").at(5), "1.5");
+  EXPECT_EQ(param_row(opportunity.out, "max_image_step_m").at(5), "2");
+}
 
 TEST(RoverCli, ParamsUnknownProfileIsBadInputNamingIt) {
   const RoverResult r = rover("params --profile mars");
@@ -181,20 +207,21 @@ TEST(RoverCli, ParamsUnknownProfileIsBadInputNamingIt) {
   EXPECT_TRUE(contains(missing.err, "--profile")) << missing.err;
 }
 
-TEST(RoverCli, DriveRunsTheKernelDemoUntilTheSimulatorExists) {
-  const RoverResult drive = rover("drive");
-  const RoverResult demo = rover("kernel-demo");
-  EXPECT_EQ(drive.exit_code, 0) << drive.err;
-  EXPECT_EQ(demo.exit_code, 0) << demo.err;
-  EXPECT_EQ(drive.out, demo.out);
-  EXPECT_TRUE(contains(drive.err, "simulator")) << drive.err;
+TEST(RoverCli, DriveMissingScenarioIsBadInputNamingIt) {
+  const RoverResult r = rover("drive no-such-file.yaml --out /tmp/mer-cli-never-written");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "no-such-file.yaml")) << r.err;
+  EXPECT_EQ(r.out, "");
 }
 
-TEST(RoverCli, DriveRejectsArgumentsItCannotHonourYet) {
-  const RoverResult r = rover("drive vl1.yaml");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, "'vl1.yaml'")) << r.err;
-  EXPECT_EQ(r.out, "");
+TEST(RoverCli, DriveRejectsBadOptionsNamingThem) {
+  for (const std::string args : {"drive --seed -3", "drive --profile mars", "drive --param tilt_limit_deg",
+                                 "drive --frobnicate", "drive --param nope=1 --quiet"}) {
+    const RoverResult r = rover(args + " --out /tmp/mer-cli-never-written");
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+    EXPECT_EQ(r.out, "") << args;
+  }
 }
 
 }  // namespace

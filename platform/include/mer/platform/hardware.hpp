@@ -45,7 +45,9 @@ struct MotorReading {
 
 struct ImuReading {
   bool valid = false;                  // false: no sample this cycle (dropout)
-  std::array<double, 3> rate_rps{};    // body-frame angular rate (x fwd, y left, z up)
+  std::array<double, 3> rate_rps{};    // body-frame angular rate (x fwd, y left, z up), mean over
+                                       // the cycle (a delta-angle IMU), so integrating it at 8 Hz
+                                       // loses nothing
   std::array<double, 3> accel_mps2{};  // body-frame specific force (reads +g on z when level)
 };
 
@@ -61,6 +63,8 @@ struct HardwareFrame {
   double bogie_right_rad = 0.0;
   bool contact_switch = false;         // a body-mounted contact switch is pressed
   bool idd_stowed = true;              // the instrument arm's stow switch
+  bool camera_ok = true;               // the camera electronics answer (IMG can grab images)
+  bool image_checksum_ok = true;       // the last image read out intact
 };
 
 }  // namespace mer::platform

@@ -56,6 +56,7 @@ struct StepRecord {
   double true_distance_m = 0.0;  // admitted: distance the rover's centre actually moved
   double odometry_distance_m = 0.0;
   double max_tilt_deg = 0.0;
+  bool autonav = false;   // chosen by path selection (counts in DriveRecord::autonav_steps)
 };
 
 // One 8 Hz cycle.

@@ -13,6 +13,7 @@
 //   if (!s) { std::cerr << s.error().text() << "\n"; return 2; }
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,6 +34,9 @@ namespace mer::sim {
 struct ArcCommand {
   double length_m = 0.0;        // signed; negative backs up
   double curvature_per_m = 0.0; // from radius_m (1/r) or curvature_per_m; 0 = straight
+                                // (neither key = straight). A radius tighter than the
+                                // kernel's min_turn_radius_m (|r| < 1 m) loads: limits are
+                                // parameters, so the kernel vetoes it at run time (envelope).
   kernel::DrivingMode mode = kernel::DrivingMode::directed;  // directed visodom guarded guarded_visodom
 };
 struct TurnInPlaceCommand {
@@ -95,6 +99,20 @@ inline constexpr std::size_t kFaultKindCount = 17;
 std::string_view name(FaultKind kind) noexcept;            // "motor_stall", ...
 std::optional<FaultKind> parse_fault_kind(std::string_view text) noexcept;
 
+// The names a fault's `target` may take (scenario.cpp checks them per kind):
+//   motor_stall, motor_overheat, encoder_loss: any motor; pot_bad: a steering motor only;
+//   camera_fail, image_corrupt: a camera; message_loss, message_delay: a route "FROM->TO";
+//   every other kind takes no target. Absent = the kind's default (the runner's, see above).
+// Motors in kernel::Motor order (SPEC.md's names).
+inline constexpr std::array<std::string_view, 10> kMotorNames = {
+    "wheel_lf", "wheel_lm", "wheel_lr", "wheel_rf", "wheel_rm",
+    "wheel_rr", "steer_lf", "steer_lr", "steer_rf", "steer_rr"};
+inline constexpr std::array<std::string_view, 3> kCameraNames = {"navcam", "front_hazcam",
+                                                                 "rear_hazcam"};
+// Message routes are "FROM->TO", each end an object of the flight software's message bus as
+// platform::name(ObjectId) spells it (HW MOT IMU DRIVE KRN SAPP ARB ACM CMD MOBM IMG NAV), e.g.
+// "DRIVE->KRN" (DRIVE's step completions) or "NAV->MOBM" (NAV's path proposals).
+
 struct FaultSpec {
   FaultKind kind = FaultKind::motor_stall;
   std::optional<double> at_s;           // exactly one of at_s / at_step
@@ -127,6 +145,34 @@ struct ParamOverride {
   int line = 0;
 };
 
+// ---- what a scenario test expects (the optional top-level `expect:` block) -----------------
+//
+// The loader only checks the block's shape and names; the runner compares it with the run.
+// Every field is optional: absent = not checked.
+struct FinalWithin {
+  double x_m = 0.0;       // the true final position must lie within radius_m of (x_m, y_m)
+  double y_m = 0.0;
+  double radius_m = 0.0;  // > 0
+};
+
+struct Expectation {
+  // One per sequence command, in order (the loader checks the count): success | goal_error |
+  // motion_error | vetoed | not_run, spelled as in report.json.
+  std::optional<std::vector<std::string>> outcomes;
+  // Table 1 names ("TILT", "MOT", ...) expected in report.json's kernel.faults, in that order
+  // (the whole list: an empty list means "no fault at all").
+  std::optional<std::vector<std::string>> faults;
+  std::optional<FinalWithin> final_within_m;
+  std::optional<std::uint64_t> hazard_contacts_max;  // safety.hazard_contacts <= this
+  std::optional<std::uint64_t> keepout_entries_max;  // safety.keepout_entries <= this
+  int line = 0;  // where `expect:` is in the file (0: absent)
+
+  [[nodiscard]] bool empty() const noexcept {
+    return !outcomes && !faults && !final_within_m && !hazard_contacts_max &&
+           !keepout_entries_max;
+  }
+};
+
 struct Scenario {
   std::string file;           // the path it was loaded from ("<built-in>" for the default)
   std::string name;
@@ -135,12 +181,15 @@ struct Scenario {
   std::vector<ParamOverride> params;   // checked against the registry's ranges at load time
   TerrainSpec terrain;                 // size_m -> size, origin so the field is centred on
                                        // the rover's start in y and starts 5 m behind it in x
-                                       // unless `origin: [x, y]` is given
+                                       // unless `origin: [x, y]` is given. resolution_m keeps
+                                       // its default: the runner sets it from the
+                                       // sim.heightfield_m parameter (the file cannot).
   RoverStart rover;
   SolSpec sol;
   std::vector<SequencedCommand> sequence;
   std::vector<RealtimeCommand> realtime;
   std::vector<FaultSpec> faults;
+  Expectation expect;                  // `expect:`; empty() when absent
 };
 
 struct ScenarioError {

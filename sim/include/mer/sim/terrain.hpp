@@ -110,6 +110,13 @@ inline constexpr std::array<std::string_view, 5> kReportMinDiameterKeys = {"0.1"
 // Rocks with diameter >= kReportMinDiameters_m[i], for each i.
 [[nodiscard]] std::array<std::size_t, 5> count_rocks_by_min_diameter(const std::vector<Rock>& rocks);
 
+// A disc no generated rock may overlap (explicit rock_list rocks are placed regardless).
+struct ClearZone {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.0;
+};
+
 struct TerrainSpec {
   double origin_x_m = 0.0;  // lower-left corner of the field
   double origin_y_m = 0.0;
@@ -122,6 +129,7 @@ struct TerrainSpec {
   std::vector<SoilPatch> soils;
   std::vector<Rock> rock_list;  // explicit rocks, kept in order before the generated ones
   GolombekRapp rocks;           // k == 0: no generated rocks
+  std::vector<ClearZone> clear_zones;  // e.g. the rover's start (the scenario runner adds it)
 };
 
 struct TerrainError {

@@ -1,0 +1,29 @@
+// navigator.hpp — NAV's brain: path selection (path_selection.hpp) behind the platform's
+// Navigator interface, with the goal test and the limit-cycle check of paper §5.
+//
+// Blind modes (blind_goto, visodom_goto) vote on waypoint votes alone; every candidate the kernel
+// vetoed for this step gets obstacle vote 0. Terrain assessment (GESTALT) is not built yet, so in
+// the autonav modes the navigator has no map to vote with and says NO_PATH rather than pretend.
+//
+//   mer::autonomy::WaypointNavigator nav(params);
+//   auto fsw = mer::platform::FlightSoftware::create(config, nav);
+#pragma once
+
+#include "mer/autonomy/path_selection.hpp"
+#include "mer/platform/flight_software.hpp"
+
+namespace mer::autonomy {
+
+class WaypointNavigator final : public platform::Navigator {
+ public:
+  explicit WaypointNavigator(const platform::ParamSet& params);
+  void begin(const kernel::GoToWaypointCmd& goal) override;
+  platform::PlanResult plan(const platform::PlanRequest& request, std::span<const int> blocked) override;
+  kernel::GoodnessMap map() const override { return kernel::GoodnessMap{}; }
+
+ private:
+  NavParams params_;
+  LimitCycleCheck limit_;
+};
+
+}  // namespace mer::autonomy

@@ -1,0 +1,16 @@
+# imu_dropout — the IMU stops reporting mid-drive; SAPP has no attitude within sapp.imu_timeout_s
+# (Table 1: SAPP, "probably a problem with the IMU", a motion error).
+name: fault-imu-dropout
+seed: 11
+profile: spirit
+terrain:
+  size_m: [12, 8]            # flat, rock-free: x in [-5, 7], y in [-4, 4]
+rover: {x: 0, y: 0, heading_deg: 0}
+sol: {start: "11:00", tod_limit: "12:00"}
+sequence:
+  - {cmd: ARC, length_m: 2.0}                 # about 53 s at 3.75 cm/s
+faults:
+  - {at_s: 20, kind: imu_dropout, duration_s: 30}
+expect:
+  outcomes: [motion_error]
+  faults: [SAPP]

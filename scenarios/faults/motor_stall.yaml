@@ -1,0 +1,16 @@
+# motor_stall — a drive motor stalls mid-drive: its current rises past drive_current_limit_a and
+# MOT reports it (Table 1: MOT, a motion error; the Motion error latches).
+name: fault-motor-stall
+seed: 11
+profile: spirit
+terrain:
+  size_m: [12, 8]            # flat, rock-free: x in [-5, 7], y in [-4, 4]
+rover: {x: 0, y: 0, heading_deg: 0}
+sol: {start: "11:00", tod_limit: "12:00"}
+sequence:
+  - {cmd: ARC, length_m: 2.0}                 # about 53 s at 3.75 cm/s
+faults:
+  - {at_s: 20, kind: motor_stall, target: wheel_lf}      # until the end of the sol
+expect:
+  outcomes: [motion_error]
+  faults: [MOT]

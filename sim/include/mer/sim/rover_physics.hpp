@@ -1,0 +1,181 @@
+// rover_physics.hpp — the simulated rover's rigid-body dynamics: one Bullet (double precision)
+// btMultiBody rocker-bogie rover on a btHeightfieldTerrainShape with static convex-hull rocks.
+//
+// Ground truth only: nothing in kernel/, platform/ or autonomy/ may include this header.
+//
+// Model (dimensions and masses from RoverModel):
+//   base = the warm electronics box (all of body_mass_kg, box collider);
+//   14 revolute links, all frames parallel to the base at q = 0:
+//     rocker_l, rocker_r   (axis y, pivot RoverModel::rocker_pivot_m, on the base)
+//     bogie_l, bogie_r     (axis y, pivot bogie_pivot_m, on its rocker)
+//     upright lf lr rf rr  (axis z through the wheel centre; lf/rf on the rockers, lr/rr on the bogies)
+//     wheel lf lm lr rf rm rr (axis y through the wheel centre; lm/rm directly on the bogies)
+//   the differential: a btMultiBodyGearConstraint between the rocker joints, q_L + q_R = 0;
+//   the 10 motors (kernel::Motor order) are btMultiBodyJointMotor velocity servos whose target
+//   and torque limit (max impulse = torque * dt) the motor controllers set every step.
+// Only the wheels and the body collide (with the terrain and rocks, never with each other).
+//
+// Loose soil: a wheel whose centre lies in a soil patch of slip s (Terrain::slip_at, capped at
+// 0.95) rolls (1 − s) of what its motor turns: the joint motor's velocity target is scaled by
+// (1 − s) and the motor side (joint_position_rad / joint_velocity_rps, hence the encoder)
+// accumulates the difference, so the rover advances (1 − s) of the commanded wheel travel. (The
+// "conveyor" route — m_contactMotion1 on the wheel contacts — does not work: Bullet 3.24's
+// multibody solver ignores the contact motion and always targets zero relative velocity.) A
+// contact-added callback aligns each wheel contact's friction rows with the wheel (dir 1 = rolling
+// direction, dir 2 = along the axle).
+//
+// Determinism: fresh world per instance, fixed dt with stepSimulation(dt, 0), sleeping off,
+// m_deterministicOverlappingPairs, rocks inserted in terrain order. Same inputs, same binary,
+// same machine ⇒ the same state_hash() (see sim/README.md for the libm caveat across CPUs).
+//
+//   mer::sim::PhysicsConfig config;                 // dt 1/80 s, 10 cm height field, spheres
+//   auto physics = mer::sim::RoverPhysics::create(terrain, 5.0, 2.0, 0.0, config);
+//   if (!physics) { report(physics.error()); }
+//   (*physics)->set_motor(0, 0.3, 40.0);            // wheel_lf at 0.3 rad/s, ≤ 40 N·m
+//   (*physics)->step();
+//   mer::sim::TrueRoverState truth = (*physics)->true_state();
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tl/expected.hpp>
+
+#include "mer/sim/rover_model.hpp"
+#include "mer/sim/terrain.hpp"
+
+class btDefaultCollisionConfiguration;
+class btCollisionDispatcher;
+class btBroadphaseInterface;
+class btMultiBodyConstraintSolver;
+class btMultiBodyDynamicsWorld;
+class btHeightfieldTerrainShape;
+class btCollisionShape;
+class btCollisionObject;
+class btMultiBody;
+class btMultiBodyLinkCollider;
+class btMultiBodyJointMotor;
+class btMultiBodyGearConstraint;
+class btMultiBodyConstraint;
+class btManifoldPoint;
+struct btCollisionObjectWrapper;
+
+namespace mer::sim {
+
+// The wheels' collision shape. sphere: radius wheel_radius_m (sphere–triangle contact, cheap;
+// the contact is always under the hub, so side-slope wheel edges are not modelled). cylinder:
+// the true 25 cm × 16 cm wheel (GJK against each triangle, several times dearer).
+enum class WheelShape : std::uint8_t { sphere, cylinder };
+
+struct PhysicsConfig {
+  double dt_s = 1.0 / 80.0;        // fixed step; 0.125 s must be an integer number of steps
+  int solver_iterations = 10;      // [1, 200]
+  double friction = 0.8;           // wheel/body–ground Coulomb friction (terrain and rocks)
+  double heightfield_m = 0.1;      // grid spacing of the Bullet height field (terrain resampled)
+  WheelShape wheel_shape = WheelShape::sphere;
+  double settle_s = 1.0;           // create(): simulated time the rover settles on the ground
+  double settle_hold_torque_nm = 40.0;  // every motor holds its joint with this while settling
+  RoverModel model{};
+};
+
+// The rover's joints beyond the motors (kernel::Motor indices 0..9 name the motor joints).
+enum class Suspension : std::uint8_t { rocker_left, rocker_right, bogie_left, bogie_right };
+
+// Base (body) kinematics in the world, at the body's centre (RoverModel::body.centre_m).
+struct BodyKinematics {
+  Vec3 p_WB{};
+  std::array<double, 4> q_WB{1.0, 0.0, 0.0, 0.0};  // (w, x, y, z)
+  Vec3 v_WB{};  // linear velocity of the body centre, world frame
+  Vec3 w_WB{};  // angular velocity, world frame
+};
+
+class RoverPhysics {
+ public:
+  // Builds the world from the terrain (copied; the caller's object need not outlive this) and
+  // places the rover with its R origin over (x_m, y_m), heading heading_rad, tilted to the local
+  // ground plane, wheels 3 mm above the ground, then lets it settle for config.settle_s with every
+  // motor holding still. Errors: a config value out of range (dt must divide 0.125 s), a start
+  // outside the terrain, a height field with too many points, a non-settled rover.
+  [[nodiscard]] static tl::expected<std::unique_ptr<RoverPhysics>, std::string> create(
+      const Terrain& terrain, double x_m, double y_m, double heading_rad, const PhysicsConfig& config);
+
+  ~RoverPhysics();
+  RoverPhysics(const RoverPhysics&) = delete;
+  RoverPhysics& operator=(const RoverPhysics&) = delete;
+
+  // Motor `motor` (kernel::Motor index) drives its joint at velocity_rps with at most
+  // max_torque_nm (≥ 0; 0 = free joint) during the following steps.
+  void set_motor(std::size_t motor, double velocity_rps, double max_torque_nm);
+  // Advances exactly one dt (stepSimulation(dt, 0)).
+  void step();
+  // A locked joint is held at its angle (a jammed gear train): after every step its angle is
+  // reset and its velocity zeroed, whatever the motor and contacts did.
+  void set_locked(std::size_t motor, bool locked);
+
+  [[nodiscard]] double dt_s() const { return config_.dt_s; }
+  [[nodiscard]] int steps_per_cycle() const { return steps_per_cycle_; }
+  [[nodiscard]] double time_s() const;  // simulated time since the end of settling
+  [[nodiscard]] const PhysicsConfig& config() const { return config_; }
+
+  [[nodiscard]] double joint_position_rad(std::size_t motor) const;
+  [[nodiscard]] double joint_velocity_rps(std::size_t motor) const;
+  // Torque the motor applied during the last step (its impulse / dt), signed along the joint axis.
+  [[nodiscard]] double applied_torque_nm(std::size_t motor) const;
+  [[nodiscard]] double suspension_rad(Suspension joint) const;
+  [[nodiscard]] BodyKinematics body() const;
+  [[nodiscard]] TrueRoverState true_state() const;
+  // True while the body box touches the terrain or a rock (penetration ≥ 0).
+  [[nodiscard]] bool body_contact() const;
+  // Number of wheel contact points in the last step (diagnostics).
+  [[nodiscard]] std::size_t wheel_contact_count() const;
+  // Current slip under wheel k (0..5).
+  [[nodiscard]] double wheel_slip(std::size_t wheel) const { return slip_.at(wheel); }
+  // FNV-1a 64 over the bytes of base position, base quaternion and the 14 joint angles.
+  [[nodiscard]] std::uint64_t state_hash() const;
+
+ private:
+  struct Links;
+  RoverPhysics(const Terrain& terrain, const PhysicsConfig& config);
+  tl::expected<void, std::string> build(double x_m, double y_m, double heading_rad);
+  static bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* obj0, int part0,
+                               int index0, const btCollisionObjectWrapper* obj1, int part1, int index1);
+  void shape_wheel_contact(btManifoldPoint& cp, const btMultiBodyLinkCollider& wheel, bool wheel_is_a) const;
+
+  Terrain terrain_;
+  PhysicsConfig config_;
+  int steps_per_cycle_ = 0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t settle_steps_ = 0;
+
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+
+  std::vector<double> heightfield_m_;  // must outlive the shape (Bullet reads it in place)
+  std::unique_ptr<btHeightfieldTerrainShape> ground_shape_;
+  std::unique_ptr<btCollisionObject> ground_;
+  std::vector<std::unique_ptr<btCollisionShape>> rock_shapes_;
+  std::vector<std::unique_ptr<btCollisionObject>> rocks_;
+
+  std::unique_ptr<btMultiBody> rover_;
+  std::unique_ptr<btCollisionShape> body_shape_;
+  std::unique_ptr<btCollisionShape> wheel_shape_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;  // body first, then 6 wheels
+  std::unique_ptr<btCollisionShape> marker_shape_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> markers_;  // links 0..7: island membership only
+  std::array<std::unique_ptr<btMultiBodyJointMotor>, 10> motors_;
+  std::array<double, 10> motor_max_torque_nm_{};
+  std::array<double, 6> slip_{};
+  std::array<double, 6> slip_angle_rad_{};
+  std::array<bool, 10> locked_{};
+  std::array<double, 10> locked_rad_{};
+  std::unique_ptr<btMultiBodyGearConstraint> differential_;
+};
+
+}  // namespace mer::sim

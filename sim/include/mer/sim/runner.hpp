@@ -1,0 +1,60 @@
+// runner.hpp — one simulated sol: the scenario's terrain, the Bullet rover, the flight software
+// (platform objects + the safety kernel + autonomy's path selection), the fault injector and the
+// FCL ground truth, stepped together at 8 Hz; the result is a RunRecord (outputs.hpp writes it).
+//
+// The loop, per 8 Hz cycle (t → t + 0.125 s):
+//   1. the fault injector applies what is due (device faults, resources, bus routes, tables);
+//      real-time commands that are due are uplinked;
+//   2. the hardware applies the actuator frame and advances 0.125 s of physics;
+//   3. the flight software reads the hardware frame and runs its objects (one scheduler cycle),
+//      giving the actuator frame for the next cycle — so a stop decided in a cycle is applied at
+//      the very next physics step;
+//   4. the ground truth checks the swept body; telemetry and the log are recorded.
+// The sol ends when the sequence is done (plus one settling second), or at the time-of-day limit
+// plus a margin, or after `max_sol_s`.
+//
+//   auto run = mer::sim::run_scenario(scenario, {});
+//   if (!run) { std::cerr << run.error().message; return run.error().bad_input ? 2 : 1; }
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tl/expected.hpp>
+
+#include "mer/sim/run_record.hpp"
+#include "mer/sim/scenario.hpp"
+#include "mer/sim/terrain.hpp"
+
+namespace mer::sim {
+
+struct RunOptions {
+  std::optional<std::uint64_t> seed;               // --seed (overrides the scenario's)
+  std::optional<ProfileName> profile;              // --profile
+  std::vector<std::pair<std::string, double>> params;  // --param NAME=VALUE, after the scenario's
+  bool progress = false;                           // progress lines on stderr
+  double max_sol_s = 30'000.0;                     // hard stop (simulated seconds)
+  bool telemetry = true;                           // keep 8 Hz telemetry rows in the record
+};
+
+struct RunError {
+  bool bad_input = true;  // true: the scenario/options are wrong (exit 2); false: internal (exit 1)
+  std::string message;
+};
+
+struct RunResult {
+  RunRecord record;
+  Terrain terrain;
+  std::vector<std::string> expectation_failures;  // empty when `expect:` is met or absent
+};
+
+tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const RunOptions& options);
+
+// The expectation check alone (exposed for tests): every way `record` misses `expect`.
+std::vector<std::string> check_expectation(const Expectation& expect, const RunRecord& record);
+
+}  // namespace mer::sim

@@ -1,0 +1,93 @@
+// motor_controller.cpp — see motor_controller.hpp.
+#include "mer/sim/motor_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mer::sim {
+
+MotorParams wheel_motor_params() { return MotorParams{}; }
+
+MotorParams steer_motor_params() {
+  MotorParams p;
+  p.gear_ratio = 2000.0;
+  p.gear_efficiency = 0.5;
+  p.no_load_current_a = 0.10;
+  p.torque_max_nm = 25.0;
+  p.hold_torque_nm = 25.0;
+  p.max_speed_rps = 0.5;
+  p.kp_per_s = 10.0;
+  p.dead_band_rad = 0.003;  // 0.17 deg
+  return p;
+}
+
+MotorStepCommand MotorController::plan_step(const platform::MotorCommand& cmd, double q_rad, double qdot_rps,
+                                            int ticks, double tick_s, bool drive_allowed) {
+  goal_rad_ = cmd.goal_rad;
+  const bool enabled = cmd.enabled && drive_allowed && std::isfinite(cmd.goal_rad) &&
+                       std::isfinite(cmd.max_rate_rps) && cmd.max_rate_rps > 0.0;
+  if (!enabled) {
+    driving_ = false;
+    was_enabled_ = false;
+    setpoint_rad_ = q_rad;
+    integral_ = 0.0;
+    last_command_rps_ = 0.0;
+    return {0.0, params_.hold_torque_nm};
+  }
+  if (!was_enabled_) {  // a fresh start begins from where the joint is, without a jump
+    setpoint_rad_ = q_rad;
+    integral_ = 0.0;
+    last_error_ = 0.0;
+  }
+  was_enabled_ = true;
+  driving_ = true;
+  const double rate = std::fmin(cmd.max_rate_rps, params_.max_speed_rps);
+  const double max_step = rate * tick_s;
+  double sum = 0.0;
+  for (int k = 0; k < ticks; ++k) {
+    const double before = setpoint_rad_;
+    setpoint_rad_ += std::clamp(goal_rad_ - setpoint_rad_, -max_step, max_step);
+    const double feed_forward = (setpoint_rad_ - before) / tick_s;
+    const double q_est = q_rad + qdot_rps * tick_s * static_cast<double>(k);
+    const double error = setpoint_rad_ - q_est;
+    // Integrate only while the last command was not saturated (anti-windup).
+    if (std::fabs(last_command_rps_) < params_.max_speed_rps) {
+      integral_ = std::clamp(integral_ + error * tick_s, -params_.integral_limit_rad_s,
+                             params_.integral_limit_rad_s);
+    }
+    const double derivative = (error - last_error_) / tick_s;
+    last_error_ = error;
+    const double command = std::clamp(feed_forward + params_.kp_per_s * error + params_.ki_per_s2 * integral_ +
+                                          params_.kd * derivative,
+                                      -params_.max_speed_rps, params_.max_speed_rps);
+    last_command_rps_ = command;
+    sum += command;
+  }
+  const double velocity = ticks > 0 ? sum / static_cast<double>(ticks) : 0.0;
+  return {velocity, params_.torque_max_nm};
+}
+
+void MotorController::finish_step(double applied_torque_nm, double q_rad, double qdot_rps, double dt_s,
+                                  bool blocked) {
+  at_goal_ = std::fabs(goal_rad_ - q_rad) <= params_.dead_band_rad;
+  if (!driving_) {
+    torque_nm_ = 0.0;
+    current_a_ = 0.0;
+    stall_timer_s_ = 0.0;
+    stalled_ = false;
+    return;
+  }
+  if (blocked) {  // the joint cannot move: the motor pushes at its current limit
+    torque_nm_ = std::fabs(last_command_rps_) > 1e-6 ? std::copysign(params_.torque_max_nm, last_command_rps_) : 0.0;
+  } else {
+    torque_nm_ = applied_torque_nm;
+  }
+  const double nm_per_a = params_.kt_nm_per_a * params_.gear_ratio * params_.gear_efficiency;
+  current_a_ = std::fabs(torque_nm_) / nm_per_a + params_.no_load_current_a;
+  const bool stalling = !at_goal_ && std::fabs(qdot_rps) < params_.stall_rate_rps &&
+                        std::fabs(torque_nm_) >= 0.95 * params_.torque_max_nm;
+  stall_timer_s_ = stalling ? stall_timer_s_ + dt_s : 0.0;
+  stalled_ = stall_timer_s_ > params_.stall_time_s;
+}
+
+}  // namespace mer::sim

@@ -1,0 +1,17 @@
+# Autonomy tests: path selection and the Limit Cycle Check (unit), and their laws (property).
+mer_add_gtest(autonomy_path_selection_test LABELS unit
+  SOURCES path_selection_test.cpp
+  LIBS mer_autonomy)
+
+# Law tests, built like mer_add_gtest plus a fixed rapidcheck seed so every ctest run checks the
+# same cases (as tests/platform does). More cases, another seed, or a replay:
+#   RC_PARAMS="seed=7 max_success=5000" <build>/tests/autonomy/autonomy_path_selection_law_test
+#   RC_PARAMS="reproduce=…"  (printed by a failing run)
+add_executable(autonomy_path_selection_law_test path_selection_law_test.cpp)
+target_link_libraries(autonomy_path_selection_law_test PRIVATE mer_autonomy rapidcheck_gtest
+                      rapidcheck GTest::gtest_main)
+mer_strict_flags(autonomy_path_selection_law_test)
+gtest_discover_tests(autonomy_path_selection_law_test
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS property
+             ENVIRONMENT "RC_PARAMS=seed=2005 max_success=500")

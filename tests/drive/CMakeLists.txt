@@ -1,0 +1,26 @@
+# tests/drive — whole simulated sols (label `scenario`).
+#
+# 1. Every scenario in scenarios/ (and scenarios/faults/) is run by the real `rover drive`; each
+#    carries an `expect:` block (outcome per command, the Table 1 faults in order, where the rover
+#    ends, hazard/keep-out bounds), and `rover drive` exits 3 when it is not met — so each ctest
+#    fails exactly when the simulated rover, the flight software or the kernel misbehaves.
+# 2. drive_runner_test (gtest): determinism (same scenario and seed => byte-identical report.json
+#    without timing and telemetry.csv), directed-driving accuracy on flat ground, motors stopping in
+#    the detecting cycle, nothing moving after a Motion error until CLEAR_MOTION_ERROR.
+file(GLOB _mer_scenarios CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/scenarios/*.yaml"
+  "${PROJECT_SOURCE_DIR}/scenarios/faults/*.yaml")
+foreach(_file IN LISTS _mer_scenarios)
+  file(RELATIVE_PATH _rel "${PROJECT_SOURCE_DIR}/scenarios" "${_file}")
+  string(REGEX REPLACE "\\.yaml$" "" _name "${_rel}")
+  string(REPLACE "/" "." _name "${_name}")
+  add_test(NAME scenario.${_name}
+           COMMAND rover drive "${_file}" --quiet --out "${CMAKE_CURRENT_BINARY_DIR}/out/${_name}")
+  set_tests_properties(scenario.${_name} PROPERTIES LABELS scenario TIMEOUT 600)
+endforeach()
+
+mer_add_gtest(drive_runner_test LABELS scenario
+  SOURCES runner_test.cpp
+  LIBS mer_sim_runner mer_sim_outputs)
+target_compile_definitions(drive_runner_test PRIVATE
+  MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

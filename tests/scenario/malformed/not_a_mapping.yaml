@@ -1,0 +1,3 @@
+# malformed: the top level is a list -> line 2
+- name: not-a-mapping
+- sequence: []

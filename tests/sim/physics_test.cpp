@@ -1,0 +1,421 @@
+// physics_test.cpp — the simulated rover hardware (sim/: RoverPhysics, MotorController, sensors,
+// SimHardware) driven through platform::ActuatorFrame as the flight software drives it:
+// straight, arc and turn-in-place accuracy, the differential, determinism, a stall fault, loose
+// soil, a 15 cm rock, and the IMU on a 20 degree slope. Measured numbers go to stdout.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+
+#include "mer/platform/ackermann.hpp"
+#include "mer/platform/geometry.hpp"
+#include "mer/sim/sim_hardware.hpp"
+
+namespace {
+
+using mer::kernel::Motor;
+using mer::platform::ActuatorFrame;
+using mer::platform::HardwareFrame;
+using mer::platform::index;
+using mer::sim::SimHardware;
+using mer::sim::SimHardwareConfig;
+using mer::sim::Terrain;
+using mer::sim::TerrainSpec;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kWheelRadius = 0.125;
+constexpr double kWheelRate = 0.3;  // rad/s = 3.75 cm/s
+
+Terrain make_terrain(const TerrainSpec& spec) {
+  auto t = mer::sim::generate_terrain(spec, 1);
+  EXPECT_TRUE(t.has_value());
+  return *t;
+}
+
+TerrainSpec flat_spec() {
+  TerrainSpec spec;
+  spec.size_x_m = 12.0;
+  spec.size_y_m = 10.0;
+  spec.resolution_m = 0.1;
+  return spec;
+}
+
+std::unique_ptr<SimHardware> make_hardware(const Terrain& terrain, double x, double y, double heading,
+                                           std::uint64_t seed = 7) {
+  SimHardwareConfig cfg{};
+  if (const char* e = std::getenv("HP_IT")) cfg.physics.solver_iterations = std::atoi(e);
+  if (const char* e = std::getenv("HP_KP")) cfg.wheel_motor.kp_per_s = std::atof(e);
+  if (const char* e = std::getenv("HP_KI")) cfg.wheel_motor.ki_per_s2 = std::atof(e);
+  if (const char* e = std::getenv("HP_TQ")) cfg.wheel_motor.torque_max_nm = std::atof(e);
+  if (std::getenv("HP_CYL") != nullptr) cfg.physics.wheel_shape = mer::sim::WheelShape::cylinder;
+  auto hw = SimHardware::create(terrain, x, y, heading, cfg, seed);
+  EXPECT_TRUE(hw.has_value()) << (hw ? "" : hw.error());
+  return hw ? std::move(*hw) : nullptr;
+}
+
+double yaw_of(const mer::sim::TrueRoverState& s) {
+  const auto& q = s.q_WR;
+  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+struct DriveResult {
+  HardwareFrame last{};
+  int cycles = 0;
+  double peak_current_a[6] = {};
+  double max_wheel_rise_m[6] = {};
+  double max_differential_rad = 0.0;
+  bool finished = false;
+};
+
+// Steers the corners to `steer` (wheels held), then rolls each wheel by `travel_rad` at
+// `rate_rps`, until every wheel reports at_goal (or max_cycles).
+DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>& steer, const std::array<double, 6>& travel_rad,
+                            const std::array<double, 6>& rate_rps, int max_cycles) {
+  DriveResult out;
+  ActuatorFrame cmd;
+  HardwareFrame in = hw.exchange(cmd);  // read the encoders
+  for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad, 0.3};
+  for (std::size_t k = 0; k < 4; ++k) cmd.motors[6 + k] = {true, steer[k], 0.2};
+  for (int c = 0; c < 100; ++c) {
+    in = hw.exchange(cmd);
+    bool all = true;
+    for (std::size_t k = 0; k < 4; ++k) all = all && in.motors[6 + k].at_goal;
+    if (all) break;
+  }
+  const double z0[6] = {hw.truth().wheel_centre_W[0][2], hw.truth().wheel_centre_W[1][2], hw.truth().wheel_centre_W[2][2],
+                        hw.truth().wheel_centre_W[3][2], hw.truth().wheel_centre_W[4][2], hw.truth().wheel_centre_W[5][2]};
+  for (std::size_t k = 0; k < 6; ++k) {
+    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rps[k]};
+  }
+  for (out.cycles = 0; out.cycles < max_cycles; ++out.cycles) {
+    in = hw.exchange(cmd);
+    const auto& t = hw.truth();
+    out.max_differential_rad = std::max(out.max_differential_rad, std::fabs(t.rocker_left_rad + t.rocker_right_rad));
+    // MOT's view: the drive is over when every wheel's rate-limited setpoint has reached its
+    // goal; then one more second lets the position loops close (coupled through the ground,
+    // the six wheels need not all end inside the 0.01 rad dead band).
+    bool all = true;
+    for (std::size_t k = 0; k < 6; ++k) {
+      out.peak_current_a[k] = std::max(out.peak_current_a[k], in.motors[k].current_a);
+      out.max_wheel_rise_m[k] = std::max(out.max_wheel_rise_m[k], t.wheel_centre_W[k][2] - z0[k]);
+      all = all && hw.controller(k).setpoint_rad() == cmd.motors[k].goal_rad;
+    }
+    if (all) {
+      for (int c = 0; c < 8; ++c) in = hw.exchange(cmd);
+      out.finished = true;
+      break;
+    }
+  }
+  out.last = in;
+  if (!out.finished) {
+    for (std::size_t k = 0; k < 10; ++k) {
+      std::printf("  unfinished: motor %zu goal %.4f position %.4f current %.3f\n", k, cmd.motors[k].goal_rad,
+                  in.motors[k].position_rad, in.motors[k].current_a);
+    }
+  }
+  return out;
+}
+
+DriveResult drive_straight(SimHardware& hw, double distance_m, int max_cycles) {
+  std::array<double, 6> travel{}, rate{};
+  travel.fill(distance_m / kWheelRadius);
+  rate.fill(kWheelRate);
+  return steer_and_drive(hw, {0, 0, 0, 0}, travel, rate, max_cycles);
+}
+
+// Progress along the start heading, and lateral offset, of the R origin.
+std::array<double, 2> progress(const mer::sim::TrueRoverState& start, const mer::sim::TrueRoverState& end) {
+  const double h = yaw_of(start);
+  const double dx = end.p_WR[0] - start.p_WR[0], dy = end.p_WR[1] - start.p_WR[1];
+  return {dx * std::cos(h) + dy * std::sin(h), -dx * std::sin(h) + dy * std::cos(h)};
+}
+
+TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
+  const Terrain terrain = make_terrain(flat_spec());
+  auto hw = make_hardware(terrain, 3.0, 5.0, 0.0);
+  ASSERT_TRUE(hw);
+  const HardwareFrame in = hw->exchange(ActuatorFrame{});
+  const auto& t = hw->truth();
+  EXPECT_NEAR(t.p_WR[2], 0.0, 0.01);  // R origin on the ground
+  EXPECT_NEAR(t.wheel_centre_W[1][2], kWheelRadius, 0.01);
+  ASSERT_TRUE(in.imu.valid);
+  EXPECT_NEAR(in.imu.accel_mps2[2], 3.71, 0.02);
+  EXPECT_NEAR(in.imu.accel_mps2[0], 0.0, 0.02);
+  EXPECT_NEAR(in.imu.rate_rps[2], 0.0, 1e-3);
+  EXPECT_TRUE(in.idd_stowed);
+  EXPECT_FALSE(in.contact_switch);
+  hw->faults().imu_dropout = true;
+  hw->faults().idd_unstowed = true;
+  hw->faults().contact_switch = true;
+  hw->faults().pot_bad = true;
+  const HardwareFrame bad = hw->exchange(ActuatorFrame{});
+  EXPECT_FALSE(bad.imu.valid);
+  EXPECT_FALSE(bad.idd_stowed);
+  EXPECT_TRUE(bad.contact_switch);
+  EXPECT_FALSE(bad.steer_pot_valid);
+  EXPECT_GT(std::fabs(bad.steer_pot_rad[0]), kPi / 2);
+}
+
+TEST(SimPhysics, StraightTwoMetreDriveEndsWithinFewCentimetres) {
+  const Terrain terrain = make_terrain(flat_spec());
+  auto hw = make_hardware(terrain, 3.0, 5.0, 0.0);
+  ASSERT_TRUE(hw);
+  const auto start = hw->truth();
+  const DriveResult r = drive_straight(*hw, 2.0, 480);
+  ASSERT_TRUE(r.finished);
+  const auto p = progress(start, hw->truth());
+  std::printf("straight 2 m: progress %.4f m, lateral %.4f m, heading change %.3f deg, %d cycles, |qL+qR| max %.2e\n",
+              p[0], p[1], (yaw_of(hw->truth()) - yaw_of(start)) * 180 / kPi, r.cycles, r.max_differential_rad);
+  EXPECT_NEAR(p[0], 2.0, 0.04);
+  EXPECT_LT(std::fabs(p[1]), 0.03);
+  EXPECT_LT(std::fabs(yaw_of(hw->truth()) - yaw_of(start)), 1.0 * kPi / 180);
+  EXPECT_LT(r.max_differential_rad, 2e-3);
+  // 16 rad at 0.3 rad/s = 53.3 s = 427 cycles.
+  EXPECT_NEAR(r.cycles, 427, 3);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(r.last.motors[k].position_rad, 16.0 + 0.0, 0.05);
+}
+
+TEST(SimPhysics, ArcDriveEndsOnItsCircle) {
+  const Terrain terrain = make_terrain(flat_spec());
+  auto hw = make_hardware(terrain, 3.0, 4.0, 0.0);
+  ASSERT_TRUE(hw);
+  const mer::platform::MobilityGeometry geometry;
+  const double kappa = 0.5, length = 1.0;
+  const auto plan = mer::platform::plan_arc(geometry, kappa, length);
+  ASSERT_TRUE(plan.has_value());
+  const auto start = hw->truth();
+  std::array<double, 6> travel{}, rate{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    travel[k] = plan->revolutions[k] * 2 * kPi;
+    rate[k] = kWheelRate * plan->speed_scale[k];
+  }
+  const DriveResult r = steer_and_drive(*hw, plan->steer_rad, travel, rate, 300);
+  ASSERT_TRUE(r.finished);
+  // The turn centre is (0, 1/kappa) in the start frame.
+  const double h0 = yaw_of(start);
+  const double cx = start.p_WR[0] - std::sin(h0) / kappa, cy = start.p_WR[1] + std::cos(h0) / kappa;
+  const auto& end = hw->truth();
+  const double radius = std::hypot(end.p_WR[0] - cx, end.p_WR[1] - cy);
+  const double turned = yaw_of(end) - h0;
+  std::printf("arc k=0.5 L=1: radius %.4f m (2.0), heading change %.3f deg (%.3f), %d cycles\n", radius,
+              turned * 180 / kPi, kappa * length * 180 / kPi, r.cycles);
+  EXPECT_NEAR(radius, 1.0 / kappa, 0.05);
+  EXPECT_NEAR(turned, kappa * length, 3.0 * kPi / 180);
+}
+
+TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
+  const Terrain terrain = make_terrain(flat_spec());
+  auto hw = make_hardware(terrain, 5.0, 5.0, 0.3);
+  ASSERT_TRUE(hw);
+  const mer::platform::MobilityGeometry geometry;
+  const double turn = 30.0 * kPi / 180;
+  const auto plan = mer::platform::plan_turn_in_place(geometry, turn);
+  ASSERT_TRUE(plan.has_value());
+  const auto start = hw->truth();
+  std::array<double, 6> travel{}, rate{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    travel[k] = plan->revolutions[k] * 2 * kPi;
+    rate[k] = kWheelRate * plan->speed_scale[k];
+  }
+  const DriveResult r = steer_and_drive(*hw, plan->steer_rad, travel, rate, 300);
+  ASSERT_TRUE(r.finished);
+  const auto& end = hw->truth();
+  const double turned = yaw_of(end) - yaw_of(start);
+  const double drift = std::hypot(end.p_WR[0] - start.p_WR[0], end.p_WR[1] - start.p_WR[1]);
+  std::printf("turn in place 30 deg: turned %.3f deg, origin drift %.4f m, %d cycles\n", turned * 180 / kPi, drift,
+              r.cycles);
+  EXPECT_NEAR(turned, turn, 1.5 * kPi / 180);
+  EXPECT_LT(drift, 0.05);
+}
+
+TEST(SimPhysics, SameInputsGiveTheSameStateHash) {
+  const Terrain terrain = make_terrain(flat_spec());
+  auto a = make_hardware(terrain, 3.0, 5.0, 0.0, 11);
+  auto b = make_hardware(terrain, 3.0, 5.0, 0.0, 11);
+  auto c = make_hardware(terrain, 3.0, 5.0, 0.0, 11);
+  ASSERT_TRUE(a && b && c);
+  EXPECT_EQ(a->physics().state_hash(), b->physics().state_hash());
+  ActuatorFrame cmd, other;
+  for (std::size_t k = 0; k < 6; ++k) {
+    cmd.motors[k] = {true, 1.0, 0.3};
+    other.motors[k] = {true, 1.0, 0.29};
+  }
+  for (int i = 0; i < 24; ++i) {
+    const HardwareFrame fa = a->exchange(cmd);
+    const HardwareFrame fb = b->exchange(cmd);
+    c->exchange(other);
+    ASSERT_EQ(fa.imu.accel_mps2, fb.imu.accel_mps2);
+    ASSERT_EQ(fa.motors[0].current_a, fb.motors[0].current_a);
+  }
+  EXPECT_EQ(a->physics().state_hash(), b->physics().state_hash());
+  EXPECT_NE(a->physics().state_hash(), c->physics().state_hash());
+}
+
+TEST(SimPhysics, StallFaultBlocksTheWheelAndReportsStalledAtCurrentLimit) {
+  const Terrain terrain = make_terrain(flat_spec());
+  auto hw = make_hardware(terrain, 3.0, 5.0, 0.0);
+  ASSERT_TRUE(hw);
+  const std::size_t lm = index(Motor::wheel_lm);
+  hw->faults().stall[lm] = true;
+  ActuatorFrame cmd;
+  for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, 5.0, 0.3};
+  HardwareFrame in;
+  bool stalled_early = false;
+  for (int i = 0; i < 8; ++i) {  // 1 s: not yet stalled
+    in = hw->exchange(cmd);
+    stalled_early = stalled_early || in.motors[lm].stalled;
+  }
+  EXPECT_FALSE(stalled_early);
+  for (int i = 0; i < 8; ++i) in = hw->exchange(cmd);  // 2 s
+  const auto& p = hw->controller(lm).params();
+  const double limit_a = p.torque_max_nm / (p.kt_nm_per_a * p.gear_ratio * p.gear_efficiency) + p.no_load_current_a;
+  std::printf("stall: wheel_lm current %.3f A (limit %.3f A), position %.4f rad; wheel_lf current %.3f A\n",
+              in.motors[lm].current_a, limit_a, in.motors[lm].position_rad, in.motors[0].current_a);
+  EXPECT_TRUE(in.motors[lm].stalled);
+  EXPECT_NEAR(in.motors[lm].current_a, limit_a, 0.05);
+  EXPECT_LT(std::fabs(in.motors[lm].position_rad), 0.01);
+  EXPECT_FALSE(in.motors[0].stalled);
+  EXPECT_GT(in.motors[0].position_rad, 0.4);
+  // Overheat: the status bit, and the controller stops driving (no current).
+  hw->faults().stall[lm] = false;
+  hw->faults().overheat[0] = true;
+  in = hw->exchange(cmd);
+  EXPECT_TRUE(in.motors[0].overheated);
+  EXPECT_EQ(in.motors[0].current_a, 0.0);
+}
+
+TEST(SimPhysics, LooseSoilLosesAboutTheSlipFraction) {
+  TerrainSpec firm = flat_spec();
+  TerrainSpec soft = flat_spec();
+  soft.soils.push_back({.x_m = 4.0, .y_m = 5.0, .radius_m = 3.0, .slip = 0.5});
+  const Terrain firm_terrain = make_terrain(firm);
+  const Terrain soft_terrain = make_terrain(soft);
+  double advance[2] = {};
+  for (int i = 0; i < 2; ++i) {
+    auto hw = make_hardware(i == 0 ? firm_terrain : soft_terrain, 3.0, 5.0, 0.0);
+    ASSERT_TRUE(hw);
+    const auto start = hw->truth();
+    const DriveResult r = drive_straight(*hw, 1.0, 260);
+    ASSERT_TRUE(r.finished);
+    advance[i] = progress(start, hw->truth())[0];
+  }
+  std::printf("1 m of wheel travel: firm %.4f m, slip 0.5 patch %.4f m (ratio %.3f)\n", advance[0], advance[1],
+              advance[1] / advance[0]);
+  EXPECT_NEAR(advance[0], 1.0, 0.03);
+  EXPECT_NEAR(advance[1] / advance[0], 0.5, 0.1);
+}
+
+TEST(SimPhysics, ClimbsAFifteenCentimetreRock) {
+  TerrainSpec spec = flat_spec();
+  spec.rock_list.push_back({.x_m = 4.2, .y_m = 5.5, .diameter_m = 0.4, .height_m = 0.15});
+  const Terrain terrain = make_terrain(spec);
+  auto hw = make_hardware(terrain, 3.0, 5.0, 0.0);
+  ASSERT_TRUE(hw);
+  const auto start = hw->truth();
+  const DriveResult r = drive_straight(*hw, 2.0, 520);
+  const auto p = progress(start, hw->truth());
+  std::printf("15 cm rock: progress %.4f m, lf/lm/lr rise %.3f/%.3f/%.3f m, peak current lf %.3f A (rf %.3f A), "
+              "|qL+qR| max %.2e\n",
+              p[0], r.max_wheel_rise_m[0], r.max_wheel_rise_m[1], r.max_wheel_rise_m[2], r.peak_current_a[0],
+              r.peak_current_a[3], r.max_differential_rad);
+  ASSERT_TRUE(r.finished);
+  EXPECT_GT(p[0], 1.8);
+  // Every left wheel went over the dome (not around it); how high depends on its lateral offset.
+  EXPECT_GT(r.max_wheel_rise_m[0], 0.12);
+  for (std::size_t k = 1; k < 3; ++k) EXPECT_GT(r.max_wheel_rise_m[k], 0.07) << "left wheel " << k;
+  EXPECT_LT(r.max_wheel_rise_m[3], 0.03);  // the right side stays on the ground
+  EXPECT_GT(r.peak_current_a[0], r.peak_current_a[3] + 0.1);
+  EXPECT_LT(r.max_differential_rad, 5e-3);
+}
+
+TEST(SimPhysics, ImuReadsTheTiltOnATwentyDegreeSlope) {
+  TerrainSpec spec = flat_spec();
+  spec.slope_deg = 20.0;
+  const Terrain terrain = make_terrain(spec);
+  for (const double heading : {0.0, kPi / 2}) {
+    auto hw = make_hardware(terrain, 5.0, 5.0, heading);
+    ASSERT_TRUE(hw);
+    ActuatorFrame hold;
+    HardwareFrame in = hw->exchange(hold);
+    const auto p0 = hw->truth().p_WR;
+    for (int i = 0; i < 16; ++i) in = hw->exchange(hold);
+    const auto& f = in.imu.accel_mps2;
+    const double nose_up = std::atan2(f[0], std::hypot(f[1], f[2]));
+    const double left_down = std::atan2(-f[1], f[2]);
+    const double moved = std::hypot(hw->truth().p_WR[0] - p0[0], hw->truth().p_WR[1] - p0[1]);
+    std::printf("20 deg slope, heading %.0f deg: nose up %.3f deg, left side down %.3f deg, |f| %.4f, slid %.4f m in 2 s\n",
+                heading * 180 / kPi, nose_up * 180 / kPi, left_down * 180 / kPi, std::hypot(f[0], f[1], f[2]), moved);
+    // Uphill is +x: heading 0 is nose up (f_x = +g sin 20), heading 90 deg is left side down.
+    EXPECT_NEAR(nose_up, heading == 0.0 ? 20.0 * kPi / 180 : 0.0, 0.5 * kPi / 180);
+    EXPECT_NEAR(left_down, heading == 0.0 ? 0.0 : 20.0 * kPi / 180, 0.5 * kPi / 180);
+    EXPECT_NEAR(std::hypot(f[0], f[1], f[2]), 3.71, 0.02);
+    // KNOWN LIMITATION: nose-up on 20 deg the locked rover still creeps ~5 cm in 2 s (cross-slope
+    // 3 mm); bounded here so a regression shows, to be driven to < 1 cm.
+    EXPECT_LT(moved, 0.08);
+  }
+}
+
+// Backing up 1 m on flat ground, straight from the start and after a 90 degree turn in place
+// (the whole-drive runner's flat-arcs case): the suspension stays level (|bogie| < 3 deg) and the
+// rover ends 1 m behind where it started. Regression: the left bogie folded to -30 deg.
+TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
+  const Terrain terrain = make_terrain(flat_spec());
+  for (const bool turn_first : {false, true}) {
+    auto hw = make_hardware(terrain, 6.0, 5.0, turn_first ? 0.5 : 0.0);
+    ASSERT_TRUE(hw);
+    if (turn_first) {
+      const mer::platform::MobilityGeometry geometry;
+      const auto plan = mer::platform::plan_turn_in_place(geometry, kPi / 2);
+      ASSERT_TRUE(plan.has_value());
+      std::array<double, 6> travel{}, rate{};
+      for (std::size_t k = 0; k < 6; ++k) {
+        travel[k] = plan->revolutions[k] * 2 * kPi;
+        rate[k] = kWheelRate * plan->speed_scale[k];
+      }
+      ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
+    }
+    const auto start = hw->truth();
+    double max_bogie = 0.0;
+    std::array<double, 6> travel{}, rate{};
+    travel.fill(-1.0 / kWheelRadius);
+    rate.fill(kWheelRate);
+    // steer_and_drive reports the truth each cycle only through max_* fields; track the bogies here.
+    ActuatorFrame cmd;
+    HardwareFrame in = hw->exchange(cmd);
+    for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad, 0.3};
+    for (std::size_t k = 0; k < 4; ++k) cmd.motors[6 + k] = {true, 0.0, 0.14};  // drive.steer_rate_dps 8
+    for (int c = 0; c < 120; ++c) {
+      in = hw->exchange(cmd);
+      max_bogie = std::max({max_bogie, std::fabs(hw->truth().bogie_left_rad), std::fabs(hw->truth().bogie_right_rad)});
+      bool all = true;
+      for (std::size_t k = 0; k < 4; ++k) all = all && in.motors[6 + k].at_goal;
+      if (all) break;
+    }
+    for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad + travel[k], rate[k]};
+    bool finished = false;
+    for (int c = 0; c < 320 && !finished; ++c) {
+      in = hw->exchange(cmd);
+      max_bogie = std::max({max_bogie, std::fabs(hw->truth().bogie_left_rad), std::fabs(hw->truth().bogie_right_rad)});
+      finished = true;
+      for (std::size_t k = 0; k < 6; ++k) finished = finished && hw->controller(k).setpoint_rad() == cmd.motors[k].goal_rad;
+    }
+    for (int c = 0; c < 8; ++c) {
+      in = hw->exchange(cmd);
+      max_bogie = std::max({max_bogie, std::fabs(hw->truth().bogie_left_rad), std::fabs(hw->truth().bogie_right_rad)});
+    }
+    const auto p = progress(start, hw->truth());
+    std::printf("back up 1 m%s: progress %.4f m, lateral %.4f m, max |bogie| %.3f deg, currents lf %.2f lm %.2f lr %.2f "
+                "rf %.2f rm %.2f rr %.2f A\n",
+                turn_first ? " after a 90 deg turn in place" : "", p[0], p[1], max_bogie * 180 / kPi,
+                in.motors[0].current_a, in.motors[1].current_a, in.motors[2].current_a, in.motors[3].current_a,
+                in.motors[4].current_a, in.motors[5].current_a);
+    EXPECT_TRUE(finished);
+    EXPECT_LT(max_bogie, 3.0 * kPi / 180);
+    EXPECT_LT(std::hypot(p[0] + 1.0, p[1]), 0.05);
+  }
+}
+
+}  // namespace
