@@ -5,6 +5,8 @@
 //
 // Exit: 0 the run completed (whatever the drive's outcome); 2 bad input (nothing written);
 // 1 internal error; 3 the run completed but the scenario's own `expect:` block was not met.
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -36,61 +38,77 @@ std::optional<double> parse_double(std::string_view text) {
   return v;
 }
 
-int run_drive(Args args) {
+struct DriveArgs {
   std::optional<std::string> scenario_path;
   std::string out_dir = "rover-out";
   sim::RunOptions options;
-  options.progress = true;
+};
+
+// One option with its value (from "--flag value" or "--flag=value"); an error message or nothing.
+std::optional<std::string> apply_option(std::string_view flag, std::string_view v, DriveArgs& d) {
+  if (flag == "--out") {
+    if (v.empty()) return "--out needs a directory";
+    d.out_dir = std::string(v);
+  } else if (flag == "--seed") {
+    std::uint64_t seed = 0;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), seed);
+    if (ec != std::errc{} || end != v.data() + v.size() || v.empty()) {
+      return "--seed '" + std::string(v) + "' is not a non-negative integer";
+    }
+    d.options.seed = seed;
+  } else if (flag == "--profile") {
+    if (v == "spirit") {
+      d.options.profile = sim::ProfileName::spirit;
+    } else if (v == "opportunity") {
+      d.options.profile = sim::ProfileName::opportunity;
+    } else {
+      return "unknown profile '" + std::string(v) + "' (known: spirit, opportunity)";
+    }
+  } else {  // --param
+    const auto eq = v.find('=');
+    const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(v.substr(eq + 1));
+    if (!num) return "--param '" + std::string(v) + "' is not NAME=NUMBER";
+    d.options.params.emplace_back(std::string(v.substr(0, eq)), *num);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> parse_args(Args args, DriveArgs& d) {
+  static constexpr std::array<std::string_view, 4> kValued = {"--out", "--seed", "--profile", "--param"};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
-    auto value = [&](std::string_view flag) -> std::optional<std::string_view> {
-      if (a == flag) {
-        if (i + 1 == args.size()) return std::nullopt;
-        return args[++i];
-      }
-      return a.substr(flag.size() + 1);  // --flag=value
-    };
-    auto is = [&](std::string_view flag) { return a == flag || a.starts_with(std::string(flag) + "="); };
-    if (is("--out")) {
-      const auto v = value("--out");
-      if (!v || v->empty()) return bad("--out needs a directory");
-      out_dir = std::string(*v);
-    } else if (is("--seed")) {
-      const auto v = value("--seed");
-      std::uint64_t seed = 0;
-      if (!v) return bad("--seed needs a value");
-      const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), seed);
-      if (ec != std::errc{} || end != v->data() + v->size()) {
-        return bad("--seed '" + std::string(*v) + "' is not a non-negative integer");
-      }
-      options.seed = seed;
-    } else if (is("--profile")) {
-      const auto v = value("--profile");
-      if (!v) return bad("--profile needs a value (spirit or opportunity)");
-      if (*v == "spirit") {
-        options.profile = sim::ProfileName::spirit;
-      } else if (*v == "opportunity") {
-        options.profile = sim::ProfileName::opportunity;
+    const auto* const flag = std::find_if(kValued.begin(), kValued.end(), [&](std::string_view f) {
+      return a == f || (a.starts_with(f) && a.size() > f.size() && a[f.size()] == '=');
+    });
+    if (flag != kValued.end()) {
+      std::string_view value;
+      if (a == *flag) {
+        if (i + 1 == args.size()) return std::string(*flag) + " needs a value";
+        value = args[++i];
       } else {
-        return bad("unknown profile '" + std::string(*v) + "' (known: spirit, opportunity)");
+        value = a.substr(flag->size() + 1);
       }
-    } else if (is("--param")) {
-      const auto v = value("--param");
-      if (!v) return bad("--param needs NAME=VALUE");
-      const auto eq = v->find('=');
-      const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(v->substr(eq + 1));
-      if (!num) return bad("--param '" + std::string(*v) + "' is not NAME=NUMBER");
-      options.params.emplace_back(std::string(v->substr(0, eq)), *num);
+      if (auto err = apply_option(*flag, value, d)) return err;
     } else if (a == "--quiet") {
-      options.progress = false;
+      d.options.progress = false;
     } else if (a.starts_with("-")) {
-      return bad("unknown option '" + std::string(a) + "' (see 'rover drive --help')");
-    } else if (scenario_path) {
-      return bad("one SCENARIO at a time ('" + std::string(a) + "' is a second one)");
+      return "unknown option '" + std::string(a) + "' (see 'rover drive --help')";
+    } else if (d.scenario_path) {
+      return "one SCENARIO at a time ('" + std::string(a) + "' is a second one)";
     } else {
-      scenario_path = std::string(a);
+      d.scenario_path = std::string(a);
     }
   }
+  return std::nullopt;
+}
+
+int run_drive(Args args) {
+  DriveArgs d;
+  d.options.progress = true;
+  if (auto err = parse_args(args, d)) return bad(*err);
+  const std::optional<std::string>& scenario_path = d.scenario_path;
+  const std::string& out_dir = d.out_dir;
+  sim::RunOptions& options = d.options;
 
   auto scenario = scenario_path ? sim::load_scenario(*scenario_path)
                                 : sim::parse_scenario(sim::default_scenario_yaml(), "<built-in default>");

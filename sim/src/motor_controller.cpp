@@ -18,6 +18,7 @@ MotorParams steer_motor_params() {
   p.max_speed_rps = 0.5;
   p.kp_per_s = 10.0;
   p.dead_band_rad = 0.003;  // 0.17 deg
+  p.max_correction_rps = p.max_speed_rps;  // one joint per corner: nothing to fight
   return p;
 }
 
@@ -38,6 +39,7 @@ MotorStepCommand MotorController::plan_step(const platform::MotorCommand& cmd, d
     setpoint_rad_ = q_rad;
     integral_ = 0.0;
     last_error_ = 0.0;
+    correction_saturated_ = false;
   }
   was_enabled_ = true;
   driving_ = true;
@@ -51,15 +53,19 @@ MotorStepCommand MotorController::plan_step(const platform::MotorCommand& cmd, d
     const double q_est = q_rad + qdot_rps * tick_s * static_cast<double>(k);
     const double error = setpoint_rad_ - q_est;
     // Integrate only while the last command was not saturated (anti-windup).
-    if (std::fabs(last_command_rps_) < params_.max_speed_rps) {
+    if (std::fabs(last_command_rps_) < params_.max_speed_rps && !correction_saturated_) {
       integral_ = std::clamp(integral_ + error * tick_s, -params_.integral_limit_rad_s,
                              params_.integral_limit_rad_s);
     }
     const double derivative = (error - last_error_) / tick_s;
     last_error_ = error;
-    const double command = std::clamp(feed_forward + params_.kp_per_s * error + params_.ki_per_s2 * integral_ +
-                                          params_.kd * derivative,
-                                      -params_.max_speed_rps, params_.max_speed_rps);
+    // The feedback part is bounded: wheels coupled through the ground cannot all reach their own
+    // setpoints, and unbounded corrections make them fight (see MotorParams::max_correction_rps).
+    const double pid = params_.kp_per_s * error + params_.ki_per_s2 * integral_ + params_.kd * derivative;
+    const double correction = std::clamp(pid, -params_.max_correction_rps, params_.max_correction_rps);
+    correction_saturated_ = correction != pid;
+    const double command =
+        std::clamp(feed_forward + correction, -params_.max_speed_rps, params_.max_speed_rps);
     last_command_rps_ = command;
     sum += command;
   }

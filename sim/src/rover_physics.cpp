@@ -15,8 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <cstdlib>
-#include <cstdio>
 
 #include "mer/sim/rock_shape.hpp"
 
@@ -405,10 +403,20 @@ void RoverPhysics::set_motor(std::size_t motor, double velocity_rps, double max_
 }
 
 void RoverPhysics::step() {
+  // A locked joint's motor holds the locked angle (ERP term: any error is driven back next step);
+  // a free one has no position term.
+  for (std::size_t i = 0; i < locked_.size(); ++i) {
+    if (locked_[i]) {
+      motors_[i]->setPositionTarget(locked_rad_[i], 1.0);
+      motors_[i]->setVelocityTarget(0.0, 1.0);
+    } else {
+      motors_[i]->setPositionTarget(0.0, 0.0);
+    }
+  }
   world_->stepSimulation(config_.dt_s, 0, config_.dt_s);
   ++steps_;
   for (std::size_t i = 0; i < locked_.size(); ++i) {
-    if (!locked_[i]) continue;
+    if (!rigid_[i]) continue;
     rover_->setJointPos(kMotorLink[i], locked_rad_[i]);
     rover_->setJointVel(kMotorLink[i], 0.0);
   }
@@ -420,9 +428,10 @@ void RoverPhysics::step() {
   }
 }
 
-void RoverPhysics::set_locked(std::size_t motor, bool locked) {
+void RoverPhysics::set_locked(std::size_t motor, bool locked, bool rigid) {
   if (locked && !locked_.at(motor)) locked_rad_[motor] = rover_->getJointPos(kMotorLink[motor]);
   locked_.at(motor) = locked;
+  rigid_.at(motor) = locked && rigid;
 }
 
 double RoverPhysics::time_s() const {
@@ -533,8 +542,6 @@ bool RoverPhysics::on_contact_added(btManifoldPoint& cp, const btCollisionObject
   } else if (b != nullptr && b->getUserIndex() >= 0) {
     wheel = b;
   }
-  static long calls = 0;
-  if (std::getenv("HP_CNT") != nullptr && (++calls % 1000) == 1) std::fprintf(stderr, "cb %ld wheel %d\n", calls, wheel != nullptr);
   if (wheel == nullptr || wheel->getUserPointer() == nullptr) return false;
   static_cast<const RoverPhysics*>(wheel->getUserPointer())->shape_wheel_contact(cp, *wheel, wheel_is_a);
   return false;
@@ -551,7 +558,7 @@ void RoverPhysics::shape_wheel_contact(btManifoldPoint& cp, const btMultiBodyLin
   const btVector3 lateral = n_up.cross(forward);
   cp.m_lateralFrictionDir1 = forward;
   cp.m_lateralFrictionDir2 = lateral;
-  if (std::getenv("HP_NOFD") == nullptr) cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+  cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
   // (Bullet 3.24's multibody solver ignores m_contactMotion1/2 — its friction rows always target
   // zero relative velocity — so loose soil is modelled in step()/set_motor() instead.)
 }

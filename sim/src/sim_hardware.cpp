@@ -2,8 +2,6 @@
 #include "mer/sim/sim_hardware.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 
 namespace mer::sim {
@@ -55,7 +53,7 @@ platform::HardwareFrame SimHardware::exchange(const platform::ActuatorFrame& cmd
       const MotorStepCommand out =
           controllers_[i].plan_step(cmd.motors[i], q, p.joint_velocity_rps(i), tick_end - tick_begin, tick_s, allowed);
       // A stall fault jams the joint; an idle motor's gear train is not back-drivable.
-      p.set_locked(i, faults_.stall[i] || !controllers_[i].driving());
+      p.set_locked(i, faults_.stall[i] || !controllers_[i].driving(), /*rigid=*/faults_.stall[i]);
       p.set_motor(i, out.velocity_rps, out.max_torque_nm);
     }
     p.step();
@@ -66,14 +64,6 @@ platform::HardwareFrame SimHardware::exchange(const platform::ActuatorFrame& cmd
   }
   ++cycles_;
   truth_ = p.true_state();
-  if (std::getenv("HP_DEBUG") != nullptr && cycles_ % 4 == 0 && cycles_ > 1090) {
-    std::fprintf(stderr, "t %.3f", static_cast<double>(cycles_) * kCycle_s);
-    for (std::size_t i = 0; i < 10; ++i)
-      std::fprintf(stderr, " [%d %.3f %.3f | q %.3f sp %.3f]", cmd.motors[i].enabled ? 1 : 0, cmd.motors[i].goal_rad,
-                   cmd.motors[i].max_rate_rps, p.joint_position_rad(i) - encoder_zero_rad_[i],
-                   controllers_[i].setpoint_rad());
-    std::fprintf(stderr, " bogL %.3f\n", truth_.bogie_left_rad * 57.3);
-  }
 
   platform::HardwareFrame frame;
   frame.t_s = static_cast<double>(cycles_) * kCycle_s;

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 
 #include "mer/platform/ackermann.hpp"
@@ -45,13 +44,7 @@ TerrainSpec flat_spec() {
 
 std::unique_ptr<SimHardware> make_hardware(const Terrain& terrain, double x, double y, double heading,
                                            std::uint64_t seed = 7) {
-  SimHardwareConfig cfg{};
-  if (const char* e = std::getenv("HP_IT")) cfg.physics.solver_iterations = std::atoi(e);
-  if (const char* e = std::getenv("HP_KP")) cfg.wheel_motor.kp_per_s = std::atof(e);
-  if (const char* e = std::getenv("HP_KI")) cfg.wheel_motor.ki_per_s2 = std::atof(e);
-  if (const char* e = std::getenv("HP_TQ")) cfg.wheel_motor.torque_max_nm = std::atof(e);
-  if (std::getenv("HP_CYL") != nullptr) cfg.physics.wheel_shape = mer::sim::WheelShape::cylinder;
-  auto hw = SimHardware::create(terrain, x, y, heading, cfg, seed);
+  auto hw = SimHardware::create(terrain, x, y, heading, SimHardwareConfig{}, seed);
   EXPECT_TRUE(hw.has_value()) << (hw ? "" : hw.error());
   return hw ? std::move(*hw) : nullptr;
 }
@@ -327,7 +320,10 @@ TEST(SimPhysics, ClimbsAFifteenCentimetreRock) {
   EXPECT_GT(r.max_wheel_rise_m[0], 0.12);
   for (std::size_t k = 1; k < 3; ++k) EXPECT_GT(r.max_wheel_rise_m[k], 0.07) << "left wheel " << k;
   EXPECT_LT(r.max_wheel_rise_m[3], 0.03);  // the right side stays on the ground
-  EXPECT_GT(r.peak_current_a[0], r.peak_current_a[3] + 0.1);
+  // The climbing wheel draws real torque (> 3 N·m above no-load), and no wheel pair fights (with
+  // unbounded position feedback lf peaked at 1.1 A against 0.5 A, mostly wheels fighting).
+  EXPECT_GT(r.peak_current_a[0], 0.3);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(r.peak_current_a[k], 1.0) << "wheel " << k;
   EXPECT_LT(r.max_differential_rad, 5e-3);
 }
 
@@ -352,15 +348,17 @@ TEST(SimPhysics, ImuReadsTheTiltOnATwentyDegreeSlope) {
     EXPECT_NEAR(nose_up, heading == 0.0 ? 20.0 * kPi / 180 : 0.0, 0.5 * kPi / 180);
     EXPECT_NEAR(left_down, heading == 0.0 ? 0.0 : 20.0 * kPi / 180, 0.5 * kPi / 180);
     EXPECT_NEAR(std::hypot(f[0], f[1], f[2]), 3.71, 0.02);
-    // KNOWN LIMITATION: nose-up on 20 deg the locked rover still creeps ~5 cm in 2 s (cross-slope
-    // 3 mm); bounded here so a regression shows, to be driven to < 1 cm.
-    EXPECT_LT(moved, 0.08);
+    // Idle joints are held by position servos: the parked rover stays put (it crept ~5 cm in 2 s
+    // nose-up while idle joints were only reset after each step; now < 1 mm).
+    EXPECT_LT(moved, 0.005);
   }
 }
 
 // Backing up 1 m on flat ground, straight from the start and after a 90 degree turn in place
 // (the whole-drive runner's flat-arcs case): the suspension stays level (|bogie| < 3 deg) and the
-// rover ends 1 m behind where it started. Regression: the left bogie folded to -30 deg.
+// rover ends 1 m behind where it started. Regression: with the old wheel loop gain (Kp 8/s) the
+// turned rover (heading 0.5 rad + 90 deg, as in scenarios/flat-arcs.yaml) folded a bogie to ~40 deg
+// while its corner wheels fought (0.6-1.0 A against 0.15 A in the middle wheels).
 TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
   const Terrain terrain = make_terrain(flat_spec());
   for (const bool turn_first : {false, true}) {
@@ -377,12 +375,12 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
       }
       ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
     }
-    const auto start = hw->truth();
     double max_bogie = 0.0;
     std::array<double, 6> travel{}, rate{};
     travel.fill(-1.0 / kWheelRadius);
     rate.fill(kWheelRate);
-    // steer_and_drive reports the truth each cycle only through max_* fields; track the bogies here.
+    // Straighten the corners at drive.steer_rate_dps (8 deg/s) with the wheels held, as DRIVE
+    // does, then roll every wheel back 1 m / r; the bogie angles are tracked every cycle.
     ActuatorFrame cmd;
     HardwareFrame in = hw->exchange(cmd);
     for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad, 0.3};
@@ -394,6 +392,7 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
       for (std::size_t k = 0; k < 4; ++k) all = all && in.motors[6 + k].at_goal;
       if (all) break;
     }
+    const auto start = hw->truth();  // corners straight: now back up
     for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad + travel[k], rate[k]};
     bool finished = false;
     for (int c = 0; c < 320 && !finished; ++c) {
@@ -414,6 +413,7 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
                 in.motors[4].current_a, in.motors[5].current_a);
     EXPECT_TRUE(finished);
     EXPECT_LT(max_bogie, 3.0 * kPi / 180);
+    for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(in.motors[k].current_a, 0.6) << "wheel " << k << " fighting";
     EXPECT_LT(std::hypot(p[0] + 1.0, p[1]), 0.05);
   }
 }

@@ -19,7 +19,8 @@
 //   steer: N = 2000, Kt = 0.0234 N·m/A, η = 0.5 (23.4 N·m/A), I₀ = 0.10 A, τ_max = 25 N·m, ≤ 0.5 rad/s.
 // A disabled motor (or one stopped by an overheat/encoder fault) draws no current; its gear train
 // is not back-drivable: SimHardware locks the joint where it stopped (RoverPhysics::set_locked),
-// because a zero-velocity servo at hold_torque_nm creeps on slopes under Bullet's iterative solver.
+// because a zero-velocity servo at hold_torque_nm creeps on slopes under Bullet's iterative solver
+// (the lock holds the angle with a position servo at hold_torque_nm).
 //
 // Status: at_goal = |goal − position| ≤ dead band; stalled = driving, |goal − position| > dead
 // band, |rate| < stall_rate_rps and torque at ≥ 95 % of τ_max continuously for > stall_time_s.
@@ -42,10 +43,16 @@ struct MotorParams {
   double torque_max_nm = 40.0;    // at the joint (current limit)
   double hold_torque_nm = 40.0;   // non-back-drivable gear train when not driven
   double max_speed_rps = 1.5;     // joint velocity command limit
-  double kp_per_s = 8.0;          // velocity command per rad of error
+  double kp_per_s = 3.0;          // velocity command per rad of error (8 made the six wheel loops,
+                                  // coupled through the ground, fight hard enough to fold a bogie)
   double ki_per_s2 = 2.0;
   double kd = 0.0;                // s·(1/s): velocity command per rad/s of error rate
   double integral_limit_rad_s = 0.05;  // anti-windup bound on ∫e
+  // Bound on |Kp·e + Ki·∫e + Kd·ė| (the feedback added to the rate feed-forward). The six wheels
+  // are coupled through the ground and Bullet's PGS solver does not let one slip to its own
+  // setpoint, so position errors left by steering or an arc persist; unbounded feedback made
+  // the loops fight (≈1 A a wheel) until a bogie folded when backing up (flat-arcs.yaml).
+  double max_correction_rps = 0.15;
   double dead_band_rad = 0.01;
   double stall_rate_rps = 0.01;
   double stall_time_s = 1.0;
@@ -95,6 +102,7 @@ class MotorController {
   double stall_timer_s_ = 0.0;
   bool stalled_ = false;
   bool at_goal_ = false;
+  bool correction_saturated_ = false;
 };
 
 }  // namespace mer::sim

@@ -21,8 +21,9 @@
 // accumulates the difference, so the rover advances (1 − s) of the commanded wheel travel. (The
 // "conveyor" route — m_contactMotion1 on the wheel contacts — does not work: Bullet 3.24's
 // multibody solver ignores the contact motion and always targets zero relative velocity.) A
-// contact-added callback aligns each wheel contact's friction rows with the wheel (dir 1 = rolling
-// direction, dir 2 = along the axle).
+// contact-added callback sets each wheel contact's friction directions to the wheel's (dir 1 =
+// rolling, dir 2 = along the axle), but the multibody solver ignores them too (runs are
+// bit-identical without it): the friction pyramid is Bullet's own.
 //
 // Determinism: fresh world per instance, fixed dt with stepSimulation(dt, 0), sleeping off,
 // m_deterministicOverlappingPairs, rocks inserted in terrain order. Same inputs, same binary,
@@ -112,9 +113,13 @@ class RoverPhysics {
   void set_motor(std::size_t motor, double velocity_rps, double max_torque_nm);
   // Advances exactly one dt (stepSimulation(dt, 0)).
   void step();
-  // A locked joint is held at its angle (a jammed gear train): after every step its angle is
-  // reset and its velocity zeroed, whatever the motor and contacts did.
-  void set_locked(std::size_t motor, bool locked);
+  // A locked joint is held at the angle it had when it was locked. Not rigid (an idle,
+  // non-back-drivable gear train): its motor becomes a position servo on that angle (velocity 0,
+  // the motor's torque limit; Bullet's ERP term drives any error back), so a rover parked on a
+  // slope does not creep — the old per-step angle reset let the body roll on by what PGS left of
+  // each step (~5 cm in 2 s nose-up on 20 deg; now < 1 mm). Rigid (a jammed gear train, the stall
+  // fault): additionally its angle is reset and its velocity zeroed after every step.
+  void set_locked(std::size_t motor, bool locked, bool rigid = false);
 
   [[nodiscard]] double dt_s() const { return config_.dt_s; }
   [[nodiscard]] int steps_per_cycle() const { return steps_per_cycle_; }
@@ -174,6 +179,7 @@ class RoverPhysics {
   std::array<double, 6> slip_{};
   std::array<double, 6> slip_angle_rad_{};
   std::array<bool, 10> locked_{};
+  std::array<bool, 10> rigid_{};
   std::array<double, 10> locked_rad_{};
   std::unique_ptr<btMultiBodyGearConstraint> differential_;
 };

@@ -135,7 +135,7 @@ struct RoverStart {
 };
 
 struct SolSpec {
-  kernel::SolTimeMs start_ms = 11u * 3'600'000u;        // "11:00"
+  kernel::SolTimeMs start_ms = 11U * 3'600'000U;        // "11:00"
   std::optional<kernel::SolTimeMs> tod_limit_ms;        // "15:30"; absent = no TOD limit
 };
 

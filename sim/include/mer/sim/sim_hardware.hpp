@@ -11,8 +11,9 @@
 //   contact      the body box touching terrain or a rock, or the contact_switch fault;
 //   idd_stowed   !faults.idd_unstowed.
 // A motor that is not driven (disabled, or stopped by a fault) has its joint locked where it
-// stopped: the gear train (1500:1, 2000:1) is not back-drivable.
-// Faults (DeviceFaults, set between exchanges): stall → the joint is locked (jammed)
+// stopped: the gear train (1500:1, 2000:1) is not back-drivable (a position hold, see
+// RoverPhysics::set_locked).
+// Faults (DeviceFaults, set between exchanges): stall → the joint is locked rigidly (jammed)
 // while the controller keeps driving (current at its limit, stalled after 1 s); overheat /
 // encoder_loss → status bit set and the controller stops driving (encoder position frozen on
 // loss); imu_dropout → imu.valid = false; pot_bad → steer_pot_valid = false and the lf pot reads
