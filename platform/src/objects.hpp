@@ -73,8 +73,6 @@ class Sapp final : public Object {
   double heading_ = 0.0;  // unwrapped
   double outage_s_ = 0.0;
   bool attitude_known_ = false;
-  bool attitude_valid_ = false;
-  kernel::Quaternion attitude_;
   PoseEstimate estimate_;
 };
 

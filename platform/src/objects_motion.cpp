@@ -221,7 +221,6 @@ void Sapp::tick(double t_s, Bus& bus) {
   last_t_ = t_s;
   if (imu_.valid) {
     outage_s_ = 0.0;
-    attitude_ = imu_.q_SB;
     attitude_known_ = true;
   } else {
     outage_s_ += dt;
@@ -261,7 +260,6 @@ void Sapp::tick(double t_s, Bus& bus) {
     started_ = true;
   }
   estimate_.valid = !imu_lost;
-  attitude_valid_ = attitude_known_ && !imu_lost;
   bus.post(ObjectId::sapp, ObjectId::drive, estimate_);
   bus.post(ObjectId::sapp, ObjectId::mobm, estimate_);
 }

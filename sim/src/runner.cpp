@@ -246,6 +246,19 @@ std::string kind_name(kernel::PrimitiveKind k) {
   return "?";
 }
 
+// The record of one drive primitive, when it is proposed (or, for a directed one, admitted).
+StepRecord step_record(const kernel::Primitive& p, double t_s, int index, int command_index) {
+  StepRecord s;
+  s.index = index;
+  s.t_s = t_s;
+  s.command_index = command_index;
+  s.kind = kind_name(p.kind);
+  s.curvature_per_m = p.curvature_per_m;
+  s.length_m = p.length_m;
+  s.turn_deg = p.turn_rad * kRadToDeg;
+  return s;
+}
+
 std::string fmt(const char* f, double a, const std::string& b = {}) {
   char line[256];
   std::snprintf(line, sizeof line, f, a, b.c_str());
@@ -403,8 +416,6 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   double step_true_start = 0.0;
   double true_distance = 0.0;
   TrueRoverState last_truth = hw.value()->truth();
-  const Pose6 start_pose = pose_of(last_truth);
-  (void)start_pose;
 
   double physics_wall = 0.0, truth_wall = 0.0, fsw_wall = 0.0;
   double t = 0.0;
@@ -472,16 +483,9 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
           const bool pending_proposal =
               !rec.steps.empty() && !rec.steps.back().admitted && rec.steps.back().veto.empty();
           if (!pending_proposal) {
-            StepRecord s;
-            s.index = static_cast<int>(rec.steps.size()) + 1;
-            s.t_s = ts;
             const auto it = id_to_index.find(admit->grant.command());
-            s.command_index = it == id_to_index.end() ? -1 : static_cast<int>(it->second);
-            s.kind = kind_name(p.kind);
-            s.curvature_per_m = p.curvature_per_m;
-            s.length_m = p.length_m;
-            s.turn_deg = p.turn_rad * kRadToDeg;
-            rec.steps.push_back(s);
+            const int command = it == id_to_index.end() ? -1 : static_cast<int>(it->second);
+            rec.steps.push_back(step_record(p, ts, static_cast<int>(rec.steps.size()) + 1, command));
           }
           StepRecord& s = rec.steps.back();
           s.admitted = true;
@@ -497,14 +501,9 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
           rec.messages.push_back(fmt("t=%.3f s: kernel fault %s", ts, std::string(kernel::name(f->type))));
         }
       } else if (const auto* p = std::get_if<platform::ProposalLog>(&e.body)) {
-        StepRecord s;
-        s.index = static_cast<int>(rec.steps.size()) + 1;
-        s.t_s = ts;
-        s.command_index = static_cast<int>(p->index);
-        s.kind = kind_name(p->primitive.kind);
-        s.curvature_per_m = p->primitive.curvature_per_m;
-        s.length_m = p->primitive.length_m;
-        s.turn_deg = p->primitive.turn_rad * kRadToDeg;
+        StepRecord s = step_record(p->primitive, ts, static_cast<int>(rec.steps.size()) + 1,
+                                   static_cast<int>(p->index));
+        s.autonav = p->candidate >= 0;  // chosen by path selection
         rec.steps.push_back(s);
         if (p->candidate >= 0) ++rec.drive.autonav_steps;
       } else if (const auto* cs = std::get_if<platform::CommandStarted>(&e.body)) {
