@@ -1,6 +1,8 @@
-# platform/ — the flight-software platform (README.md). So far: DRIVE's mobility geometry,
-# Ackermann kinematics and the drive look-up tables. Plain C++; links mer_kernel for its vocabulary.
+# platform/ — the flight-software platform (README.md): the math vocabulary, DRIVE's mobility
+# geometry, Ackermann kinematics and drive look-up tables, the parameter registry, the bus and
+# scheduler, and the flight-software objects. Links mer_kernel for its vocabulary and Eigen.
 set(MER_PLATFORM_PUBLIC_HEADERS
+  include/mer/platform/math.hpp
   include/mer/platform/geometry.hpp
   include/mer/platform/ackermann.hpp
   include/mer/platform/drive_tables.hpp
@@ -20,6 +22,6 @@ set(MER_PLATFORM_SOURCES
 
 add_library(mer_platform STATIC ${MER_PLATFORM_SOURCES} ${MER_PLATFORM_PUBLIC_HEADERS})
 target_include_directories(mer_platform PUBLIC include)
-target_link_libraries(mer_platform PUBLIC mer_kernel tl::expected)
+target_link_libraries(mer_platform PUBLIC mer_kernel Eigen3::Eigen tl::expected)
 target_compile_features(mer_platform PUBLIC cxx_std_20)
 mer_strict_flags(mer_platform)
