@@ -23,6 +23,12 @@ namespace mer::platform {
 
 constexpr std::size_t index(kernel::Motor m) noexcept { return static_cast<std::size_t>(m); }
 
+// The rover's stereo camera pairs (paper §5, Table 3): the mast-mounted NAVCAMs (45° field of
+// view, pointable) and the body-mounted front and rear HAZCAMs (about 120°, fish-eye).
+enum class CameraId : std::uint8_t { navcam, front_hazcam, rear_hazcam };
+inline constexpr std::size_t kCameraCount = 3;
+constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_t>(c); }
+
 struct MotorCommand {
   bool enabled = false;      // false: the controller holds no torque (brake off, motor idle)
   double goal_rad = 0.0;     // absolute goal position of the joint
