@@ -1,6 +1,7 @@
 # platform/ — the flight-software platform (README.md): the math vocabulary, DRIVE's mobility
 # geometry, Ackermann kinematics and drive look-up tables, the parameter registry, the bus and
-# scheduler, and the flight-software objects. Links mer_kernel for its vocabulary and Eigen.
+# scheduler, the flight-software objects, and the CAHV/CAHVOR/CAHVORE camera models. Links
+# mer_kernel for its vocabulary and Eigen.
 set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/math.hpp
   include/mer/platform/geometry.hpp
@@ -10,7 +11,10 @@ set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/hardware.hpp
   include/mer/platform/messages.hpp
   include/mer/platform/scheduler.hpp
-  include/mer/platform/flight_software.hpp)
+  include/mer/platform/flight_software.hpp
+  include/mer/platform/image.hpp
+  include/mer/platform/camera_model.hpp
+  include/mer/platform/camera_rig.hpp)
 set(MER_PLATFORM_SOURCES
   src/ackermann.cpp
   src/drive_tables.cpp
@@ -18,7 +22,11 @@ set(MER_PLATFORM_SOURCES
   src/scheduler.cpp
   src/objects_motion.cpp
   src/objects_command.cpp
-  src/flight_software.cpp)
+  src/flight_software.cpp
+  src/camera_model.cpp
+  src/camera_rig.cpp
+  src/camera_params.cpp
+  src/registry_rows.hpp)
 
 add_library(mer_platform STATIC ${MER_PLATFORM_SOURCES} ${MER_PLATFORM_PUBLIC_HEADERS})
 target_include_directories(mer_platform PUBLIC include)

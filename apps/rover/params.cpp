@@ -56,7 +56,7 @@ void print_table(const std::optional<platform::Profile> profile) {
   for (const Row& row : rows) {
     for (std::size_t c = 0; c < kColumns; ++c) width[c] = std::max(width[c], row[c].size());
   }
-  std::printf("# %zu parameters (kernel, drive, sapp, nav, sim); 'rover drive --param NAME=VALUE' "
+  std::printf("# %zu parameters (kernel, drive, sapp, nav, camera, sim); 'rover drive --param NAME=VALUE' "
               "or a scenario's params: sets one, checked against its range.\n",
               all.size());
   if (profile) {

@@ -1,5 +1,6 @@
-// The parameter registry: the kernel's table (kernel::kParamTable) plus DRIVE, SAPP, NAV and the
-// simulator's tunables, with the Spirit and Opportunity profiles after the paper's Table 3.
+// The parameter registry: the kernel's table (kernel::kParamTable) plus DRIVE, SAPP, NAV, the
+// cameras and stereo (camera_params.cpp) and the simulator's tunables, with the Spirit and
+// Opportunity profiles after the paper's Table 3.
 // Where Table 3 gives a range "as needed for daily operations" the profile narrows the range; where
 // it gives a fixed difference (grid size, stereo search range, autonav camera) the profile values
 // differ. Everything else is equal in both profiles, and says so in `rover params --profile`.
@@ -10,21 +11,15 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "registry_rows.hpp"
+
 namespace mer::platform {
 
 namespace {
 
 using kernel::ParamType;
 
-struct Row {
-  std::string_view name;
-  ParamGroup group;
-  ParamType type;
-  std::string_view unit;
-  double min, max, def;
-  double spirit, opportunity;
-  std::string_view doc;
-};
+using Row = detail::ParamRow;
 
 // clang-format off
 constexpr std::array kOtherRows = {
@@ -94,7 +89,8 @@ constexpr std::array kOtherRows = {
 };
 // clang-format on
 
-constexpr std::size_t kRegistrySize = kernel::kParamCount + kOtherRows.size();
+constexpr std::size_t kRegistrySize =
+    kernel::kParamCount + kOtherRows.size() + detail::kCameraParamRowCount;
 
 // Table 3 narrows two kernel parameters per rover ("as needed for daily operations").
 Range narrowed(std::string_view n, Profile p, Range wide) noexcept {
@@ -118,7 +114,7 @@ std::array<ParamInfo, kRegistrySize> build() noexcept {
     p.opportunity_range = narrowed(d.name, Profile::opportunity, p.range);
     p.doc = d.doc;
   }
-  for (const Row& r : kOtherRows) {
+  const auto add = [&](const Row& r) {
     ParamInfo& p = out[i++];
     p.name = r.name;
     p.group = r.group;
@@ -130,7 +126,9 @@ std::array<ParamInfo, kRegistrySize> build() noexcept {
     p.opportunity = r.opportunity;
     p.spirit_range = p.opportunity_range = p.range;
     p.doc = r.doc;
-  }
+  };
+  for (const Row& r : kOtherRows) add(r);
+  for (const Row& r : detail::camera_param_rows()) add(r);
   return out;
 }
 
@@ -162,6 +160,7 @@ std::string_view name(ParamGroup g) noexcept {
     case ParamGroup::drive: return "drive";
     case ParamGroup::sapp: return "sapp";
     case ParamGroup::nav: return "nav";
+    case ParamGroup::camera: return "camera";
     case ParamGroup::sim: return "sim";
   }
   return "?";

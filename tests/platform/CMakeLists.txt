@@ -1,13 +1,15 @@
 # Platform tests: DRIVE's kinematics and look-up tables (unit), and their laws (property).
 mer_add_gtest(platform_unit_test LABELS unit
-  SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp
+  SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp camera_model_test.cpp
+  camera_rig_test.cpp
   LIBS mer_platform)
 
 # Law tests, built like mer_add_gtest plus a fixed rapidcheck seed so every ctest run checks the
 # same cases (as tests/kernel/property does). More cases, another seed, or a replay:
 #   RC_PARAMS="seed=7 max_success=20000" <build>/tests/platform/platform_law_test
 #   RC_PARAMS="reproduce=…"  (printed by a failing run)
-add_executable(platform_law_test kinematics_laws_test.cpp drive_tables_laws_test.cpp)
+add_executable(platform_law_test kinematics_laws_test.cpp drive_tables_laws_test.cpp
+  camera_model_laws_test.cpp)
 target_link_libraries(platform_law_test PRIVATE mer_platform rapidcheck_gtest rapidcheck
                       GTest::gtest_main)
 mer_strict_flags(platform_law_test)

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
@@ -51,6 +52,11 @@ struct WheelMount {
 
 struct MobilityGeometry {
   double wheel_radius_m = 0.125;  // 25 cm diameter
+  // Not in the paper; used only for the conservative swept volume of the wheels
+  // (swept_wheel_volumes): the tread width and how far the rocker-bogie lets a wheel rise or drop
+  // relative to the body.
+  double wheel_width_m = 0.16;
+  double suspension_travel_m = 0.2;
   std::array<WheelMount, kWheelCount> wheels{{
       {.x_m = 0.625, .y_m = 0.5, .steered = true},    // lf
       {.x_m = 0.0, .y_m = 0.5, .steered = false},     // lm
@@ -68,5 +74,34 @@ struct MobilityGeometry {
     return wheels[index(wheel_of(corner))];
   }
 };
+
+// The volume one wheel can sweep (paper §4: GESTALT's wheel-removal filters "consider swept-out
+// volumes of the mobility system"; §5, Moving Vehicle Mask): a vertical cylinder about the
+// wheel's nominal contact point, wide enough for any steering angle (the half-diagonal of the
+// wheel's side silhouette, radius × half-width) plus half the suspension travel for the bogie's
+// fore-aft play, and tall enough for the suspension travel up and down; all grown by `margin_m`.
+// It contains every wheel pose whose steering angle is anything and whose suspension motion stays
+// within ±suspension_travel_m vertically and ±suspension_travel_m/2 fore-aft (assumed bounds, not
+// flight numbers).
+struct WheelSweptVolume {
+  double x_m = 0.0;       // axis, rover frame
+  double y_m = 0.0;
+  double radius_m = 0.0;
+  double z_min_m = 0.0;   // rover-frame z range (the ground plane is z = 0)
+  double z_max_m = 0.0;
+};
+
+inline std::array<WheelSweptVolume, kWheelCount> swept_wheel_volumes(const MobilityGeometry& g,
+                                                                     double margin_m) {
+  std::array<WheelSweptVolume, kWheelCount> out{};
+  const double steer_radius = std::hypot(g.wheel_radius_m, 0.5 * g.wheel_width_m);
+  for (std::size_t i = 0; i < kWheelCount; ++i) {
+    out[i] = WheelSweptVolume{g.wheels[i].x_m, g.wheels[i].y_m,
+                              steer_radius + 0.5 * g.suspension_travel_m + margin_m,
+                              -g.suspension_travel_m - margin_m,
+                              2.0 * g.wheel_radius_m + g.suspension_travel_m + margin_m};
+  }
+  return out;
+}
 
 }  // namespace mer::platform

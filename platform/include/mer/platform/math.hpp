@@ -35,6 +35,7 @@ namespace mer::math {
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
+using Mat23 = Eigen::Matrix<double, 2, 3>;  // a Jacobian: 2-vector (a pixel) w.r.t. a 3-vector
 using Quat = Eigen::Quaterniond;    // unit quaternion; Quat(w, x, y, z)
 using Pose3 = Eigen::Isometry3d;    // X_AB: rotation R_AB and translation p_AB
 

@@ -3,8 +3,9 @@
 // its Spirit and Opportunity profile values (the paper's Table 3) and one line of doc.
 //
 // Kernel parameters come from kernel::kParamTable (the kernel owns and re-validates them); the
-// other groups are tabled in registry.cpp. Names of non-kernel parameters carry their group as a
-// prefix ("drive.", "sapp.", "nav.", "sim."); kernel names are bare, as the kernel spells them.
+// other groups are tabled in registry.cpp (the cameras and the stereo pipeline in
+// camera_params.cpp). Names of non-kernel parameters carry their group as a prefix ("drive.",
+// "sapp.", "nav.", "camera.", "sim."); kernel names are bare, as the kernel spells them.
 //
 // A profile may narrow a parameter's range (Table 3 gives "0.5 – 1.5 m" for Spirit's and
 // "0.5 – 2 m" for Opportunity's max distance between image acquisitions); `range(profile)` is the
@@ -32,7 +33,7 @@ inline constexpr std::array<Profile, 2> kProfiles = {Profile::spirit, Profile::o
 std::string_view name(Profile p) noexcept;
 std::optional<Profile> parse_profile(std::string_view text) noexcept;
 
-enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, sim };
+enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, camera, sim };
 std::string_view name(ParamGroup g) noexcept;
 
 struct Range {
@@ -61,7 +62,8 @@ struct ParamInfo {
   bool accepts(double v, Profile p) const noexcept;
 };
 
-// All parameters: the kernel's first (kParamTable order), then drive, sapp, nav, sim.
+// All parameters: the kernel's first (kParamTable order), then drive, sapp, nav, sim, then the
+// camera block (camera.*, nav.stereo_*).
 std::span<const ParamInfo> registry() noexcept;
 const ParamInfo* find_param(std::string_view name) noexcept;
 
