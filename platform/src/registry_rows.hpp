@@ -24,7 +24,7 @@ struct ParamRow {
 };
 
 // camera_params.cpp: the cameras' geometry (camera.*) and the stereo pipeline (nav.stereo_*).
-inline constexpr std::size_t kCameraParamRowCount = 40;
+inline constexpr std::size_t kCameraParamRowCount = 42;
 std::span<const ParamRow> camera_param_rows() noexcept;
 
 }  // namespace mer::platform::detail

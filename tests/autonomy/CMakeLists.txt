@@ -15,3 +15,9 @@ gtest_discover_tests(autonomy_path_selection_law_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2005 max_success=500")
+
+# The stereo pipeline (unit): the correlator against brute force, both SIMD kernels bit for bit,
+# one constructed input per filter, the rover's cameras end to end, untrusted input.
+mer_add_gtest(autonomy_stereo_test LABELS unit
+  SOURCES stereo_test.cpp
+  LIBS mer_autonomy mer_platform)

@@ -1,0 +1,1064 @@
+// The MER stereo pipeline (stereo.hpp): configuration and validation, the image stages
+// (downsample, rectify, photometric, prefilter), the correlator driver with the per-pixel filters
+// and sub-pixel refinement, and the image-level filters (overhang, blob) and triangulation with
+// the moving vehicle mask.
+#include "mer/autonomy/stereo.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
+
+#include "mer/platform/camera_rig.hpp"
+#include "stereo_correlate.hpp"
+
+namespace mer::autonomy {
+
+namespace {
+
+using platform::GrayImage;
+using platform::GrayView;
+
+constexpr int kMaxInputSide = 16384;
+constexpr std::uint16_t kNoCost = 0xFFFF;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+tl::unexpected<StereoFailure> failure(StereoError code, std::string message) {
+  return tl::unexpected(StereoFailure{code, std::move(message)});
+}
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+using Clock = std::chrono::steady_clock;
+
+// Adds the time since `start` to `times[stage]` (when timing) and restarts the clock.
+class StageTimer {
+ public:
+  explicit StageTimer(StageTimes* times) : times_(times) {
+    if (times_ != nullptr) {
+      times_->seconds.fill(0.0);
+      start_ = Clock::now();
+    }
+  }
+  void lap(StereoStage stage) {
+    if (times_ == nullptr) return;
+    const Clock::time_point now = Clock::now();
+    times_->seconds[static_cast<std::size_t>(stage)] += std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+  }
+
+ private:
+  StageTimes* times_;
+  Clock::time_point start_;
+};
+
+tl::expected<void, StereoFailure> validate_params(const StereoParams& p) {
+  const auto bad = [](const std::string& what) { return failure(StereoError::bad_params, what); };
+  if (p.downsample < 1 || p.downsample > 8) return bad("downsample must be 1..8");
+  if (p.window < 3 || p.window > 15 || p.window % 2 == 0) return bad("window must be odd, 3..15");
+  if (p.prefilter_size < 5 || p.prefilter_size > 31 || p.prefilter_size % 2 == 0) {
+    return bad("prefilter size must be odd, 5..31");
+  }
+  if (p.prefilter_cap < 1 || p.prefilter_cap > 127) return bad("prefilter cap must be 1..127");
+  if (!std::isfinite(p.gamma) || p.gamma < 0.2 || p.gamma > 5.0) return bad("gamma must be 0.2..5");
+  if (p.min_curvature < 0) return bad("minimum curvature must be >= 0");
+  if (!std::isfinite(p.uniqueness_pct) || p.uniqueness_pct < 0.0 || p.uniqueness_pct > 100.0) {
+    return bad("uniqueness margin must be 0..100 %");
+  }
+  if (p.lrlos_tolerance_px < 0) return bad("LRLOS tolerance must be >= 0");
+  if (!std::isfinite(p.overhang_fraction) || p.overhang_fraction < 0.0 || p.overhang_fraction > 0.9) {
+    return bad("overhang fraction must be 0..0.9");
+  }
+  if (p.overhang_support_px < 1 || p.overhang_support_px > 32) return bad("overhang support must be 1..32");
+  if (p.blob_min_px < 1) return bad("blob size must be >= 1");
+  if (!std::isfinite(p.blob_step_px) || p.blob_step_px < 0.0) return bad("blob step must be >= 0");
+  if (!std::isfinite(p.moving_mask_margin_m) || p.moving_mask_margin_m < 0.0) {
+    return bad("moving mask margin must be >= 0");
+  }
+  if (!std::isfinite(p.min_range_m) || !std::isfinite(p.max_range_m) || !(p.min_range_m > 0.0) ||
+      !(p.max_range_m > p.min_range_m)) {
+    return bad("the stereo search range must satisfy 0 < min < max");
+  }
+  return {};
+}
+
+// Two CAHV models already epipolar-aligned (same A, H, V; baseline along H'): usable unrectified.
+tl::expected<platform::LinearPair, StereoFailure> aligned_pair(const StereoCameras& cams) {
+  const auto* l = std::get_if<platform::Cahv>(&cams.left.geometry);
+  const auto* r = std::get_if<platform::Cahv>(&cams.right.geometry);
+  const auto bad = failure(StereoError::bad_model,
+                           "rectification is off but the models are not an epipolar-aligned CAHV pair");
+  if (l == nullptr || r == nullptr) return bad;
+  const auto plane = platform::image_plane(cams.left);
+  if (!plane || !platform::validate(cams.right)) return bad;
+  const double tol = 1e-9 * std::max(1.0, l->h.norm() + l->v.norm());
+  if ((l->a - r->a).norm() > 1e-9 || (l->h - r->h).norm() > tol || (l->v - r->v).norm() > tol) return bad;
+  const math::Vec3 b = r->c - l->c;
+  if (!(b.norm() > 1e-9) || b.normalized().dot(plane->h_unit) < 1.0 - 1e-9) return bad;
+  if (std::abs(plane->hs - plane->vs) > 1e-9 * plane->hs) return bad;
+  platform::LinearPair pair;
+  pair.left = *l;
+  pair.right = *r;
+  pair.width_px = cams.left.width_px;
+  pair.height_px = cams.left.height_px;
+  pair.focal_px = plane->hs;
+  pair.baseline_m = b.norm();
+  return pair;
+}
+
+// ---- image stages ----------------------------------------------------------------------------
+
+void box_downsample(GrayView in, int k, GrayImage& out, std::vector<std::uint16_t>& acc) {
+  const int w = in.width / k;
+  const int h = in.height / k;
+  out.resize(w, h);
+  const int kk = k * k;
+  acc.assign(static_cast<std::size_t>(in.width), 0);
+  for (int y = 0; y < h; ++y) {
+    std::fill(acc.begin(), acc.end(), std::uint16_t{0});
+    for (int dy = 0; dy < k; ++dy) {
+      const std::uint8_t* row = in.row(y * k + dy);
+      for (int x = 0; x < in.width; ++x) acc[static_cast<std::size_t>(x)] = static_cast<std::uint16_t>(acc[static_cast<std::size_t>(x)] + row[x]);
+    }
+    std::uint8_t* o = out.row(y);
+    for (int x = 0; x < w; ++x) {
+      unsigned s = 0;
+      for (int dx = 0; dx < k; ++dx) s += acc[static_cast<std::size_t>(x * k + dx)];
+      o[x] = static_cast<std::uint8_t>((s + static_cast<unsigned>(kk / 2)) / static_cast<unsigned>(kk));
+    }
+  }
+}
+
+void copy_view(GrayView in, GrayImage& out) {
+  out.resize(in.width, in.height);
+  for (int y = 0; y < in.height; ++y) std::copy(in.row(y), in.row(y) + in.width, out.row(y));
+}
+
+struct Moments {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+
+Moments moments(const std::array<std::uint32_t, 256>& hist, const std::array<std::uint8_t, 256>& lut) {
+  double n = 0.0, s = 0.0, s2 = 0.0;
+  for (std::size_t v = 0; v < 256; ++v) {
+    const double c = hist[v];
+    const double g = lut[v];
+    n += c;
+    s += c * g;
+    s2 += c * g * g;
+  }
+  if (n == 0.0) return {};
+  const double mean = s / n;
+  return Moments{mean, std::sqrt(std::max(0.0, s2 / n - mean * mean))};
+}
+
+void histogram(const GrayImage& img, const std::vector<std::uint8_t>* sourced,
+               std::array<std::uint32_t, 256>& hist) {
+  // Four interleaved sub-histograms: consecutive equal pixels do not wait on each other.
+  std::array<std::array<std::uint32_t, 256>, 4> sub{};
+  const std::uint8_t* p = img.data();
+  const std::size_t n = img.size();
+  if (sourced == nullptr) {
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      ++sub[0][p[i]];
+      ++sub[1][p[i + 1]];
+      ++sub[2][p[i + 2]];
+      ++sub[3][p[i + 3]];
+    }
+    for (; i < n; ++i) ++sub[0][p[i]];
+  } else {
+    const std::uint8_t* m = sourced->data();
+    for (std::size_t i = 0; i < n; ++i) sub[i & 3U][p[i]] += m[i] != 0 ? 1U : 0U;
+  }
+  for (std::size_t v = 0; v < 256; ++v) hist[v] = sub[0][v] + sub[1][v] + sub[2][v] + sub[3][v];
+}
+
+void apply_lut(GrayImage& img, const std::array<std::uint8_t, 256>& lut) {
+  std::uint8_t* p = img.data();
+  const std::size_t n = img.size();
+  for (std::size_t i = 0; i < n; ++i) p[i] = lut[p[i]];
+}
+
+// The x-Sobel band-pass: out = clamp(v(x+1) − v(x−1), ±cap) + cap with v = I(y−1) + 2I(y) +
+// I(y+1); borders replicate. Every loop vectorises.
+void prefilter_xsobel(const GrayImage& in, int cap, GrayImage& out, std::vector<std::int16_t>& v) {
+  const int w = in.width();
+  const int h = in.height();
+  out.resize(w, h);
+  v.resize(static_cast<std::size_t>(w));
+  std::int16_t* __restrict vv = v.data();
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* __restrict up = in.row(std::max(y - 1, 0));
+    const std::uint8_t* __restrict mid = in.row(y);
+    const std::uint8_t* __restrict down = in.row(std::min(y + 1, h - 1));
+    for (int x = 0; x < w; ++x) {
+      vv[x] = static_cast<std::int16_t>(up[x] + 2 * mid[x] + down[x]);
+    }
+    std::uint8_t* __restrict o = out.row(y);
+    const auto clamp_cap = [cap](int g) {
+      return static_cast<std::uint8_t>((g < -cap ? -cap : (g > cap ? cap : g)) + cap);
+    };
+    if (w == 1) {
+      o[0] = clamp_cap(0);
+      continue;
+    }
+    o[0] = clamp_cap(vv[1] - vv[0]);
+    for (int x = 1; x < w - 1; ++x) {
+      const int g = vv[x + 1] - vv[x - 1];
+      o[x] = static_cast<std::uint8_t>((g < -cap ? -cap : (g > cap ? cap : g)) + cap);
+    }
+    o[w - 1] = clamp_cap(vv[w - 1] - vv[w - 2]);
+  }
+}
+
+// 3×3 box minus N×N box, rounded, clamped to ±cap, offset by cap: output in [0, 2·cap].
+// Borders replicate. Integer arithmetic (the 1/(9N²) scale is a Q20 reciprocal).
+void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage& out,
+                              std::vector<std::int32_t>& pad, std::vector<std::int32_t>& col3,
+                              std::vector<std::int32_t>& coln) {
+  const int w = in.width();
+  const int h = in.height();
+  const int rn = size / 2;
+  const int pw = w + 2 * rn;
+  const int ph = h + 2 * rn;
+  pad.resize(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph));
+  for (int y = 0; y < ph; ++y) {
+    const std::uint8_t* src = in.row(std::clamp(y - rn, 0, h - 1));
+    std::int32_t* dst = pad.data() + static_cast<std::ptrdiff_t>(y) * pw;
+    for (int x = 0; x < pw; ++x) dst[x] = src[std::clamp(x - rn, 0, w - 1)];
+  }
+  out.resize(w, h);
+  col3.assign(static_cast<std::size_t>(pw), 0);
+  coln.assign(static_cast<std::size_t>(pw), 0);
+  const std::int64_t n2 = static_cast<std::int64_t>(size) * size;
+  const std::int64_t recip = ((std::int64_t{1} << 20) + 4 * n2) / (9 * n2);  // round(2^20 / 9N²)
+  const auto row_of = [&](int y) { return pad.data() + static_cast<std::ptrdiff_t>(y) * pw; };
+  const auto at = [](const std::vector<std::int32_t>& v, int i) { return v[static_cast<std::size_t>(i)]; };
+  for (int y = 0; y < size; ++y) {  // column sums for output row 0: padded rows 0 … size−1
+    const std::int32_t* r = row_of(y);
+    for (int x = 0; x < pw; ++x) coln[static_cast<std::size_t>(x)] += r[x];
+  }
+  for (int y = rn - 1; y <= rn + 1; ++y) {
+    const std::int32_t* r = row_of(y);
+    for (int x = 0; x < pw; ++x) col3[static_cast<std::size_t>(x)] += r[x];
+  }
+  for (int y = 0; y < h; ++y) {
+    if (y > 0) {
+      const std::int32_t* add_n = row_of(y + size - 1);
+      const std::int32_t* sub_n = row_of(y - 1);
+      const std::int32_t* add_3 = row_of(y + rn + 1);
+      const std::int32_t* sub_3 = row_of(y + rn - 2);
+      for (int x = 0; x < pw; ++x) {
+        const auto i = static_cast<std::size_t>(x);
+        coln[i] += add_n[x] - sub_n[x];
+        col3[i] += add_3[x] - sub_3[x];
+      }
+    }
+    std::int32_t sn = 0;
+    for (int x = 0; x < size; ++x) sn += at(coln, x);
+    std::uint8_t* o = out.row(y);
+    for (int x = 0; x < w; ++x) {
+      if (x > 0) sn += at(coln, x + size - 1) - at(coln, x - 1);
+      const std::int32_t s3 = at(col3, x + rn - 1) + at(col3, x + rn) + at(col3, x + rn + 1);
+      const std::int64_t num = static_cast<std::int64_t>(s3) * n2 - 9 * static_cast<std::int64_t>(sn);
+      const std::int64_t v = (num * recip + (std::int64_t{1} << 19)) >> 20;  // round half up
+      o[x] = static_cast<std::uint8_t>(std::clamp<std::int64_t>(v, -cap, cap) + cap);
+    }
+  }
+}
+
+// Erosion of a 0/1 mask by a (2r+1)² box: 1 where the whole window is 1 (outside the image = 0).
+void window_ok(const std::vector<std::uint8_t>& mask, int w, int h, int r, std::vector<std::uint8_t>& out,
+               std::vector<std::int32_t>& integral) {
+  const int iw = w + 1;
+  integral.assign(static_cast<std::size_t>(iw) * static_cast<std::size_t>(h + 1), 0);
+  for (int y = 0; y < h; ++y) {
+    std::int32_t run = 0;
+    for (int x = 0; x < w; ++x) {
+      run += mask[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] != 0 ? 1 : 0;
+      integral[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(iw) + static_cast<std::size_t>(x + 1)] =
+          integral[static_cast<std::size_t>(y) * static_cast<std::size_t>(iw) + static_cast<std::size_t>(x + 1)] + run;
+    }
+  }
+  out.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  const std::int32_t full = (2 * r + 1) * (2 * r + 1);
+  const auto at = [&](int x, int y) {
+    return integral[static_cast<std::size_t>(y) * static_cast<std::size_t>(iw) + static_cast<std::size_t>(x)];
+  };
+  for (int y = r; y < h - r; ++y) {
+    for (int x = r; x < w - r; ++x) {
+      const std::int32_t s = at(x + r + 1, y + r + 1) - at(x - r, y + r + 1) - at(x + r + 1, y - r) + at(x - r, y - r);
+      out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = s == full ? 1 : 0;
+    }
+  }
+}
+
+}  // namespace
+
+// ---- names -----------------------------------------------------------------------------------
+
+std::string_view name(StereoFilter filter) noexcept {
+  switch (filter) {
+    case StereoFilter::border: return "border";
+    case StereoFilter::fixed_mask: return "fixed_mask";
+    case StereoFilter::range_edge: return "range_edge";
+    case StereoFilter::flat: return "flat";
+    case StereoFilter::ambiguity: return "ambiguity";
+    case StereoFilter::curvature: return "curvature";
+    case StereoFilter::lrlos: return "lrlos";
+    case StereoFilter::overhang: return "overhang";
+    case StereoFilter::blob: return "blob";
+    case StereoFilter::moving_mask: return "moving_mask";
+  }
+  return "?";
+}
+
+std::optional<StereoFilter> parse_stereo_filter(std::string_view text) noexcept {
+  for (const StereoFilter f : kStereoFilters) {
+    if (text == name(f)) return f;
+  }
+  return std::nullopt;
+}
+
+std::string_view name(PixelReason reason) noexcept {
+  switch (reason) {
+    case PixelReason::valid: return "valid";
+    case PixelReason::border: return "border";
+    case PixelReason::fixed_mask: return "fixed_mask";
+    case PixelReason::range_edge: return "range_edge";
+    case PixelReason::flat: return "flat";
+    case PixelReason::ambiguity: return "ambiguity";
+    case PixelReason::curvature: return "curvature";
+    case PixelReason::lrlos: return "lrlos";
+    case PixelReason::overhang: return "overhang";
+    case PixelReason::blob: return "blob";
+    case PixelReason::moving_mask: return "moving_mask";
+  }
+  return "?";
+}
+
+std::string_view name(StereoStage stage) noexcept {
+  switch (stage) {
+    case StereoStage::downsample: return "downsample";
+    case StereoStage::rectify: return "rectify";
+    case StereoStage::photometric: return "photometric";
+    case StereoStage::prefilter: return "prefilter";
+    case StereoStage::correlate: return "correlate";
+    case StereoStage::overhang: return "overhang";
+    case StereoStage::blob: return "blob";
+    case StereoStage::triangulate: return "triangulate";
+  }
+  return "?";
+}
+
+std::string_view name(PrefilterKind kind) noexcept {
+  switch (kind) {
+    case PrefilterKind::none: return "none";
+    case PrefilterKind::xsobel: return "xsobel";
+    case PrefilterKind::box_difference: return "box_difference";
+  }
+  return "?";
+}
+
+std::string_view name(StereoError error) noexcept {
+  switch (error) {
+    case StereoError::bad_params: return "bad stereo parameters";
+    case StereoError::bad_model: return "bad camera model";
+    case StereoError::bad_range: return "bad disparity range";
+    case StereoError::bad_mask: return "bad fixed mask";
+    case StereoError::bad_image: return "bad image";
+    case StereoError::size_mismatch: return "image size mismatch";
+  }
+  return "?";
+}
+
+bool avx2_available() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+StereoParams StereoParams::from(const platform::ParamSet& p) {
+  StereoParams s;
+  const auto count = [&](const char* n) { return static_cast<int>(p.get(n)); };
+  const auto flag = [&](const char* n) { return p.get(n) != 0.0; };
+  s.downsample = count("nav.stereo_downsample");
+  s.rectify = flag("nav.stereo_rectify");
+  s.gamma = p.get("nav.stereo_gamma");
+  s.brightness_match = flag("nav.stereo_brightness_match");
+  switch (count("nav.stereo_prefilter")) {
+    case 0: s.prefilter = PrefilterKind::none; break;
+    case 2: s.prefilter = PrefilterKind::box_difference; break;
+    default: s.prefilter = PrefilterKind::xsobel; break;
+  }
+  s.prefilter_size = count("nav.stereo_prefilter_size");
+  s.prefilter_cap = count("nav.stereo_prefilter_cap");
+  s.window = count("nav.stereo_window");
+  s.subpixel = flag("nav.stereo_subpixel");
+  s.enable(StereoFilter::border, flag("nav.stereo_filter_border"));
+  s.enable(StereoFilter::fixed_mask, flag("nav.stereo_filter_fixed_mask"));
+  s.enable(StereoFilter::range_edge, flag("nav.stereo_filter_range_edge"));
+  s.enable(StereoFilter::flat, flag("nav.stereo_filter_flat"));
+  s.enable(StereoFilter::ambiguity, flag("nav.stereo_filter_ambiguity"));
+  s.uniqueness_pct = p.get("nav.stereo_uniqueness_pct");
+  s.enable(StereoFilter::curvature, flag("nav.stereo_filter_curvature"));
+  s.min_curvature = count("nav.stereo_min_curvature");
+  s.enable(StereoFilter::lrlos, flag("nav.stereo_filter_lrlos"));
+  s.lrlos_tolerance_px = count("nav.stereo_lrlos_tolerance_px");
+  s.enable(StereoFilter::overhang, flag("nav.stereo_filter_overhang"));
+  s.overhang_fraction = p.get("nav.stereo_overhang_fraction");
+  s.overhang_support_px = count("nav.stereo_overhang_support_px");
+  s.enable(StereoFilter::blob, flag("nav.stereo_filter_blob"));
+  s.blob_min_px = count("nav.stereo_blob_min_px");
+  s.blob_step_px = p.get("nav.stereo_blob_step_px");
+  s.enable(StereoFilter::moving_mask, flag("nav.stereo_filter_moving_mask"));
+  s.min_range_m = p.get("nav.stereo_min_range_m");
+  s.max_range_m = p.get("nav.stereo_max_range_m");
+  return s;
+}
+
+// ---- the pipeline state ----------------------------------------------------------------------
+
+struct StereoPipeline::State {
+  StereoParams params;
+  SimdPath simd = SimdPath::baseline;
+  std::optional<StereoCameras> cameras;         // as given (input resolution)
+  std::optional<platform::LinearPair> pair;     // what is correlated in (with cameras)
+  std::optional<platform::RemapTable> remap_left, remap_right;
+  GrayImage fixed_mask_input;                   // as given, input frame after downsampling
+  std::vector<std::uint8_t> fixed_mask;         // correlated frame, 1 = vehicle
+  std::optional<DisparityRange> range_request;  // explicit range, else from the search range
+  DisparityRange range;
+  std::array<platform::WheelSweptVolume, platform::kWheelCount> wheels{};
+  int input_width = 0, input_height = 0;        // fixed by the models, else by the first run
+
+  // Per-size derived data (rebuilt when the correlated size changes).
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> left_sourced, right_sourced;  // rectified pixel has data
+  std::vector<std::uint8_t> left_window_ok, right_window_ok;
+  std::vector<std::uint8_t> static_border;      // 1: border whatever the images say
+
+  // Work buffers.
+  GrayImage down_left, down_right, pre_left, pre_right;
+  std::vector<std::uint16_t> acc;
+  std::vector<std::int16_t> sobel_row;
+  std::vector<std::int32_t> pad, col3, coln, integral;
+  std::vector<std::uint8_t> mirror;
+  std::vector<std::uint16_t> column_sums, cost_scratch, lane_masks, best_index, best_cost, cost_minus,
+      cost_plus, ambiguous, right_cost, right_index, right_scratch;
+  std::vector<detail::VectorBlock> vectors;
+  std::vector<std::int32_t> labels, parent, region_size;
+  std::vector<float> support;                   // overhang: per column, the last kept disparities
+  std::vector<float> support_row;
+  std::vector<float> refine, numerator, denominator, integer_d;  // per row of the correlator
+  std::vector<std::uint32_t> push_mask;
+
+  tl::expected<void, StereoFailure> prepare(int w, int h);
+  tl::expected<void, StereoFailure> run(GrayView left, GrayView right, StereoResult& out, StageTimes* times);
+  void correlate(StereoResult& out);
+  void overhang(StereoResult& out);
+  void blob(StereoResult& out);
+  void triangulate(StereoResult& out);
+};
+
+StereoPipeline::StereoPipeline(std::unique_ptr<State> state) noexcept : state_(std::move(state)) {}
+StereoPipeline::StereoPipeline(StereoPipeline&&) noexcept = default;
+StereoPipeline& StereoPipeline::operator=(StereoPipeline&&) noexcept = default;
+StereoPipeline::~StereoPipeline() = default;
+
+const StereoParams& StereoPipeline::params() const noexcept { return state_->params; }
+DisparityRange StereoPipeline::disparities() const noexcept { return state_->range; }
+const std::optional<platform::LinearPair>& StereoPipeline::linear_pair() const noexcept { return state_->pair; }
+SimdPath StereoPipeline::simd_path() const noexcept { return state_->simd; }
+
+tl::expected<StereoPipeline, StereoFailure> StereoPipeline::create(const StereoParams& params,
+                                                                   StereoSetup setup) {
+  if (auto ok = validate_params(params); !ok) return tl::unexpected(ok.error());
+  auto st = std::make_unique<State>();
+  st->params = params;
+  switch (params.simd) {
+    case SimdPath::automatic: st->simd = avx2_available() ? SimdPath::avx2 : SimdPath::baseline; break;
+    case SimdPath::baseline: st->simd = SimdPath::baseline; break;
+    case SimdPath::avx2:
+      if (!avx2_available()) return failure(StereoError::bad_params, "the AVX2 kernel needs an AVX2 CPU");
+      st->simd = SimdPath::avx2;
+      break;
+  }
+  st->range_request = setup.disparities;
+  st->wheels = platform::moving_vehicle_volumes(params.moving_mask_margin_m);
+  const int k = params.downsample;
+  if (setup.cameras) {
+    const StereoCameras& cams = *setup.cameras;
+    for (const auto* m : {&cams.left, &cams.right}) {
+      if (auto ok = platform::validate(*m); !ok) {
+        return failure(StereoError::bad_model, std::string(m == &cams.left ? "left" : "right") +
+                                                   " camera model: " + std::string(platform::name(ok.error())));
+      }
+    }
+    if (cams.left.width_px != cams.right.width_px || cams.left.height_px != cams.right.height_px) {
+      return failure(StereoError::bad_model, "the two camera models describe images of different sizes");
+    }
+    if (cams.left.width_px > kMaxInputSide || cams.left.height_px > kMaxInputSide) {
+      return failure(StereoError::bad_model, "camera models larger than 16384 px are not supported");
+    }
+    st->input_width = cams.left.width_px;
+    st->input_height = cams.left.height_px;
+    const auto l = platform::downsample(cams.left, k);
+    const auto r = platform::downsample(cams.right, k);
+    if (!l || !r) return failure(StereoError::bad_model, "the models cannot be downsampled by " + std::to_string(k));
+    if (params.rectify) {
+      const auto pair = platform::linearize_pair(*l, *r);
+      if (!pair) {
+        return failure(StereoError::bad_model,
+                       "cannot linearize the pair: " + std::string(platform::name(pair.error())));
+      }
+      auto tl = platform::RemapTable::build(*l, pair->left, pair->width_px, pair->height_px);
+      auto tr = platform::RemapTable::build(*r, pair->right, pair->width_px, pair->height_px);
+      if (!tl || !tr) {
+        return failure(StereoError::bad_model, "cannot build the rectification tables: " +
+                                                   std::string(platform::name(tl ? tr.error() : tl.error())));
+      }
+      st->pair = *pair;
+      st->remap_left = *std::move(tl);
+      st->remap_right = *std::move(tr);
+    } else {
+      auto pair = aligned_pair(StereoCameras{*l, *r});
+      if (!pair) return tl::unexpected(pair.error());
+      st->pair = *pair;
+    }
+    st->cameras = setup.cameras;
+    if (!setup.disparities) {
+      const double fb = st->pair->focal_px * st->pair->baseline_m;
+      const double dmax = std::ceil(fb / params.min_range_m);
+      const double dmin = std::floor(fb / params.max_range_m);
+      if (!(dmax < 1e6)) return failure(StereoError::bad_range, "the search range gives absurd disparities");
+      st->range = DisparityRange{std::max(1, static_cast<int>(dmin)), std::max(1, static_cast<int>(dmax))};
+    }
+  } else if (!setup.disparities) {
+    return failure(StereoError::bad_range, "without camera models a disparity range must be given");
+  }
+  if (setup.disparities) {
+    const DisparityRange d = *setup.disparities;
+    if (d.min_px < 0 || d.max_px < d.min_px) {
+      return failure(StereoError::bad_range, "disparity range [" + std::to_string(d.min_px) + ", " +
+                                                 std::to_string(d.max_px) + "] is empty or negative");
+    }
+    if (setup.cameras && d.min_px < 1) {
+      return failure(StereoError::bad_range, "with camera models the least disparity must be >= 1 (0 is infinitely far)");
+    }
+    st->range = d;
+  }
+  if (!setup.fixed_mask.empty()) {
+    if (st->input_width > 0) {
+      const int w = st->input_width / k;
+      const int h = st->input_height / k;
+      if (setup.fixed_mask.width() != w || setup.fixed_mask.height() != h) {
+        return failure(StereoError::bad_mask, "the fixed mask is " + size_text(setup.fixed_mask.width(), setup.fixed_mask.height()) +
+                                                  " but the downsampled left image is " + size_text(w, h));
+      }
+    }
+    st->fixed_mask_input = std::move(setup.fixed_mask);
+  }
+  return StereoPipeline(std::move(st));
+}
+
+tl::expected<StereoResult, StereoFailure> StereoPipeline::run(GrayView left, GrayView right, StageTimes* times) {
+  StereoResult out;
+  if (auto ok = state_->run(left, right, out, times); !ok) return tl::unexpected(ok.error());
+  return out;
+}
+
+tl::expected<void, StereoFailure> StereoPipeline::run(GrayView left, GrayView right, StereoResult& out,
+                                                      StageTimes* times) {
+  return state_->run(left, right, out, times);
+}
+
+// Derived data for a correlated size w × h: sourced masks, window masks, the static border and
+// the rectified fixed mask. Cheap next to a run, and only redone when the size changes.
+tl::expected<void, StereoFailure> StereoPipeline::State::prepare(int w, int h) {
+  if (w == width && h == height && !static_border.empty()) return {};
+  width = w;
+  height = h;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const int r = params.window / 2;
+  left_sourced.assign(n, 1);
+  right_sourced.assign(n, 1);
+  if (remap_left && remap_right) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+        left_sourced[i] = remap_left->has_source(x, y) ? 1 : 0;
+        right_sourced[i] = remap_right->has_source(x, y) ? 1 : 0;
+      }
+    }
+  }
+  window_ok(left_sourced, w, h, r, left_window_ok, integral);
+  window_ok(right_sourced, w, h, r, right_window_ok, integral);
+  static_border.assign(n, 0);
+  const long long dmax = range.max_px;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      const bool off = y < r || y >= h - r || x < r + range.min_px || x >= w - r;
+      const bool cut_short = static_cast<long long>(x) - r - dmax < 0;
+      static_border[i] = (off || cut_short || left_window_ok[i] == 0) ? 1 : 0;
+    }
+  }
+  fixed_mask.assign(n, 0);
+  if (!fixed_mask_input.empty()) {
+    if (remap_left) {
+      GrayImage rect;
+      if (!remap_left->apply(fixed_mask_input.view(), rect, 0)) {
+        return failure(StereoError::bad_mask, "the fixed mask does not match the left camera");
+      }
+      for (std::size_t i = 0; i < n; ++i) fixed_mask[i] = rect.data()[i] != 0 ? 1 : 0;
+    } else {
+      if (fixed_mask_input.width() != w || fixed_mask_input.height() != h) {
+        return failure(StereoError::bad_mask, "the fixed mask is " + size_text(fixed_mask_input.width(), fixed_mask_input.height()) +
+                                                  " but the correlated image is " + size_text(w, h));
+      }
+      for (std::size_t i = 0; i < n; ++i) fixed_mask[i] = fixed_mask_input.data()[i] != 0 ? 1 : 0;
+    }
+  }
+  return {};
+}
+
+tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, GrayView right, StereoResult& out,
+                                                             StageTimes* times) {
+  if (!left.valid() || !right.valid()) {
+    return failure(StereoError::bad_image, std::string(left.valid() ? "right" : "left") + " image is empty");
+  }
+  if (left.width != right.width || left.height != right.height) {
+    return failure(StereoError::size_mismatch, "left image is " + size_text(left.width, left.height) +
+                                                   " but right image is " + size_text(right.width, right.height));
+  }
+  if (left.width > kMaxInputSide || left.height > kMaxInputSide) {
+    return failure(StereoError::size_mismatch, "images larger than 16384 px are not supported");
+  }
+  if (cameras && (left.width != input_width || left.height != input_height)) {
+    return failure(StereoError::size_mismatch, "the images are " + size_text(left.width, left.height) +
+                                                   " but the camera models are " + size_text(input_width, input_height));
+  }
+  const int k = params.downsample;
+  if (left.width / k < 1 || left.height / k < 1) {
+    return failure(StereoError::size_mismatch, "a " + size_text(left.width, left.height) +
+                                                   " image cannot be downsampled by " + std::to_string(k));
+  }
+  if (!cameras && !fixed_mask_input.empty() &&
+      (fixed_mask_input.width() != left.width / k || fixed_mask_input.height() != left.height / k)) {
+    return failure(StereoError::bad_mask, "the fixed mask is " + size_text(fixed_mask_input.width(), fixed_mask_input.height()) +
+                                              " but the downsampled image is " + size_text(left.width / k, left.height / k));
+  }
+  StageTimer timer(times);
+
+  // 1. downsample
+  if (k > 1) {
+    box_downsample(left, k, down_left, acc);
+    box_downsample(right, k, down_right, acc);
+  } else {
+    copy_view(left, down_left);
+    copy_view(right, down_right);
+  }
+  timer.lap(StereoStage::downsample);
+
+  // 2. rectify
+  GrayImage& rl = out.rectified_left;
+  GrayImage& rr = out.rectified_right;
+  if (remap_left && remap_right) {
+    if (!remap_left->apply(down_left.view(), rl) || !remap_right->apply(down_right.view(), rr)) {
+      return failure(StereoError::size_mismatch, "the downsampled images do not match the rectification tables");
+    }
+  } else {
+    std::swap(rl, down_left);
+    std::swap(rr, down_right);
+  }
+  timer.lap(StereoStage::rectify);
+  const int w = rl.width();
+  const int h = rl.height();
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const int d_count_eff = std::max(0, std::min(range.max_px, w - 1) - range.min_px + 1);
+  if (d_count_eff > detail::kMaxDisparityLanes) {
+    return failure(StereoError::bad_range, "the search covers " + std::to_string(d_count_eff) +
+                                               " disparities on this image (at most " +
+                                               std::to_string(detail::kMaxDisparityLanes) + ")");
+  }
+  if (auto ok = prepare(w, h); !ok) return ok;
+
+  // 3. photometric: gamma on both eyes, then the right eye's mean and spread to the left's.
+  {
+    std::array<std::uint8_t, 256> lut_left{};
+    for (std::size_t v = 0; v < 256; ++v) {
+      const double g = params.gamma == 1.0 ? static_cast<double>(v)
+                                           : 255.0 * std::pow(static_cast<double>(v) / 255.0, params.gamma);
+      lut_left[v] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+    }
+    std::array<std::uint8_t, 256> lut_right = lut_left;
+    std::array<std::uint32_t, 256> hl{}, hr{};
+    const bool masked = remap_left.has_value();
+    histogram(rl, masked ? &left_sourced : nullptr, hl);
+    histogram(rr, masked ? &right_sourced : nullptr, hr);
+    const Moments ml = moments(hl, lut_left);
+    const Moments mr = moments(hr, lut_left);
+    if (params.brightness_match) {
+      const double gain = mr.sd > 0.5 && ml.sd > 0.5 ? ml.sd / mr.sd : 1.0;
+      for (std::size_t v = 0; v < 256; ++v) {
+        const double m = (static_cast<double>(lut_left[v]) - mr.mean) * gain + ml.mean;
+        lut_right[v] = static_cast<std::uint8_t>(std::clamp(std::lround(m), 0L, 255L));
+      }
+    }
+    apply_lut(rl, lut_left);
+    apply_lut(rr, lut_right);
+    if (masked) {  // unsourced pixels to the mean: no false edges for the prefilter
+      const auto fill_l = static_cast<std::uint8_t>(std::clamp(std::lround(ml.mean), 0L, 255L));
+      for (std::size_t i = 0; i < n; ++i) {
+        if (left_sourced[i] == 0) rl.data()[i] = fill_l;
+        if (right_sourced[i] == 0) rr.data()[i] = fill_l;
+      }
+    }
+  }
+  timer.lap(StereoStage::photometric);
+
+  // 4. prefilter
+  switch (params.prefilter) {
+    case PrefilterKind::none:
+      pre_left = rl;
+      pre_right = rr;
+      break;
+    case PrefilterKind::xsobel:
+      prefilter_xsobel(rl, params.prefilter_cap, pre_left, sobel_row);
+      prefilter_xsobel(rr, params.prefilter_cap, pre_right, sobel_row);
+      break;
+    case PrefilterKind::box_difference:
+      prefilter_box_difference(rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln);
+      prefilter_box_difference(rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln);
+      break;
+  }
+  timer.lap(StereoStage::prefilter);
+
+  // 5. correlate (+ the per-pixel filters)
+  out.width = w;
+  out.height = h;
+  out.range = range;
+  out.removed.fill(0);
+  out.disparity.assign(n, kNaN);
+  out.reason.assign(n, PixelReason::border);
+  correlate(out);
+  timer.lap(StereoStage::correlate);
+  if (params.enabled(StereoFilter::overhang)) overhang(out);
+  timer.lap(StereoStage::overhang);
+  if (params.enabled(StereoFilter::blob)) blob(out);
+  timer.lap(StereoStage::blob);
+  triangulate(out);
+  timer.lap(StereoStage::triangulate);
+  // Every pixel has exactly one reason: what each filter removed is the count of its reason.
+  std::array<int, kPixelReasonCount> counts{};
+  const auto* reasons = reinterpret_cast<const std::uint8_t*>(out.reason.data());  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  for (std::size_t reason = 0; reason < kPixelReasonCount; ++reason) {
+    const auto code = static_cast<std::uint8_t>(reason);
+    unsigned c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += reasons[i] == code ? 1U : 0U;  // vectorises
+    counts[reason] = static_cast<int>(c);
+  }
+  out.valid_count = counts[0];
+  for (std::size_t f = 0; f < kStereoFilterCount; ++f) out.removed[f] = counts[f + 1];
+  return {};
+}
+
+void StereoPipeline::State::correlate(StereoResult& out) {
+  const int w = width;
+  const int h = height;
+  const int r = params.window / 2;
+  const int d_min = range.min_px;
+  const int d_max_eff = std::min(range.max_px, w - 1);
+  const int d_count = d_max_eff - d_min + 1;
+  const bool border_on = params.enabled(StereoFilter::border);
+  // Every pixel starts as border (run() counts the reasons at the end): those the correlator
+  // never reaches stay border whether or not the filter is on (there is no disparity to keep),
+  // the rest of the static border only with it.
+  if (d_count <= 0 || w < 2 * r + 1 + d_min || h < 2 * r + 1) return;
+  constexpr int kMultiple = detail::kCorrelatorLaneMultiple;
+  const int lanes = (d_count + kMultiple - 1) / kMultiple * kMultiple;
+  const auto ul = static_cast<std::size_t>(lanes);
+  const auto uw = static_cast<std::size_t>(w);
+  // The right image mirrored per row, padded so every lane's load stays inside the row.
+  const int mirror_stride = (w + d_min + lanes + 2 * kMultiple + 15) / 16 * 16;
+  mirror.assign(static_cast<std::size_t>(mirror_stride) * static_cast<std::size_t>(h), 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* src = pre_right.row(y);
+    std::uint8_t* dst = mirror.data() + static_cast<std::ptrdiff_t>(y) * mirror_stride;
+    for (int k = 0; k < w; ++k) dst[k] = src[w - 1 - k];
+  }
+  column_sums.assign(uw * ul, 0);
+  cost_scratch.assign(ul, 0);
+  lane_masks.assign((ul + 1) * ul, 0);
+  for (auto* v : {&best_index, &best_cost, &cost_minus, &cost_plus, &ambiguous}) v->assign(uw, 0);
+  right_cost.assign(uw, kNoCost);
+  right_index.assign(uw, 0);
+  right_scratch.assign(2 * ul, 0);
+  vectors.assign(3 * ul * sizeof(std::uint16_t) / sizeof(detail::VectorBlock), detail::VectorBlock{});
+  const bool ambiguity_on = params.enabled(StereoFilter::ambiguity);
+  detail::CorrelatorRow row;
+  row.left = pre_left.data();
+  row.right_mirror = mirror.data();
+  row.mirror_stride = mirror_stride;
+  row.width = w;
+  row.height = h;
+  row.radius = r;
+  row.d_min = d_min;
+  row.d_count = d_count;
+  row.lanes = lanes;
+  // With the border filter on, pixels whose search the image edge cuts short are border anyway.
+  row.analyse_from = border_on ? r + range.max_px : r + d_min;
+  row.right_eye = params.enabled(StereoFilter::lrlos);
+  row.uniqueness_q8 = ambiguity_on ? static_cast<int>(std::lround(params.uniqueness_pct * 2.56)) : -1;
+  row.column_sums = column_sums.data();
+  row.cost_scratch = cost_scratch.data();
+  row.vectors = vectors.data();
+  row.lane_masks = lane_masks.data();
+  row.best_index = best_index.data();
+  row.best_cost = best_cost.data();
+  row.cost_minus = cost_minus.data();
+  row.cost_plus = cost_plus.data();
+  row.ambiguous = ambiguous.data();
+  row.right_cost = right_cost.data();
+  row.right_index = right_index.data();
+  row.right_scratch = right_scratch.data();
+  detail::build_lane_masks(row);
+  const auto kernel = simd == SimdPath::avx2 ? &detail::correlate_row_avx2 : &detail::correlate_row_baseline;
+  // Each filter's verdict is a bit, in filter order; the lowest set bit names the reason. Bits
+  // of disabled filters are masked off, so the per-pixel work has no data-dependent branch.
+  unsigned enabled_bits = 0;
+  for (const StereoFilter f : {StereoFilter::border, StereoFilter::fixed_mask, StereoFilter::range_edge,
+                               StereoFilter::flat, StereoFilter::ambiguity, StereoFilter::curvature,
+                               StereoFilter::lrlos}) {
+    if (params.enabled(f)) enabled_bits |= 1U << index(f);
+  }
+  const unsigned border_bit = 1U << index(StereoFilter::border);
+  const unsigned mask_bit = 1U << index(StereoFilter::fixed_mask);
+  const unsigned edge_bit = 1U << index(StereoFilter::range_edge);
+  const unsigned flat_bit = 1U << index(StereoFilter::flat);
+  const unsigned ambiguity_bit = 1U << index(StereoFilter::ambiguity);
+  const unsigned curvature_bit = 1U << index(StereoFilter::curvature);
+  const unsigned lrlos_bit = 1U << index(StereoFilter::lrlos);
+  const bool subpixel = params.subpixel;
+  const int min_curv = params.min_curvature;
+  const int tol = params.lrlos_tolerance_px;
+  const int last = d_count - 1;
+  const bool check_right_window = border_on && remap_right.has_value();
+  for (auto* v : {&refine, &numerator, &denominator, &integer_d}) v->assign(uw, 0.0F);
+  for (int y = r; y < h - r; ++y) {
+    row.y = y;
+    row.first = y == r;
+    kernel(row);
+    const std::size_t base = static_cast<std::size_t>(y) * uw;
+    const int x_from = std::max(r + d_min, row.analyse_from);
+    for (int x = x_from; x < w - r; ++x) {
+      const auto ux = static_cast<std::size_t>(x);
+      const std::size_t i = base + ux;
+      const int j = best_index[ux];
+      // The static border (with the filter on), or no candidate at all: border.
+      if ((border_on && static_border[i] != 0) || j == 0xFFFF) continue;
+      const int d = d_min + j;
+      const int c0 = best_cost[ux];
+      const int cm = cost_minus[ux];
+      const int cp = cost_plus[ux];
+      const bool has_m = j > 0 && cm != kNoCost;
+      const bool has_p = j < last && cp != kNoCost;
+      const int curvature = has_m && has_p ? cm + cp - 2 * c0 : 2 * ((has_m ? cm : has_p ? cp : c0) - c0);
+      const int right_j = right_index[static_cast<std::size_t>(x - d)];
+      unsigned bits = 0;
+      bits |= (check_right_window && right_window_ok[i - static_cast<std::size_t>(d)] == 0) ? border_bit : 0U;
+      bits |= fixed_mask[i] != 0 ? mask_bit : 0U;
+      bits |= (j == 0 || j == last) ? edge_bit : 0U;
+      bits |= ((has_m && cm == c0) || (has_p && cp == c0)) ? flat_bit : 0U;
+      bits |= ambiguous[ux] != 0 ? ambiguity_bit : 0U;
+      bits |= curvature < min_curv ? curvature_bit : 0U;
+      bits |= std::abs(right_j - j) > tol ? lrlos_bit : 0U;
+      bits &= enabled_bits;
+      out.reason[i] = static_cast<PixelReason>(bits != 0 ? std::countr_zero(bits) + 1 : 0);
+      // The parabola's offset, applied below only where valid and refinable.
+      refine[ux] = (subpixel && has_m && has_p && curvature > 0) ? 1.0F : 0.0F;
+      numerator[ux] = static_cast<float>(cm - cp);
+      denominator[ux] = static_cast<float>(2 * std::max(curvature, 1));
+      integer_d[ux] = static_cast<float>(d);
+    }
+    // Disparities of the row, vectorised: d + clamp(δ, ±½) where refinable, NaN where rejected.
+    float* __restrict disp = out.disparity.data() + base;
+    const PixelReason* __restrict why = out.reason.data() + base;
+    for (int x = x_from; x < w - r; ++x) {
+      const auto ux = static_cast<std::size_t>(x);
+      const float delta = std::clamp(numerator[ux] / denominator[ux], -0.5F, 0.5F);
+      const float value = integer_d[ux] + refine[ux] * delta;
+      disp[ux] = why[ux] == PixelReason::valid ? value : kNaN;
+    }
+  }
+}
+
+// Bottom-up, all columns at once: a pixel whose disparity exceeds every one of the nearest
+// overhang_support_px kept disparities below it in its column by the overhang fraction
+// (range r < (1 − f)·r_ref, with r ∝ 1/d) looms back toward the cameras and is removed; a kept
+// pixel pushes its disparity into its column's support (a shift register, −1 = empty). The
+// loops run across columns, so they vectorise.
+void StereoPipeline::State::overhang(StereoResult& out) {
+  const int w = width;
+  const int h = height;
+  const auto uw = static_cast<std::size_t>(w);
+  const auto k = static_cast<std::size_t>(params.overhang_support_px);
+  support.assign(uw * k, -1.0F);
+  support_row.resize(uw);
+  push_mask.resize(uw);
+  const auto factor = static_cast<float>(1.0 / (1.0 - params.overhang_fraction));
+  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+  const auto from_bits = [](std::uint32_t u) { return std::bit_cast<float>(u); };
+  float* __restrict ref = support_row.data();
+  std::uint32_t* __restrict push = push_mask.data();
+  for (int y = h - 1; y >= 0; --y) {
+    const std::size_t base = static_cast<std::size_t>(y) * uw;
+    float* __restrict disp = out.disparity.data() + base;
+    for (std::size_t x = 0; x < uw; ++x) ref[x] = -1.0F;
+    for (std::size_t s = 0; s < k; ++s) {
+      const float* __restrict ring = support.data() + s * uw;
+      for (std::size_t x = 0; x < uw; ++x) ref[x] = std::max(ref[x], ring[x]);
+    }
+    // Masks, not branches (so the loops vectorise): NaN disparities (invalid pixels) compare
+    // false, so they are neither removed nor pushed.
+    unsigned row_removed = 0;
+    for (std::size_t x = 0; x < uw; ++x) {
+      const auto looms = static_cast<std::uint32_t>(ref[x] >= 0.0F) & static_cast<std::uint32_t>(disp[x] > ref[x] * factor);
+      const auto valid = static_cast<std::uint32_t>(disp[x] >= 0.0F);
+      row_removed |= looms;
+      push[x] = (valid & ~looms) * 0xFFFFFFFFU;
+      const std::uint32_t m = looms * 0xFFFFFFFFU;
+      disp[x] = from_bits((bits(kNaN) & m) | (bits(disp[x]) & ~m));
+    }
+    if (row_removed != 0) {
+      for (std::size_t x = 0; x < uw; ++x) {
+        if (std::isnan(disp[x]) && out.reason[base + x] == PixelReason::valid) {
+          out.reason[base + x] = PixelReason::overhang;
+        }
+      }
+    }
+    for (std::size_t s = k - 1; s > 0; --s) {
+      float* __restrict to = support.data() + s * uw;
+      const float* __restrict below = support.data() + (s - 1) * uw;
+      for (std::size_t x = 0; x < uw; ++x) to[x] = from_bits((bits(below[x]) & push[x]) | (bits(to[x]) & ~push[x]));
+    }
+    float* __restrict first = support.data();
+    for (std::size_t x = 0; x < uw; ++x) first[x] = from_bits((bits(disp[x]) & push[x]) | (bits(first[x]) & ~push[x]));
+  }
+}
+
+// Connected regions of valid pixels (4-neighbours whose disparities differ by ≤ blob_step_px);
+// regions smaller than blob_min_px are removed. One labelling pass with provisional labels and an
+// equivalence table whose parents always point to smaller labels, then one pass to count and one
+// to remove: labels do not depend on anything but the image.
+void StereoPipeline::State::blob(StereoResult& out) {
+  const int w = width;
+  const int h = height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  labels.assign(n, -1);
+  parent.clear();
+  const auto step = static_cast<float>(params.blob_step_px);
+  const auto root = [&](std::int32_t l) {
+    while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
+    return l;
+  };
+  for (int y = 0; y < h; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = base + static_cast<std::size_t>(x);
+      if (out.reason[i] != PixelReason::valid) continue;
+      const float d = out.disparity[i];
+      const bool left = x > 0 && labels[i - 1] >= 0 && std::abs(out.disparity[i - 1] - d) <= step;
+      const std::size_t up = i - static_cast<std::size_t>(w);
+      const bool above = y > 0 && labels[up] >= 0 && std::abs(out.disparity[up] - d) <= step;
+      std::int32_t label = 0;
+      if (left) {
+        label = labels[i - 1];
+        if (above && labels[up] != label) {
+          const std::int32_t a = root(label);
+          const std::int32_t b = root(labels[up]);
+          if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+        }
+      } else if (above) {
+        label = labels[up];
+      } else {
+        label = static_cast<std::int32_t>(parent.size());
+        parent.push_back(label);
+      }
+      labels[i] = label;
+    }
+  }
+  // Parents point to smaller labels, so one ascending pass resolves every label to its root.
+  for (std::size_t l = 0; l < parent.size(); ++l) {
+    parent[l] = parent[static_cast<std::size_t>(parent[l])];
+  }
+  region_size.assign(parent.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (labels[i] >= 0) ++region_size[static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])])];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (labels[i] < 0) continue;
+    if (region_size[static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])])] < params.blob_min_px) {
+      out.reason[i] = PixelReason::blob;
+      out.disparity[i] = kNaN;
+    }
+  }
+}
+
+// Each valid disparity to a rover-frame point through the linearized left model, and the moving
+// vehicle mask on the points.
+void StereoPipeline::State::triangulate(StereoResult& out) {
+  if (!pair) {
+    out.xyz_R.clear();
+    return;
+  }
+  const int w = width;
+  const int h = height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  constexpr std::array<float, 3> kNone{kNaN, kNaN, kNaN};
+  out.xyz_R.assign(n, kNone);
+  const platform::Cahv& m = pair->left;
+  const double f = pair->focal_px;
+  const double hc = m.h.dot(m.a);
+  const double vc = m.v.dot(m.a);
+  // The ray of pixel (x, y) with unit depth along A: A + (x − hc)/f·H' + (y − vc)/f·V', and
+  // H − hc·A = f·H', so the per-pixel steps are (H − hc·A)/f².
+  const math::Vec3 h_step = (m.h - hc * m.a) / (f * f);
+  const math::Vec3 v_step = (m.v - vc * m.a) / (f * f);
+  const double fb = f * pair->baseline_m;
+  const bool mask_on = params.enabled(StereoFilter::moving_mask);
+  for (int y = 0; y < h; ++y) {
+    const math::Vec3 row_dir = m.a + (static_cast<double>(y) - vc) * v_step;
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      if (out.reason[i] != PixelReason::valid) continue;
+      const double d = out.disparity[i];
+      const double z = fb / d;
+      const math::Vec3 p = m.c + z * (row_dir + (static_cast<double>(x) - hc) * h_step);
+      if (mask_on) {
+        bool inside = false;
+        for (const platform::WheelSweptVolume& v : wheels) {
+          const double dx = p.x() - v.x_m;
+          const double dy = p.y() - v.y_m;
+          inside = inside || (dx * dx + dy * dy <= v.radius_m * v.radius_m && p.z() >= v.z_min_m && p.z() <= v.z_max_m);
+        }
+        if (inside) {
+          out.reason[i] = PixelReason::moving_mask;
+          out.disparity[i] = kNaN;
+          continue;
+        }
+      }
+      out.xyz_R[i] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+    }
+  }
+}
+
+}  // namespace mer::autonomy

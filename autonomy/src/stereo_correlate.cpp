@@ -1,0 +1,123 @@
+// The correlator's row kernel (stereo_correlate.hpp): stereo_kernel.inc compiled for the x86-64
+// baseline (SSE2) and for AVX2, each over its own small vector vocabulary. Integer arithmetic
+// only, so the two builds compute the same bits.
+#include "stereo_correlate.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstddef>
+#include <immintrin.h>
+
+namespace mer::autonomy::detail {
+
+void build_lane_masks(CorrelatorRow& row) noexcept {
+  const int lanes = row.lanes;
+  for (int xv = 0; xv <= lanes; ++xv) {
+    for (int j = 0; j < lanes; ++j) {
+      const bool unusable = j >= row.d_count || (xv < lanes && j > xv);
+      row.lane_masks[static_cast<std::ptrdiff_t>(xv) * lanes + j] = unusable ? 0xFFFF : 0;
+    }
+  }
+}
+
+// ---- SSE2: 8 lanes --------------------------------------------------------------------------
+namespace sse2 {
+
+using Vec = __m128i;
+constexpr int kLanes = 8;
+
+[[gnu::always_inline]] inline Vec load(const std::uint16_t* p) {
+  return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+}
+[[gnu::always_inline]] inline void store(std::uint16_t* p, Vec v) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+}
+[[gnu::always_inline]] inline Vec load_u8(const std::uint8_t* p) {
+  return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)),  // NOLINT
+                           _mm_setzero_si128());
+}
+[[gnu::always_inline]] inline Vec splat(std::uint16_t x) { return _mm_set1_epi16(static_cast<short>(x)); }
+[[gnu::always_inline]] inline Vec add(Vec a, Vec b) { return _mm_add_epi16(a, b); }
+[[gnu::always_inline]] inline Vec sub(Vec a, Vec b) { return _mm_sub_epi16(a, b); }
+[[gnu::always_inline]] inline Vec min_u16(Vec a, Vec b) { return _mm_sub_epi16(a, _mm_subs_epu16(a, b)); }
+[[gnu::always_inline]] inline Vec absdiff(Vec a, Vec b) {
+  return _mm_or_si128(_mm_subs_epu16(a, b), _mm_subs_epu16(b, a));
+}
+[[gnu::always_inline]] inline Vec bor(Vec a, Vec b) { return _mm_or_si128(a, b); }
+[[gnu::always_inline]] inline Vec eq(Vec a, Vec b) { return _mm_cmpeq_epi16(a, b); }
+[[gnu::always_inline]] inline Vec blend(Vec mask, Vec a, Vec b) {
+  return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b));
+}
+[[gnu::always_inline]] inline unsigned movemask(Vec v) { return static_cast<unsigned>(_mm_movemask_epi8(v)); }
+[[gnu::always_inline]] inline std::uint16_t hmin(Vec v) {
+  v = min_u16(v, _mm_srli_si128(v, 8));
+  v = min_u16(v, _mm_srli_si128(v, 4));
+  v = min_u16(v, _mm_srli_si128(v, 2));
+  return static_cast<std::uint16_t>(_mm_extract_epi16(v, 0));
+}
+[[gnu::always_inline]] inline Vec lane_ramp() { return _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7); }
+[[gnu::always_inline]] inline Vec shift_up(Vec v, Vec below) {
+  return _mm_or_si128(_mm_slli_si128(v, 2), _mm_srli_si128(below, 14));
+}
+[[gnu::always_inline]] inline std::uint16_t last_lane(Vec v) {
+  return static_cast<std::uint16_t>(_mm_extract_epi16(v, 7));
+}
+
+#include "stereo_kernel.inc"
+
+}  // namespace sse2
+
+// ---- AVX2: 16 lanes -------------------------------------------------------------------------
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+
+using Vec = __m256i;
+constexpr int kLanes = 16;
+
+[[gnu::always_inline]] inline Vec load(const std::uint16_t* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+}
+[[gnu::always_inline]] inline void store(std::uint16_t* p, Vec v) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+}
+[[gnu::always_inline]] inline Vec load_u8(const std::uint8_t* p) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));  // NOLINT
+}
+[[gnu::always_inline]] inline Vec splat(std::uint16_t x) { return _mm256_set1_epi16(static_cast<short>(x)); }
+[[gnu::always_inline]] inline Vec add(Vec a, Vec b) { return _mm256_add_epi16(a, b); }
+[[gnu::always_inline]] inline Vec sub(Vec a, Vec b) { return _mm256_sub_epi16(a, b); }
+[[gnu::always_inline]] inline Vec min_u16(Vec a, Vec b) { return _mm256_min_epu16(a, b); }
+[[gnu::always_inline]] inline Vec absdiff(Vec a, Vec b) {
+  return _mm256_or_si256(_mm256_subs_epu16(a, b), _mm256_subs_epu16(b, a));
+}
+[[gnu::always_inline]] inline Vec bor(Vec a, Vec b) { return _mm256_or_si256(a, b); }
+[[gnu::always_inline]] inline Vec eq(Vec a, Vec b) { return _mm256_cmpeq_epi16(a, b); }
+[[gnu::always_inline]] inline Vec blend(Vec mask, Vec a, Vec b) { return _mm256_blendv_epi8(b, a, mask); }
+[[gnu::always_inline]] inline unsigned movemask(Vec v) { return static_cast<unsigned>(_mm256_movemask_epi8(v)); }
+[[gnu::always_inline]] inline std::uint16_t hmin(Vec v) {
+  const __m128i m = _mm_min_epu16(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+  return static_cast<std::uint16_t>(_mm_extract_epi16(_mm_minpos_epu16(m), 0));
+}
+[[gnu::always_inline]] inline Vec lane_ramp() {
+  return _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+[[gnu::always_inline]] inline Vec shift_up(Vec v, Vec below) {
+  // Per 128-bit half: (top lane of the half beneath, this half's lanes 0 … 6).
+  return _mm256_alignr_epi8(v, _mm256_permute2x128_si256(below, v, 0x21), 14);
+}
+[[gnu::always_inline]] inline std::uint16_t last_lane(Vec v) {
+  return static_cast<std::uint16_t>(_mm256_extract_epi16(v, 15));
+}
+
+#include "stereo_kernel.inc"
+
+}  // namespace avx2
+
+void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(row); }
+#pragma GCC pop_options
+
+void correlate_row_baseline(const CorrelatorRow& row) noexcept { sse2::kernel_row(row); }
+
+}  // namespace mer::autonomy::detail
