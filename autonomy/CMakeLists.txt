@@ -20,12 +20,14 @@ target_link_libraries(mer_autonomy PUBLIC mer_platform mer_kernel tl::expected)
 target_compile_features(mer_autonomy PUBLIC cxx_std_20)
 mer_strict_flags(mer_autonomy)
 
-# The OpenCV adapter: image files in and out, views of cv::Mat (adapters/). Linked by the rover
+# The OpenCV adapter: image files in and out, views of cv::Mat, the stereo result as files
+# (adapters/). Linked by the rover
 # CLI, the tests and the benchmarks; the stereo core above does not link OpenCV.
-add_library(mer_autonomy_opencv STATIC adapters/src/opencv_image.cpp
-            adapters/include/mer/autonomy/opencv_image.hpp)
+add_library(mer_autonomy_opencv STATIC adapters/src/opencv_image.cpp adapters/src/stereo_files.cpp
+            adapters/include/mer/autonomy/opencv_image.hpp
+            adapters/include/mer/autonomy/stereo_files.hpp)
 target_include_directories(mer_autonomy_opencv PUBLIC adapters/include)
-target_link_libraries(mer_autonomy_opencv PUBLIC mer_platform tl::expected opencv_core
+target_link_libraries(mer_autonomy_opencv PUBLIC mer_autonomy mer_platform tl::expected opencv_core
                       PRIVATE opencv_imgproc opencv_imgcodecs)
 target_compile_features(mer_autonomy_opencv PUBLIC cxx_std_20)
 mer_strict_flags(mer_autonomy_opencv)

@@ -33,3 +33,12 @@ target_include_directories(mer_platform PUBLIC include)
 target_link_libraries(mer_platform PUBLIC mer_kernel Eigen3::Eigen tl::expected)
 target_compile_features(mer_platform PUBLIC cxx_std_20)
 mer_strict_flags(mer_platform)
+
+# The camera-model file format (adapters/): JSON through yaml-cpp. Linked by the rover CLI and the
+# tests (and the simulator's image writer later); the core above knows no file format.
+add_library(mer_camera_json STATIC adapters/src/camera_model_json.cpp
+            adapters/include/mer/platform/camera_model_json.hpp)
+target_include_directories(mer_camera_json PUBLIC adapters/include)
+target_link_libraries(mer_camera_json PUBLIC mer_platform tl::expected PRIVATE yaml-cpp)
+target_compile_features(mer_camera_json PUBLIC cxx_std_20)
+mer_strict_flags(mer_camera_json)

@@ -4,6 +4,8 @@ add_executable(rover
   params.cpp
   drive.cpp
   check.cpp
+  stereo.cpp
   kernel_demo.cpp)
-target_link_libraries(rover PRIVATE mer_kernel mer_platform mer_version mer_sim_scenario mer_sim_runner mer_sim_outputs)
+target_link_libraries(rover PRIVATE mer_kernel mer_platform mer_version mer_sim_scenario mer_sim_runner mer_sim_outputs
+                      mer_autonomy mer_autonomy_opencv mer_camera_json)
 mer_strict_flags(rover)

@@ -29,6 +29,7 @@ struct Subcommand {
 extern const Subcommand kParamsCommand;  // params.cpp
 extern const Subcommand kDriveCommand;   // drive.cpp
 extern const Subcommand kCheckCommand;   // check.cpp
+extern const Subcommand kStereoCommand;  // stereo.cpp
 
 // The kernel demonstration (kernel_demo.cpp): what `rover kernel-demo` runs, and what
 // `rover drive` runs until the simulator exists. Returns an exit code.

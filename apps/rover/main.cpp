@@ -37,7 +37,7 @@ const Subcommand kKernelDemoCommand{
     &run_kernel_demo_command,
 };
 
-const std::array<const Subcommand*, 4> kSubcommands = {&kDriveCommand, &kCheckCommand,
+const std::array<const Subcommand*, 5> kSubcommands = {&kDriveCommand, &kCheckCommand, &kStereoCommand,
                                                        &kParamsCommand, &kKernelDemoCommand};
 
 bool is_help(std::string_view arg) noexcept { return arg == "--help" || arg == "-h"; }

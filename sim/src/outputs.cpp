@@ -1590,10 +1590,16 @@ tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrai
   if (!png) {
     return tl::make_unexpected("cannot render map.png for " + quoted(dir) + ": " + png.error());
   }
-  const std::array<std::string, 4> contents = {
-      report_json(run), telemetry_csv(run),
-      std::string(reinterpret_cast<const char*>(png->data()), png->size()), report_html(run, *png)};
+  const std::array<OutputFile, 4> files = {
+      OutputFile{kOutputFileNames[0], report_json(run)},
+      OutputFile{kOutputFileNames[1], telemetry_csv(run)},
+      OutputFile{kOutputFileNames[2], std::string(reinterpret_cast<const char*>(png->data()), png->size())},
+      OutputFile{kOutputFileNames[3], report_html(run, *png)}};
+  return write_files_atomically(dir, files);
+}
 
+tl::expected<void, std::string> write_files_atomically(const fs::path& dir,
+                                                       std::span<const OutputFile> files) {
   // 2. The output directory (with parents).
   std::error_code ec;
   fs::path target = fs::absolute(dir, ec);
@@ -1621,14 +1627,14 @@ tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrai
   const TempDir temp(*temp_path);
 
   // 4. Write and sync every file there.
-  for (std::size_t i = 0; i < kOutputFileNames.size(); ++i) {
-    if (auto ok = write_file(temp.path() / kOutputFileNames[i], contents[i]); !ok) return ok;
+  for (const OutputFile& f : files) {
+    if (auto ok = write_file(temp.path() / f.name, f.contents); !ok) return ok;
   }
 
   // 5. Check the targets, and keep a hard link to each existing older file for rollback.
-  std::array<bool, 4> had_old{};
-  for (std::size_t i = 0; i < kOutputFileNames.size(); ++i) {
-    const fs::path dest = target / kOutputFileNames[i];
+  std::vector<bool> had_old(files.size(), false);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const fs::path dest = target / files[i].name;
     struct stat st {};
     if (::lstat(dest.c_str(), &st) != 0) {
       if (errno == ENOENT) continue;
@@ -1638,7 +1644,7 @@ tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrai
       return tl::make_unexpected("cannot replace " + quoted(dest) +
                                  ": it exists and is not a regular file");
     }
-    const fs::path old = temp.path() / (std::string(kOutputFileNames[i]) + ".old");
+    const fs::path old = temp.path() / (files[i].name + ".old");
     if (::link(dest.c_str(), old.c_str()) != 0) {
       return tl::make_unexpected("cannot keep the previous " + quoted(dest) +
                                  " for rollback: " + os_reason(errno));
@@ -1647,15 +1653,15 @@ tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrai
   }
 
   // 6. Rename each into place; on failure, put back what was there.
-  for (std::size_t i = 0; i < kOutputFileNames.size(); ++i) {
-    const fs::path src = temp.path() / kOutputFileNames[i];
-    const fs::path dest = target / kOutputFileNames[i];
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const fs::path src = temp.path() / files[i].name;
+    const fs::path dest = target / files[i].name;
     if (::rename(src.c_str(), dest.c_str()) == 0) continue;
     std::string message =
         "cannot move " + quoted(src) + " to " + quoted(dest) + ": " + os_reason(errno);
     for (std::size_t j = 0; j < i; ++j) {
-      const fs::path done = target / kOutputFileNames[j];
-      const fs::path old = temp.path() / (std::string(kOutputFileNames[j]) + ".old");
+      const fs::path done = target / files[j].name;
+      const fs::path old = temp.path() / (files[j].name + ".old");
       const int rc = had_old[j] ? ::rename(old.c_str(), done.c_str()) : ::unlink(done.c_str());
       if (rc != 0) message += "; rollback of " + quoted(done) + " failed: " + os_reason(errno);
     }

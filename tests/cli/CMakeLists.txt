@@ -1,5 +1,12 @@
 # tests/cli — the `rover` command line against SPEC.md: runs the built binary and checks exit
-# codes, stdout and stderr.
+# codes, stdout and stderr (cli_support.hpp runs it).
 mer_add_gtest(rover_cli_test LABELS unit SOURCES rover_cli_test.cpp LIBS mer_kernel mer_version)
 target_compile_definitions(rover_cli_test PRIVATE MER_ROVER_EXE="$<TARGET_FILE:rover>")
 add_dependencies(rover_cli_test rover)
+
+# `rover stereo`: outputs, points with models, bad input. Writes its pairs with the synthetic
+# scenes of tests/autonomy and reads the PNG outputs back with OpenCV.
+mer_add_gtest(rover_stereo_cli_test LABELS unit SOURCES rover_stereo_cli_test.cpp
+  LIBS mer_platform mer_camera_json opencv_core opencv_imgcodecs)
+target_compile_definitions(rover_stereo_cli_test PRIVATE MER_ROVER_EXE="$<TARGET_FILE:rover>")
+add_dependencies(rover_stereo_cli_test rover)

@@ -1,74 +1,18 @@
 // rover_cli_test.cpp — runs the built `rover` binary (MER_ROVER_EXE) and checks the command-line
 // contract of SPEC.md: exit codes (0 ok, 2 bad input), what goes to stdout and what to stderr.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
-#include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
+
+#include "cli_support.hpp"
 
 #include "mer/kernel/params.hpp"
 #include "mer/version.hpp"
 
 namespace {
 
-struct RoverResult {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-// Runs `sh -c "<rover> <args> <redirect>"` and returns the exit code and the captured stream.
-std::pair<int, std::string> capture(const std::string& args, const std::string& redirect) {
-  const std::string command = std::string("'") + MER_ROVER_EXE + "' " + args + " " + redirect;
-  // Spawning the binary through the shell is the point of this test; the command is ours.
-  std::FILE* pipe = popen(command.c_str(), "r");  // NOLINT(cert-env33-c)
-  if (pipe == nullptr) return {-1, {}};
-  std::string text;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-}
-
-// Runs rover twice (it is deterministic), once per stream, so stdout and stderr stay apart.
-RoverResult rover(const std::string& args) {
-  const auto [code, out] = capture(args, "2>/dev/null");
-  const auto [code_again, err] = capture(args, "2>&1 >/dev/null");
-  EXPECT_EQ(code, code_again) << "rover " << args << " is not deterministic";
-  return {code, out, err};
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> result;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) result.push_back(line);
-  return result;
-}
-
-std::vector<std::string> words(const std::string& line) {
-  std::vector<std::string> result;
-  std::istringstream in(line);
-  for (std::string word; in >> word;) result.push_back(word);
-  return result;
-}
-
-// The table row of `rover params` whose first column is `name`, split on whitespace.
-std::vector<std::string> param_row(const std::string& table, const std::string& name) {
-  for (const std::string& line : lines(table)) {
-    std::vector<std::string> w = words(line);
-    if (!w.empty() && w[0] == name) return w;
-  }
-  return {};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using namespace mer::test::cli;
 
 TEST(RoverCli, VersionPrintsProjectVersion) {
   const RoverResult r = rover("--version");
@@ -94,7 +38,7 @@ TEST(RoverCli, HelpListsSubcommands) {
 }
 
 TEST(RoverCli, EverySubcommandHasHelp) {
-  for (const std::string sub : {"params", "drive", "kernel-demo"}) {
+  for (const std::string sub : {"params", "drive", "stereo", "kernel-demo"}) {
     const RoverResult r = rover(sub + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_EQ(r.out.rfind("usage: rover " + sub, 0), 0U) << sub << ":\n" << r.out;

@@ -1,8 +1,8 @@
 # Platform tests: DRIVE's kinematics and look-up tables (unit), and their laws (property).
 mer_add_gtest(platform_unit_test LABELS unit
   SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp camera_model_test.cpp
-  camera_rig_test.cpp
-  LIBS mer_platform)
+  camera_rig_test.cpp camera_model_json_test.cpp
+  LIBS mer_platform mer_camera_json)
 
 # Law tests, built like mer_add_gtest plus a fixed rapidcheck seed so every ctest run checks the
 # same cases (as tests/kernel/property does). More cases, another seed, or a replay:

@@ -133,20 +133,31 @@ struct MapGeometry {
 inline constexpr std::array<const char*, 4> kOutputFileNames = {"report.json", "telemetry.csv",
                                                                 "map.png", "report.html"};
 
-// Writes the four files into dir (created, with parents, if needed).
-//
-// Guarantee: everything is rendered in memory first, then written and fsync'ed into a fresh
-// temporary directory next to dir (same parent, so same filesystem: "<parent>/.<name>.tmp-XXXXXX"),
-// then each file is rename(2)d into dir. Each rename is atomic, so no file in dir is ever
-// half-written. Every check that can fail (rendering, mkdir, writing, targets that are not
-// regular files) happens before the first rename, and an existing older file is hard-linked
-// aside first; if a rename still fails, the files already renamed are rolled back (old ones
-// restored, new ones removed), so dir ends with either the complete new set or what it had
-// before (only a failure of the rollback itself, reported in the message, can leave a mix).
-// The temporary directory is removed on every path. Other files in dir are left alone.
-// The error message names the path concerned and the OS reason (strerror).
+// Writes the four files into dir (created, with parents, if needed), by write_files_atomically.
 [[nodiscard]] tl::expected<void, std::string> write_outputs(const RunRecord& run,
                                                             const Terrain& terrain,
                                                             const std::filesystem::path& dir);
+
+// One output file: its name inside the output directory and its bytes.
+struct OutputFile {
+  std::string name;
+  std::string contents;
+};
+
+// Writes files into dir (created, with parents, if needed). Used by `rover drive` and
+// `rover stereo`.
+//
+// Guarantee: the caller renders everything in memory first; the files are written and
+// fsync'ed into a fresh temporary directory next to dir (same parent, so same filesystem:
+// "<parent>/.<name>.tmp-XXXXXX"), then each is rename(2)d into dir. Each rename is atomic, so
+// no file in dir is ever half-written. Every check that can fail (mkdir, writing, targets that
+// are not regular files) happens before the first rename, and an existing older file is
+// hard-linked aside first; if a rename still fails, the files already renamed are rolled back
+// (old ones restored, new ones removed), so dir ends with either the complete new set or what it
+// had before (only a failure of the rollback itself, reported in the message, can leave a mix).
+// The temporary directory is removed on every path. Other files in dir are left alone.
+// The error message names the path concerned and the OS reason (strerror).
+[[nodiscard]] tl::expected<void, std::string> write_files_atomically(
+    const std::filesystem::path& dir, std::span<const OutputFile> files);
 
 }  // namespace mer::sim
