@@ -21,3 +21,18 @@ gtest_discover_tests(autonomy_path_selection_law_test
 mer_add_gtest(autonomy_stereo_test LABELS unit
   SOURCES stereo_test.cpp
   LIBS mer_autonomy mer_platform)
+
+# Middlebury v2 (label `stereo`): ours and cv::StereoBM (OpenCV's own test settings) in the same
+# test; OpenCV's regression bounds asserted, and ours more accurate at StereoBM's density. Needs
+# the data set; MER_MIDDLEBURY_DIR points at it (README: "Test data").
+set(MER_MIDDLEBURY_DIR "/work/shared/data/middlebury-v2" CACHE PATH
+    "Middlebury v2 stereo data (tsukuba, venus, teddy, cones) for the stereo accuracy test")
+if(EXISTS "${MER_MIDDLEBURY_DIR}/cones/imL.png")
+  mer_add_gtest(autonomy_stereo_middlebury_test LABELS stereo
+    SOURCES stereo_middlebury_test.cpp
+    LIBS mer_autonomy mer_autonomy_opencv opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
+  target_compile_definitions(autonomy_stereo_middlebury_test PRIVATE
+                             MER_MIDDLEBURY_DIR="${MER_MIDDLEBURY_DIR}")
+else()
+  message(WARNING "Middlebury data not found in ${MER_MIDDLEBURY_DIR}: the stereo accuracy test is not registered")
+endif()
