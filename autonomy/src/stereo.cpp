@@ -1040,7 +1040,7 @@ void StereoPipeline::State::triangulate(StereoResult& out) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       if (out.reason[i] != PixelReason::valid) continue;
-      const double d = out.disparity[i];
+      const auto d = static_cast<double>(out.disparity[i]);
       const double z = fb / d;
       const math::Vec3 p = m.c + z * (row_dir + (static_cast<double>(x) - hc) * h_step);
       if (mask_on) {

@@ -69,8 +69,14 @@ constexpr int kLanes = 8;
 }  // namespace sse2
 
 // ---- AVX2: 16 lanes -------------------------------------------------------------------------
+// Every function from here to the matching pop is compiled for AVX2 (GCC and clang spell it
+// differently); only correlate_row_avx2 is called from outside, and only on an AVX2 CPU.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 namespace avx2 {
 
 using Vec = __m256i;
@@ -116,7 +122,11 @@ constexpr int kLanes = 16;
 }  // namespace avx2
 
 void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(row); }
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 void correlate_row_baseline(const CorrelatorRow& row) noexcept { sse2::kernel_row(row); }
 

@@ -36,3 +36,5 @@ if(EXISTS "${MER_MIDDLEBURY_DIR}/cones/imL.png")
 else()
   message(WARNING "Middlebury data not found in ${MER_MIDDLEBURY_DIR}: the stereo accuracy test is not registered")
 endif()
+
+add_subdirectory(fuzz)
