@@ -13,3 +13,11 @@ mer_strict_flags(kernel_bench)
 add_executable(physics_bench physics_bench.cpp)
 target_link_libraries(physics_bench PRIVATE mer_sim_physics benchmark::benchmark)
 mer_strict_flags(physics_bench)
+
+# stereo_bench: the MER stereo pipeline against cv::StereoBM (one thread) in the same run, as a
+# ratio, and per stage. Builds its pairs with the tests' synthetic scenes (tests/autonomy).
+add_executable(stereo_bench stereo_bench.cpp)
+target_include_directories(stereo_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/autonomy)
+target_link_libraries(stereo_bench PRIVATE mer_autonomy mer_autonomy_opencv mer_platform opencv_core
+                      opencv_calib3d benchmark::benchmark)
+mer_strict_flags(stereo_bench)

@@ -111,23 +111,56 @@ tl::expected<platform::LinearPair, StereoFailure> aligned_pair(const StereoCamer
 
 // ---- image stages ----------------------------------------------------------------------------
 
+// k×k box mean, rounded: (Σ + k²/2) / k². The k rows are summed into a uint16 row first (≤ 64 ×
+// 255 fits), then groups of k columns; for k = 2, 4, 8 the division is a shift.
+template <int K>
+void box_downsample_fixed(GrayView in, GrayImage& out, std::vector<std::uint16_t>& acc) {
+  const int w = in.width / K;
+  const int h = in.height / K;
+  constexpr int kShift = K == 2 ? 2 : (K == 4 ? 4 : 6);
+  constexpr unsigned kHalf = (K * K) / 2;
+  std::uint16_t* __restrict sum = acc.data();
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* __restrict r0 = in.row(y * K);
+    for (int x = 0; x < w * K; ++x) sum[x] = r0[x];
+    for (int dy = 1; dy < K; ++dy) {
+      const std::uint8_t* __restrict r = in.row(y * K + dy);
+      for (int x = 0; x < w * K; ++x) sum[x] = static_cast<std::uint16_t>(sum[x] + r[x]);
+    }
+    std::uint8_t* __restrict o = out.row(y);
+    for (int x = 0; x < w; ++x) {
+      unsigned s = 0;
+      for (int dx = 0; dx < K; ++dx) s += sum[x * K + dx];
+      o[x] = static_cast<std::uint8_t>((s + kHalf) >> kShift);
+    }
+  }
+}
+
 void box_downsample(GrayView in, int k, GrayImage& out, std::vector<std::uint16_t>& acc) {
   const int w = in.width / k;
   const int h = in.height / k;
   out.resize(w, h);
-  const int kk = k * k;
   acc.assign(static_cast<std::size_t>(in.width), 0);
+  switch (k) {
+    case 2: box_downsample_fixed<2>(in, out, acc); return;
+    case 4: box_downsample_fixed<4>(in, out, acc); return;
+    case 8: box_downsample_fixed<8>(in, out, acc); return;
+    default: break;
+  }
+  const auto kk = static_cast<unsigned>(k * k);
   for (int y = 0; y < h; ++y) {
     std::fill(acc.begin(), acc.end(), std::uint16_t{0});
     for (int dy = 0; dy < k; ++dy) {
       const std::uint8_t* row = in.row(y * k + dy);
-      for (int x = 0; x < in.width; ++x) acc[static_cast<std::size_t>(x)] = static_cast<std::uint16_t>(acc[static_cast<std::size_t>(x)] + row[x]);
+      for (int x = 0; x < in.width; ++x) {
+        acc[static_cast<std::size_t>(x)] = static_cast<std::uint16_t>(acc[static_cast<std::size_t>(x)] + row[x]);
+      }
     }
     std::uint8_t* o = out.row(y);
     for (int x = 0; x < w; ++x) {
       unsigned s = 0;
       for (int dx = 0; dx < k; ++dx) s += acc[static_cast<std::size_t>(x * k + dx)];
-      o[x] = static_cast<std::uint8_t>((s + static_cast<unsigned>(kk / 2)) / static_cast<unsigned>(kk));
+      o[x] = static_cast<std::uint8_t>((s + kk / 2) / kk);
     }
   }
 }
@@ -1035,6 +1068,16 @@ void StereoPipeline::State::triangulate(StereoResult& out) {
   const math::Vec3 v_step = (m.v - vc * m.a) / (f * f);
   const double fb = f * pair->baseline_m;
   const bool mask_on = params.enabled(StereoFilter::moving_mask);
+  // The box around all the wheels' volumes: a point outside it needs no cylinder test.
+  double box_x0 = 1e300, box_x1 = -1e300, box_y0 = 1e300, box_y1 = -1e300, box_z0 = 1e300, box_z1 = -1e300;
+  for (const platform::WheelSweptVolume& v : wheels) {
+    box_x0 = std::min(box_x0, v.x_m - v.radius_m);
+    box_x1 = std::max(box_x1, v.x_m + v.radius_m);
+    box_y0 = std::min(box_y0, v.y_m - v.radius_m);
+    box_y1 = std::max(box_y1, v.y_m + v.radius_m);
+    box_z0 = std::min(box_z0, v.z_min_m);
+    box_z1 = std::max(box_z1, v.z_max_m);
+  }
   for (int y = 0; y < h; ++y) {
     const math::Vec3 row_dir = m.a + (static_cast<double>(y) - vc) * v_step;
     for (int x = 0; x < w; ++x) {
@@ -1043,7 +1086,9 @@ void StereoPipeline::State::triangulate(StereoResult& out) {
       const auto d = static_cast<double>(out.disparity[i]);
       const double z = fb / d;
       const math::Vec3 p = m.c + z * (row_dir + (static_cast<double>(x) - hc) * h_step);
-      if (mask_on) {
+      const bool near_wheels = p.x() >= box_x0 && p.x() <= box_x1 && p.y() >= box_y0 && p.y() <= box_y1 &&
+                               p.z() >= box_z0 && p.z() <= box_z1;
+      if (mask_on && near_wheels) {
         bool inside = false;
         for (const platform::WheelSweptVolume& v : wheels) {
           const double dx = p.x() - v.x_m;

@@ -38,3 +38,14 @@ else()
 endif()
 
 add_subdirectory(fuzz)
+
+# Stereo laws (property): a known disparity anywhere in any range, any window, both kernels.
+#   RC_PARAMS="seed=7 max_success=500" <build>/tests/autonomy/autonomy_stereo_law_test
+add_executable(autonomy_stereo_law_test stereo_law_test.cpp)
+target_link_libraries(autonomy_stereo_law_test PRIVATE mer_autonomy rapidcheck_gtest rapidcheck
+                      GTest::gtest_main)
+mer_strict_flags(autonomy_stereo_law_test)
+gtest_discover_tests(autonomy_stereo_law_test
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS property
+             ENVIRONMENT "RC_PARAMS=seed=2005 max_success=100")
