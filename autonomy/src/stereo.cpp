@@ -189,26 +189,21 @@ Moments moments(const std::array<std::uint32_t, 256>& hist, const std::array<std
   return Moments{mean, std::sqrt(std::max(0.0, s2 / n - mean * mean))};
 }
 
+// The histogram of every other pixel of every other row (the brightness statistics need no
+// more), into two interleaved sub-histograms so equal neighbours do not wait on each other.
 void histogram(const GrayImage& img, const std::vector<std::uint8_t>* sourced,
                std::array<std::uint32_t, 256>& hist) {
-  // Four interleaved sub-histograms: consecutive equal pixels do not wait on each other.
-  std::array<std::array<std::uint32_t, 256>, 4> sub{};
-  const std::uint8_t* p = img.data();
-  const std::size_t n = img.size();
-  if (sourced == nullptr) {
-    std::size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-      ++sub[0][p[i]];
-      ++sub[1][p[i + 1]];
-      ++sub[2][p[i + 2]];
-      ++sub[3][p[i + 3]];
+  std::array<std::array<std::uint32_t, 256>, 2> sub{};
+  const int w = img.width();
+  for (int y = 0; y < img.height(); y += 2) {
+    const std::uint8_t* p = img.row(y);
+    const std::uint8_t* m = sourced == nullptr ? nullptr : sourced->data() + static_cast<std::ptrdiff_t>(y) * w;
+    for (int x = 0; x < w; x += 2) {
+      const unsigned keep = m == nullptr || m[x] != 0 ? 1U : 0U;
+      sub[static_cast<std::size_t>((x >> 1) & 1)][p[x]] += keep;
     }
-    for (; i < n; ++i) ++sub[0][p[i]];
-  } else {
-    const std::uint8_t* m = sourced->data();
-    for (std::size_t i = 0; i < n; ++i) sub[i & 3U][p[i]] += m[i] != 0 ? 1U : 0U;
   }
-  for (std::size_t v = 0; v < 256; ++v) hist[v] = sub[0][v] + sub[1][v] + sub[2][v] + sub[3][v];
+  for (std::size_t v = 0; v < 256; ++v) hist[v] = sub[0][v] + sub[1][v];
 }
 
 void apply_lut(GrayImage& img, const std::array<std::uint8_t, 256>& lut) {
@@ -328,6 +323,74 @@ void window_ok(const std::vector<std::uint8_t>& mask, int w, int h, int r, std::
       const std::int32_t s = at(x + r + 1, y + r + 1) - at(x - r, y + r + 1) - at(x + r + 1, y - r) + at(x - r, y - r);
       out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = s == full ? 1 : 0;
     }
+  }
+}
+
+struct ClassifyInputs {
+  std::size_t x_from, x_to;
+  int d_min, last, min_curv, tol;
+  unsigned enabled_bits;
+  bool border_on, subpixel;
+};
+
+// The per-pixel filters of one correlated row (border, fixed mask, flat, range edge, ambiguity,
+// curvature, LRLOS): each verdict a bit in filter order, the reason the first set bit. Pointers are
+// __restrict parameters and the body is bitwise & and | on 0/1 integers (no && or ||): no
+// branches and no aliasing checks, so GCC vectorises it. `why` is the row's reasons (0 = valid);
+// ref/num/den/id carry the sub-pixel step to the float loop that follows.
+void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, const std::uint8_t* __restrict fm,
+                  const std::uint16_t* __restrict bi, const std::uint16_t* __restrict bc,
+                  const std::uint16_t* __restrict cmv, const std::uint16_t* __restrict cpv,
+                  const std::uint16_t* __restrict amb, const std::uint16_t* __restrict rj,
+                  const std::uint8_t* __restrict rok, std::uint8_t* __restrict why, std::int32_t* __restrict ref,
+                  std::int32_t* __restrict num, std::int32_t* __restrict den, std::int32_t* __restrict id) {
+  const unsigned border_static = in.border_on ? 1U : 0U;
+  const unsigned refine_on = in.subpixel ? 1U : 0U;
+  const unsigned border_bit = 1U << index(StereoFilter::border);
+  const int last = in.last;
+  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
+    const int j = bi[x];
+    const unsigned none = static_cast<unsigned>(j == 0xFFFF);
+    const int c0 = bc[x];
+    const int cm = cmv[x];
+    const int cp = cpv[x];
+    const unsigned has_m = static_cast<unsigned>(j > 0) & static_cast<unsigned>(cm != kNoCost);
+    const unsigned has_p = static_cast<unsigned>(j < last) & static_cast<unsigned>(cp != kNoCost);
+    const int side = has_m != 0 ? cm : (has_p != 0 ? cp : c0);
+    const int curvature = (has_m & has_p) != 0 ? cm + cp - 2 * c0 : 2 * (side - c0);
+    const int lr = rj[x] - j;
+    const unsigned b_border = (border_static & static_cast<unsigned>(sb[x] != 0)) | none |
+                              static_cast<unsigned>(rok[x] == 0);
+    const unsigned b_mask = static_cast<unsigned>(fm[x] != 0);
+    const unsigned b_flat = (has_m & static_cast<unsigned>(cm == c0)) | (has_p & static_cast<unsigned>(cp == c0));
+    const unsigned b_edge = static_cast<unsigned>(j == 0) | static_cast<unsigned>(j == last);
+    const unsigned b_amb = static_cast<unsigned>(amb[x] != 0);
+    const unsigned b_curv = static_cast<unsigned>(curvature < in.min_curv);
+    const unsigned b_lr = static_cast<unsigned>(lr > in.tol) | static_cast<unsigned>(lr < -in.tol);
+    unsigned bits = (b_border << index(StereoFilter::border)) | (b_mask << index(StereoFilter::fixed_mask)) |
+                    (b_flat << index(StereoFilter::flat)) | (b_edge << index(StereoFilter::range_edge)) |
+                    (b_amb << index(StereoFilter::ambiguity)) | (b_curv << index(StereoFilter::curvature)) |
+                    (b_lr << index(StereoFilter::lrlos));
+    // Disabled filters pass; a pixel with no candidate at all is border even with the filter
+    // off, and nothing else.
+    bits &= in.enabled_bits | border_bit;
+    bits = none != 0 ? border_bit : bits;
+    // The lowest set bit's filter index + 1 (0: valid): selects from the last per-pixel filter
+    // to the first (written out: a loop here would stop the vectoriser).
+    static_assert(index(StereoFilter::lrlos) == 6, "the per-pixel filters are the first seven");
+    unsigned code = 0;
+    code = (bits & (1U << 6U)) != 0 ? 7U : code;
+    code = (bits & (1U << 5U)) != 0 ? 6U : code;
+    code = (bits & (1U << 4U)) != 0 ? 5U : code;
+    code = (bits & (1U << 3U)) != 0 ? 4U : code;
+    code = (bits & (1U << 2U)) != 0 ? 3U : code;
+    code = (bits & (1U << 1U)) != 0 ? 2U : code;
+    code = (bits & 1U) != 0 ? 1U : code;
+    why[x] = static_cast<std::uint8_t>(code);
+    ref[x] = static_cast<std::int32_t>(refine_on & has_m & has_p & static_cast<unsigned>(curvature > 0));
+    num[x] = cm - cp;
+    den[x] = 2 * std::max(curvature, 1);
+    id[x] = in.d_min + j * static_cast<int>(1U - none);
   }
 }
 
@@ -488,9 +551,12 @@ struct StereoPipeline::State {
       cost_plus, ambiguous, right_cost, right_index, right_scratch;
   std::vector<detail::VectorBlock> vectors;
   std::vector<std::int32_t> labels, parent, region_size;
+  std::vector<std::uint8_t> link_left, link_up;
   std::vector<float> support;                   // overhang: per column, the last kept disparities
   std::vector<float> support_row;
-  std::vector<float> refine, numerator, denominator, integer_d;  // per row of the correlator
+  std::vector<std::int32_t> refine, numerator, denominator, integer_d;  // per row of the correlator
+  std::vector<std::uint16_t> right_j;
+  std::vector<std::uint8_t> right_ok;
   std::vector<std::uint32_t> push_mask;
 
   tl::expected<void, StereoFailure> prepare(int w, int h);
@@ -873,63 +939,44 @@ void StereoPipeline::State::correlate(StereoResult& out) {
                                StereoFilter::lrlos}) {
     if (params.enabled(f)) enabled_bits |= 1U << index(f);
   }
-  const unsigned border_bit = 1U << index(StereoFilter::border);
-  const unsigned mask_bit = 1U << index(StereoFilter::fixed_mask);
-  const unsigned edge_bit = 1U << index(StereoFilter::range_edge);
-  const unsigned flat_bit = 1U << index(StereoFilter::flat);
-  const unsigned ambiguity_bit = 1U << index(StereoFilter::ambiguity);
-  const unsigned curvature_bit = 1U << index(StereoFilter::curvature);
-  const unsigned lrlos_bit = 1U << index(StereoFilter::lrlos);
   const bool subpixel = params.subpixel;
   const int min_curv = params.min_curvature;
   const int tol = params.lrlos_tolerance_px;
   const int last = d_count - 1;
   const bool check_right_window = border_on && remap_right.has_value();
-  for (auto* v : {&refine, &numerator, &denominator, &integer_d}) v->assign(uw, 0.0F);
+  for (auto* v : {&refine, &numerator, &denominator, &integer_d}) v->assign(uw, 0);
+  right_j.assign(uw, 0);
+  right_ok.assign(uw, 1);
   for (int y = r; y < h - r; ++y) {
     row.y = y;
     row.first = y == r;
     kernel(row);
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    const int x_from = std::max(r + d_min, row.analyse_from);
-    for (int x = x_from; x < w - r; ++x) {
-      const auto ux = static_cast<std::size_t>(x);
-      const std::size_t i = base + ux;
-      const int j = best_index[ux];
-      // The static border (with the filter on), or no candidate at all: border.
-      if ((border_on && static_border[i] != 0) || j == 0xFFFF) continue;
-      const int d = d_min + j;
-      const int c0 = best_cost[ux];
-      const int cm = cost_minus[ux];
-      const int cp = cost_plus[ux];
-      const bool has_m = j > 0 && cm != kNoCost;
-      const bool has_p = j < last && cp != kNoCost;
-      const int curvature = has_m && has_p ? cm + cp - 2 * c0 : 2 * ((has_m ? cm : has_p ? cp : c0) - c0);
-      const int right_j = right_index[static_cast<std::size_t>(x - d)];
-      unsigned bits = 0;
-      bits |= (check_right_window && right_window_ok[i - static_cast<std::size_t>(d)] == 0) ? border_bit : 0U;
-      bits |= fixed_mask[i] != 0 ? mask_bit : 0U;
-      bits |= (j == 0 || j == last) ? edge_bit : 0U;
-      bits |= ((has_m && cm == c0) || (has_p && cp == c0)) ? flat_bit : 0U;
-      bits |= ambiguous[ux] != 0 ? ambiguity_bit : 0U;
-      bits |= curvature < min_curv ? curvature_bit : 0U;
-      bits |= std::abs(right_j - j) > tol ? lrlos_bit : 0U;
-      bits &= enabled_bits;
-      out.reason[i] = static_cast<PixelReason>(bits != 0 ? std::countr_zero(bits) + 1 : 0);
-      // The parabola's offset, applied below only where valid and refinable.
-      refine[ux] = (subpixel && has_m && has_p && curvature > 0) ? 1.0F : 0.0F;
-      numerator[ux] = static_cast<float>(cm - cp);
-      denominator[ux] = static_cast<float>(2 * std::max(curvature, 1));
-      integer_d[ux] = static_cast<float>(d);
+    const auto x_from = static_cast<std::size_t>(std::max(r + d_min, row.analyse_from));
+    const auto x_to = static_cast<std::size_t>(w - r);
+    // 1. The right eye's verdicts at x − d (gathers: the one scalar loop).
+    for (std::size_t x = x_from; x < x_to; ++x) {
+      const unsigned j = best_index[x];
+      const std::size_t d = j == 0xFFFF ? 0U : static_cast<std::size_t>(d_min) + j;
+      right_j[x] = right_index[x - d];
+      right_ok[x] = check_right_window ? right_window_ok[base + x - d] : std::uint8_t{1};
     }
+    // 2. Every filter's verdict as a bit, in filter order; the first set bit names the reason.
+    std::uint8_t* why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+    classify_row(ClassifyInputs{x_from, x_to, d_min, last, min_curv, tol, enabled_bits, border_on, subpixel},
+                 static_border.data() + base, fixed_mask.data() + base, best_index.data(), best_cost.data(),
+                 cost_minus.data(), cost_plus.data(), ambiguous.data(), right_j.data(), right_ok.data(), why,
+                 refine.data(), numerator.data(), denominator.data(), integer_d.data());
+    const std::int32_t* ref = refine.data();
+    const std::int32_t* num = numerator.data();
+    const std::int32_t* den = denominator.data();
+    const std::int32_t* id = integer_d.data();
     // Disparities of the row, vectorised: d + clamp(δ, ±½) where refinable, NaN where rejected.
     float* __restrict disp = out.disparity.data() + base;
-    const PixelReason* __restrict why = out.reason.data() + base;
-    for (int x = x_from; x < w - r; ++x) {
-      const auto ux = static_cast<std::size_t>(x);
-      const float delta = std::clamp(numerator[ux] / denominator[ux], -0.5F, 0.5F);
-      const float value = integer_d[ux] + refine[ux] * delta;
-      disp[ux] = why[ux] == PixelReason::valid ? value : kNaN;
+    for (std::size_t x = x_from; x < x_to; ++x) {
+      const float delta = std::clamp(static_cast<float>(num[x]) / static_cast<float>(den[x]), -0.5F, 0.5F);
+      const float value = static_cast<float>(id[x]) + (ref[x] != 0 ? delta : 0.0F);
+      disp[x] = why[x] == 0 ? value : kNaN;
     }
   }
 }
@@ -989,50 +1036,63 @@ void StereoPipeline::State::overhang(StereoResult& out) {
 }
 
 // Connected regions of valid pixels (4-neighbours whose disparities differ by ≤ blob_step_px);
-// regions smaller than blob_min_px are removed. One labelling pass with provisional labels and an
-// equivalence table whose parents always point to smaller labels, then one pass to count and one
-// to remove: labels do not depend on anything but the image.
+// regions smaller than blob_min_px are removed. Per row, the horizontal and vertical links are
+// computed first (loops that vectorise); then runs of linked pixels take one provisional label
+// each, runs are united with the runs above them through an equivalence table whose parents
+// always point to smaller labels, and one pass resolves every label to its root: the labels
+// depend on nothing but the image.
 void StereoPipeline::State::blob(StereoResult& out) {
   const int w = width;
   const int h = height;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const auto uw = static_cast<std::size_t>(w);
+  const std::size_t n = uw * static_cast<std::size_t>(h);
   labels.assign(n, -1);
   parent.clear();
+  link_left.resize(uw);
+  link_up.resize(uw);
   const auto step = static_cast<float>(params.blob_step_px);
   const auto root = [&](std::int32_t l) {
     while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
     return l;
   };
+  const float* disp = out.disparity.data();
   for (int y = 0; y < h; ++y) {
-    const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = base + static_cast<std::size_t>(x);
-      if (out.reason[i] != PixelReason::valid) continue;
-      const float d = out.disparity[i];
-      const bool left = x > 0 && labels[i - 1] >= 0 && std::abs(out.disparity[i - 1] - d) <= step;
-      const std::size_t up = i - static_cast<std::size_t>(w);
-      const bool above = y > 0 && labels[up] >= 0 && std::abs(out.disparity[up] - d) <= step;
-      std::int32_t label = 0;
-      if (left) {
-        label = labels[i - 1];
-        if (above && labels[up] != label) {
-          const std::int32_t a = root(label);
-          const std::int32_t b = root(labels[up]);
+    const std::size_t base = static_cast<std::size_t>(y) * uw;
+    const float* __restrict d = disp + base;
+    std::uint8_t* __restrict left = link_left.data();
+    std::uint8_t* __restrict up = link_up.data();
+    // NaN (no disparity) fails every comparison, so a link needs two valid pixels.
+    left[0] = 0;
+    for (std::size_t x = 1; x < uw; ++x) left[x] = std::abs(d[x] - d[x - 1]) <= step ? 1 : 0;
+    if (y == 0) {
+      for (std::size_t x = 0; x < uw; ++x) up[x] = 0;
+    } else {
+      const float* __restrict above = d - uw;
+      for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
+    }
+    std::int32_t current = -1;
+    std::int32_t last_above = -1;
+    for (std::size_t x = 0; x < uw; ++x) {
+      if (std::isnan(d[x])) continue;
+      if (left[x] == 0) {  // a new run
+        current = static_cast<std::int32_t>(parent.size());
+        parent.push_back(current);
+        last_above = -1;
+      }
+      labels[base + x] = current;
+      if (up[x] != 0) {
+        const std::int32_t above = labels[base + x - uw];
+        if (above != last_above) {
+          last_above = above;
+          const std::int32_t a = root(current);
+          const std::int32_t b = root(above);
           if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
         }
-      } else if (above) {
-        label = labels[up];
-      } else {
-        label = static_cast<std::int32_t>(parent.size());
-        parent.push_back(label);
       }
-      labels[i] = label;
     }
   }
   // Parents point to smaller labels, so one ascending pass resolves every label to its root.
-  for (std::size_t l = 0; l < parent.size(); ++l) {
-    parent[l] = parent[static_cast<std::size_t>(parent[l])];
-  }
+  for (std::size_t l = 0; l < parent.size(); ++l) parent[l] = parent[static_cast<std::size_t>(parent[l])];
   region_size.assign(parent.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (labels[i] >= 0) ++region_size[static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])])];

@@ -50,11 +50,18 @@ constexpr int kLanes = 8;
   return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b));
 }
 [[gnu::always_inline]] inline unsigned movemask(Vec v) { return static_cast<unsigned>(_mm_movemask_epi8(v)); }
-[[gnu::always_inline]] inline std::uint16_t hmin(Vec v) {
-  v = min_u16(v, _mm_srli_si128(v, 8));
-  v = min_u16(v, _mm_srli_si128(v, 4));
-  v = min_u16(v, _mm_srli_si128(v, 2));
+[[gnu::always_inline]] inline Vec min_all_lanes(Vec v) {
+  v = min_u16(v, _mm_shuffle_epi32(v, 0x4E));                                  // 64-bit halves
+  v = min_u16(v, _mm_shuffle_epi32(v, 0xB1));                                  // 32-bit pairs
+  return min_u16(v, _mm_shufflehi_epi16(_mm_shufflelo_epi16(v, 0xB1), 0xB1));  // 16-bit pairs
+}
+[[gnu::always_inline]] inline std::uint16_t first_lane(Vec v) {
   return static_cast<std::uint16_t>(_mm_extract_epi16(v, 0));
+}
+[[gnu::always_inline]] inline Vec uniqueness_threshold(Vec b, Vec q) {
+  // (b·q) >> 8 from the 32-bit product's halves; fits 16 bits since q ≤ 256.
+  const Vec scaled = _mm_or_si128(_mm_slli_epi16(_mm_mulhi_epu16(b, q), 8), _mm_srli_epi16(_mm_mullo_epi16(b, q), 8));
+  return _mm_adds_epu16(b, scaled);
 }
 [[gnu::always_inline]] inline Vec lane_ramp() { return _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7); }
 [[gnu::always_inline]] inline Vec shift_up(Vec v, Vec below) {
@@ -102,9 +109,19 @@ constexpr int kLanes = 16;
 [[gnu::always_inline]] inline Vec eq(Vec a, Vec b) { return _mm256_cmpeq_epi16(a, b); }
 [[gnu::always_inline]] inline Vec blend(Vec mask, Vec a, Vec b) { return _mm256_blendv_epi8(b, a, mask); }
 [[gnu::always_inline]] inline unsigned movemask(Vec v) { return static_cast<unsigned>(_mm256_movemask_epi8(v)); }
-[[gnu::always_inline]] inline std::uint16_t hmin(Vec v) {
-  const __m128i m = _mm_min_epu16(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
-  return static_cast<std::uint16_t>(_mm_extract_epi16(_mm_minpos_epu16(m), 0));
+[[gnu::always_inline]] inline Vec min_all_lanes(Vec v) {
+  v = min_u16(v, _mm256_permute2x128_si256(v, v, 0x01));  // 128-bit halves
+  v = min_u16(v, _mm256_shuffle_epi32(v, 0x4E));          // 64-bit halves
+  v = min_u16(v, _mm256_shuffle_epi32(v, 0xB1));          // 32-bit pairs
+  return min_u16(v, _mm256_shufflehi_epi16(_mm256_shufflelo_epi16(v, 0xB1), 0xB1));
+}
+[[gnu::always_inline]] inline std::uint16_t first_lane(Vec v) {
+  return static_cast<std::uint16_t>(_mm256_extract_epi16(v, 0));
+}
+[[gnu::always_inline]] inline Vec uniqueness_threshold(Vec b, Vec q) {
+  const Vec scaled = _mm256_or_si256(_mm256_slli_epi16(_mm256_mulhi_epu16(b, q), 8),
+                                     _mm256_srli_epi16(_mm256_mullo_epi16(b, q), 8));
+  return _mm256_adds_epu16(b, scaled);
 }
 [[gnu::always_inline]] inline Vec lane_ramp() {
   return _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);

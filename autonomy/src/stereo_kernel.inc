@@ -8,7 +8,9 @@
 //   min_u16 absdiff bor eq            unsigned min, |a − b|, or, equality mask (all ones)
 //   blend(mask, a, b)                 mask ? a : b, per lane
 //   movemask(v)                       one bit per byte (two per lane), lowest lane first
-//   hmin(v)                           the least lane, as a scalar
+//   min_all_lanes(v)                  the least lane, in every lane
+//   first_lane(v)                     lane 0, as a scalar
+//   uniqueness_threshold(b, q)        b + (b·q >> 8), saturating (q ≤ 256)
 //   lane_ramp()                       (0, 1, …, kLanes − 1)
 //   shift_up(v, below)                (below's last lane, v's lanes 0 … kLanes − 2): one lane up
 //   last_lane(v)                      lane kLanes − 1, as a scalar
@@ -56,7 +58,7 @@ template <int NV>
   };
   const auto words = static_cast<std::size_t>((2 * lanes + 63) / 64);
   const bool uniqueness = a.uniqueness_q8 >= 0;
-  const auto q = static_cast<std::uint32_t>(uniqueness ? a.uniqueness_q8 : 0);
+  const Vec qv = splat(static_cast<std::uint16_t>(uniqueness ? a.uniqueness_q8 : 0));
   std::uint16_t* const cost = a.cost_scratch;  // this pixel's masked costs, for scalar reads
   Vec curve[kFixed ? static_cast<std::size_t>(NV) : 1U];  // … and in registers (fixed NV)  NOLINT(cppcoreguidelines-avoid-c-arrays,modernize-avoid-c-arrays)
   for (Vec& c : curve) c = splat(0);
@@ -102,7 +104,11 @@ template <int NV>
       }
     }
     if (!analyse) continue;
-    const std::uint16_t best = hmin(vmin);
+    // The least cost in every lane, and the uniqueness threshold min(best + best·q/256, 0xFFFE),
+    // computed in the vector registers (no round trip through a scalar on the critical path).
+    const Vec bv = min_all_lanes(vmin);
+    const Vec tv = min_u16(uniqueness_threshold(bv, qv), splat(0xFFFE));
+    const std::uint16_t best = first_lane(bv);
     if (best == 0xFFFF) {
       a.best_index[x] = 0xFFFF;
       continue;
@@ -110,9 +116,6 @@ template <int NV>
     // Lane masks, two bits per lane (movemask's bytes): lanes at the minimum and, for the
     // uniqueness test, lanes within the margin of it. Up to 64 lanes (every search range the
     // rover's cameras use) the masks live in registers; wider ranges take the general path.
-    const Vec bv = splat(best);
-    const std::uint32_t t32 = best + ((best * q) >> 8U);
-    const Vec tv = splat(static_cast<std::uint16_t>(t32 > 0xFFFEU ? 0xFFFEU : t32));
     int j = 0;
     bool ambiguous = false;
     if (lanes <= 64) {
