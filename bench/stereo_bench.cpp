@@ -9,6 +9,8 @@
 //   BM_OursPipeline_256/<simd>     the whole pipeline from the same rectified pair: photometric,
 //                                  x-Sobel prefilter, SAD + sub-pixel and every filter that
 //                                  applies without cameras (the overhang filter included)
+//   BM_OursPipeline_256_NoBlobOverhang/avx2  the same without blob and overhang (what StereoBM
+//                                  does by default, plus LRLOS)
 //   BM_OursMerPipeline_1024/<simd> the whole MER pipeline from raw 1024² NAVCAM images: 4×4
 //                                  downsampling, rectification through the linearized CAHVOR
 //                                  pair, …, triangulation and the moving vehicle mask; the
@@ -133,6 +135,22 @@ void BM_OursPipeline_256(benchmark::State& state) {
   run_pipeline(state, p, setup, pair.left.view(), pair.right.view());
 }
 BENCHMARK(BM_OursPipeline_256)->ArgName("avx2")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same without the two filters StereoBM does not run by default (blob ~ its speckle filter,
+// and overhang): what the pipeline costs doing what StereoBM does, plus LRLOS.
+void BM_OursPipeline_256_NoBlobOverhang(benchmark::State& state) {
+  if (skip_without_avx2(state)) return;
+  autonomy::StereoParams p = autonomy::StereoParams::from(platform::ParamSet::for_profile(platform::Profile::spirit));
+  p.downsample = 1;
+  p.enable(autonomy::StereoFilter::blob, false);
+  p.enable(autonomy::StereoFilter::overhang, false);
+  p.simd = path_of(state);
+  autonomy::StereoSetup setup;
+  setup.disparities = autonomy::DisparityRange{0, 31};
+  const test::Pair& pair = rectified_pair();
+  run_pipeline(state, p, setup, pair.left.view(), pair.right.view());
+}
+BENCHMARK(BM_OursPipeline_256_NoBlobOverhang)->ArgName("avx2")->Arg(1)->Unit(benchmark::kMillisecond);
 
 struct RawNavcam {
   platform::StereoRig rig;

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -32,27 +32,33 @@ tl::unexpected<StereoFailure> failure(StereoError code, std::string message) {
 
 std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
-using Clock = std::chrono::steady_clock;
+// The calling thread's CPU time (not wall time: on a shared machine the stage split stays
+// meaningful when the process waits for a core).
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
-// Adds the time since `start` to `times[stage]` (when timing) and restarts the clock.
+// Adds the CPU time since the last lap to `times[stage]` (when timing).
 class StageTimer {
  public:
   explicit StageTimer(StageTimes* times) : times_(times) {
     if (times_ != nullptr) {
       times_->seconds.fill(0.0);
-      start_ = Clock::now();
+      start_ = thread_cpu_seconds();
     }
   }
   void lap(StereoStage stage) {
     if (times_ == nullptr) return;
-    const Clock::time_point now = Clock::now();
-    times_->seconds[static_cast<std::size_t>(stage)] += std::chrono::duration<double>(now - start_).count();
+    const double now = thread_cpu_seconds();
+    times_->seconds[static_cast<std::size_t>(stage)] += now - start_;
     start_ = now;
   }
 
  private:
   StageTimes* times_;
-  Clock::time_point start_;
+  double start_ = 0.0;
 };
 
 tl::expected<void, StereoFailure> validate_params(const StereoParams& p) {

@@ -203,7 +203,8 @@ struct StereoResult {
   [[nodiscard]] bool valid(std::size_t i) const noexcept { return reason[i] == PixelReason::valid; }
 };
 
-// Seconds per stage of the last run (not part of the result: the result is deterministic).
+// CPU seconds of the calling thread per stage of the last run (not part of the result: the
+// result is deterministic).
 struct StageTimes {
   std::array<double, kStereoStageCount> seconds{};
 };
