@@ -57,6 +57,40 @@ struct StereoArgs {
   std::vector<std::pair<std::string, double>> params;
 };
 
+// One valued option (from "--flag value" or "--flag=value"); an error message or nothing.
+std::optional<std::string> apply_option(const std::string& f, std::string_view value, StereoArgs& a) {
+  const auto integer = [&](long min, std::optional<long>& into) -> std::optional<std::string> {
+    const auto v = parse_int(value);
+    if (!v || *v < min) return f + " '" + std::string(value) + "' must be a whole number >= " + std::to_string(min);
+    into = *v;
+    return std::nullopt;
+  };
+  if (f == "--max-disp") return integer(1, a.max_disp);
+  if (f == "--min-disp") return integer(0, a.min_disp);
+  if (f == "--window") return integer(3, a.window);
+  if (f == "--repeat") return integer(1, a.repeat);
+  if (f == "--downsample") return integer(1, a.downsample);
+  if (f == "--filters") a.filters = std::string(value);
+  if (f == "--mask") a.mask = std::string(value);
+  if (f == "--simd") a.simd = std::string(value);
+  if (f == "--out") {
+    if (value.empty()) return std::string("--out needs a directory");
+    a.out_dir = std::string(value);
+  }
+  if (f == "--profile") {
+    const auto p = platform::parse_profile(value);
+    if (!p) return "unknown profile '" + std::string(value) + "' (known: spirit, opportunity)";
+    a.profile = *p;
+  }
+  if (f == "--param") {
+    const auto eq = value.find('=');
+    const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(value.substr(eq + 1));
+    if (!num) return "--param '" + std::string(value) + "' is not NAME=NUMBER";
+    a.params.emplace_back(std::string(value.substr(0, eq)), *num);
+  }
+  return std::nullopt;
+}
+
 // "--flag value" or "--flag=value"; --models takes two values.
 std::optional<std::string> parse_args(Args args, StereoArgs& a) {
   static constexpr std::array<std::string_view, 11> kValued = {
@@ -88,40 +122,7 @@ std::optional<std::string> parse_args(Args args, StereoArgs& a) {
     } else {
       value = arg.substr(flag->size() + 1);
     }
-    const std::string f(*flag);
-    const auto integer = [&](long min, std::optional<long>& into) -> std::optional<std::string> {
-      const auto v = parse_int(value);
-      if (!v || *v < min) {
-        return f + " '" + std::string(value) + "' must be a whole number >= " + std::to_string(min);
-      }
-      into = *v;
-      return std::nullopt;
-    };
-    std::optional<std::string> err;
-    if (f == "--max-disp") err = integer(1, a.max_disp);
-    if (f == "--min-disp") err = integer(0, a.min_disp);
-    if (f == "--window") err = integer(3, a.window);
-    if (f == "--repeat") err = integer(1, a.repeat);
-    if (f == "--downsample") err = integer(1, a.downsample);
-    if (err) return err;
-    if (f == "--filters") a.filters = std::string(value);
-    if (f == "--mask") a.mask = std::string(value);
-    if (f == "--simd") a.simd = std::string(value);
-    if (f == "--out") {
-      if (value.empty()) return std::string("--out needs a directory");
-      a.out_dir = std::string(value);
-    }
-    if (f == "--profile") {
-      const auto p = platform::parse_profile(value);
-      if (!p) return "unknown profile '" + std::string(value) + "' (known: spirit, opportunity)";
-      a.profile = *p;
-    }
-    if (f == "--param") {
-      const auto eq = value.find('=');
-      const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(value.substr(eq + 1));
-      if (!num) return "--param '" + std::string(value) + "' is not NAME=NUMBER";
-      a.params.emplace_back(std::string(value.substr(0, eq)), *num);
-    }
+    if (auto err = apply_option(std::string(*flag), value, a)) return err;
   }
   if (a.images.size() != 2) {
     return "needs exactly two images, LEFT and RIGHT (got " + std::to_string(a.images.size()) + ")";
@@ -143,9 +144,13 @@ std::optional<std::string> apply_filters(const std::string& list, autonomy::Ster
     const std::string item = list.substr(start, comma - start);
     const auto f = autonomy::parse_stereo_filter(item);
     if (!f) {
-      std::string known;
-      for (const auto g : autonomy::kStereoFilters) known += (known.empty() ? "" : ", ") + std::string(autonomy::name(g));
-      return "--filters: unknown filter '" + item + "' (known: " + known + ", or all, none)";
+      std::string message = "--filters: unknown filter '" + item + "' (known: ";
+      for (const auto g : autonomy::kStereoFilters) {
+        message += autonomy::name(g);
+        message += ", ";
+      }
+      message += "or all, none)";
+      return message;
     }
     p.enable(*f, true);
     start = comma + 1;
@@ -155,121 +160,162 @@ std::optional<std::string> apply_filters(const std::string& list, autonomy::Ster
 
 double ms(double seconds) { return 1e3 * seconds; }
 
-int run_stereo(Args args) {
-  StereoArgs a;
-  if (auto err = parse_args(args, a)) return bad(*err);
+std::string size_of(const platform::GrayImage& img) {
+  return std::to_string(img.width()) + "x" + std::to_string(img.height());
+}
+
+// The pipeline's parameters: the profile, --param overrides, then the flags.
+tl::expected<autonomy::StereoParams, std::string> stereo_params(const StereoArgs& a) {
   platform::ParamSet params = platform::ParamSet::for_profile(a.profile);
   for (const auto& [n, v] : a.params) {
-    if (auto err = params.set(n, v)) return bad("--param: " + *err);
+    if (auto err = params.set(n, v)) return tl::unexpected("--param: " + *err);
   }
   autonomy::StereoParams p = autonomy::StereoParams::from(params);
   const bool with_models = a.left_model.has_value();
   p.downsample = a.downsample ? static_cast<int>(*a.downsample) : (with_models ? p.downsample : 1);
   if (a.window) p.window = static_cast<int>(*a.window);
   if (a.filters) {
-    if (auto err = apply_filters(*a.filters, p)) return bad(*err);
+    if (auto err = apply_filters(*a.filters, p)) return tl::unexpected(*err);
   }
-  if (a.simd) {
-    if (*a.simd == "baseline") {
-      p.simd = autonomy::SimdPath::baseline;
-    } else if (*a.simd == "avx2") {
-      if (!autonomy::avx2_available()) return bad("--simd avx2: this CPU has no AVX2");
-      p.simd = autonomy::SimdPath::avx2;
-    } else if (*a.simd != "auto") {
-      return bad("--simd '" + *a.simd + "' must be auto, baseline or avx2");
-    }
+  if (!a.simd || *a.simd == "auto") return p;
+  if (*a.simd == "baseline") {
+    p.simd = autonomy::SimdPath::baseline;
+  } else if (*a.simd == "avx2") {
+    if (!autonomy::avx2_available()) return tl::unexpected(std::string("--simd avx2: this CPU has no AVX2"));
+    p.simd = autonomy::SimdPath::avx2;
+  } else {
+    return tl::unexpected("--simd '" + *a.simd + "' must be auto, baseline or avx2");
   }
-  auto left = autonomy::read_gray_image(a.images[0]);
-  if (!left) return bad(left.error());
-  auto right = autonomy::read_gray_image(a.images[1]);
-  if (!right) return bad(right.error());
-  if (left->width() != right->width() || left->height() != right->height()) {
-    return bad(a.images[1] + ": is " + std::to_string(right->width()) + "x" + std::to_string(right->height()) + " but " +
-               a.images[0] + " is " + std::to_string(left->width()) + "x" + std::to_string(left->height()));
-  }
+  return p;
+}
+
+struct Inputs {
+  platform::GrayImage left, right;
   autonomy::StereoSetup setup;
+};
+
+// The images, models, search range and mask the flags name, each checked.
+tl::expected<Inputs, std::string> load_inputs(const StereoArgs& a) {
+  Inputs in;
+  auto left = autonomy::read_gray_image(a.images[0]);
+  if (!left) return tl::unexpected(left.error());
+  auto right = autonomy::read_gray_image(a.images[1]);
+  if (!right) return tl::unexpected(right.error());
+  if (left->width() != right->width() || left->height() != right->height()) {
+    return tl::unexpected(a.images[1] + ": is " + size_of(*right) + " but " + a.images[0] + " is " + size_of(*left));
+  }
+  const bool with_models = a.left_model.has_value();
   if (with_models) {
     auto lm = platform::load_camera_model(*a.left_model);
-    if (!lm) return bad(lm.error());
+    if (!lm) return tl::unexpected(lm.error());
     auto rm = platform::load_camera_model(*a.right_model);
-    if (!rm) return bad(rm.error());
+    if (!rm) return tl::unexpected(rm.error());
     if (lm->width_px != left->width() || lm->height_px != left->height()) {
-      return bad(*a.left_model + ": describes a " + std::to_string(lm->width_px) + "x" + std::to_string(lm->height_px) +
-                 " image but " + a.images[0] + " is " + std::to_string(left->width()) + "x" + std::to_string(left->height()));
+      return tl::unexpected(*a.left_model + ": describes a " + std::to_string(lm->width_px) + "x" +
+                            std::to_string(lm->height_px) + " image but " + a.images[0] + " is " + size_of(*left));
     }
-    setup.cameras = autonomy::StereoCameras{*lm, *rm};
+    in.setup.cameras = autonomy::StereoCameras{*lm, *rm};
   }
   if (a.max_disp) {
     const long lo = a.min_disp.value_or(with_models ? 1 : 0);
-    if (lo > *a.max_disp) return bad("--min-disp " + std::to_string(lo) + " is above --max-disp " + std::to_string(*a.max_disp));
-    setup.disparities = autonomy::DisparityRange{static_cast<int>(std::min(lo, 1L << 30)),
-                                                 static_cast<int>(std::min(*a.max_disp, 1L << 30))};
+    if (lo > *a.max_disp) {
+      return tl::unexpected("--min-disp " + std::to_string(lo) + " is above --max-disp " + std::to_string(*a.max_disp));
+    }
+    in.setup.disparities = autonomy::DisparityRange{static_cast<int>(std::min(lo, 1L << 30)),
+                                                    static_cast<int>(std::min(*a.max_disp, 1L << 30))};
   } else if (a.min_disp) {
-    return bad("--min-disp needs --max-disp");
+    return tl::unexpected(std::string("--min-disp needs --max-disp"));
   } else if (!with_models) {
-    setup.disparities = autonomy::DisparityRange{0, 64};
+    in.setup.disparities = autonomy::DisparityRange{0, 64};
   }
   if (a.mask) {
     auto mask = autonomy::read_gray_image(*a.mask);
-    if (!mask) return bad(mask.error());
-    setup.fixed_mask = *std::move(mask);
+    if (!mask) return tl::unexpected(mask.error());
+    in.setup.fixed_mask = *std::move(mask);
   }
-  auto pipeline = autonomy::StereoPipeline::create(p, std::move(setup));
-  if (!pipeline) return bad(pipeline.error().message);
+  in.left = *std::move(left);
+  in.right = *std::move(right);
+  return in;
+}
 
-  const long repeat = a.repeat.value_or(1);
-  autonomy::StereoResult result;
-  std::array<double, autonomy::kStereoStageCount> sum{};
-  double wall = 0.0;
-  for (long i = 0; i < repeat; ++i) {
-    autonomy::StageTimes times;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (auto ok = pipeline->run(left->view(), right->view(), result, &times); !ok) return bad(ok.error().message);
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += times.seconds[k];
-  }
-
-  // Render every file in memory, then write them all at once.
+// Every output file, rendered in memory.
+tl::expected<std::vector<sim::OutputFile>, std::string> render_outputs(const autonomy::StereoResult& result,
+                                                                       bool with_points) {
   std::vector<sim::OutputFile> files;
   files.push_back({"disparity.pfm", autonomy::disparity_pfm(result)});
   auto png = autonomy::disparity_png16(result);
   auto reasons = autonomy::reasons_png(result);
   auto rectified = autonomy::gray_png(result.rectified_left.view());
-  if (!png || !reasons || !rectified) {
-    std::fprintf(stderr, "rover stereo: internal error: cannot encode the PNG outputs\n");
-    return kExitInternalError;
-  }
+  if (!png || !reasons || !rectified) return tl::unexpected(std::string("cannot encode the PNG outputs"));
   files.push_back({"disparity.png", *std::move(png)});
   files.push_back({"reasons.png", *std::move(reasons)});
   files.push_back({"rectified_left.png", *std::move(rectified)});
-  if (with_models) files.push_back({"points.ply", autonomy::points_ply(result)});
-  if (auto ok = sim::write_files_atomically(a.out_dir, files); !ok) {
-    std::fprintf(stderr, "rover stereo: %s\n", ok.error().c_str());
-    return kExitInternalError;
-  }
+  if (with_points) files.push_back({"points.ply", autonomy::points_ply(result)});
+  return files;
+}
 
-  const autonomy::DisparityRange d = pipeline->disparities();
-  std::printf("rover stereo: %s + %s, %dx%d, correlated at %dx%d, disparities %d..%d, window %d, %s kernel%s\n",
-              a.images[0].c_str(), a.images[1].c_str(), left->width(), left->height(), result.width, result.height,
-              d.min_px, d.max_px, p.window,
-              pipeline->simd_path() == autonomy::SimdPath::avx2 ? "AVX2" : "SSE2",
+void print_report(const StereoArgs& a, const Inputs& in, const autonomy::StereoPipeline& pipeline,
+                  const autonomy::StereoResult& result,
+                  const std::array<double, autonomy::kStereoStageCount>& stage_sum, double wall, long repeat) {
+  const autonomy::StereoParams& p = pipeline.params();
+  const bool with_models = in.setup.cameras.has_value();
+  const autonomy::DisparityRange d = pipeline.disparities();
+  std::printf("rover stereo: %s + %s, %s, correlated at %dx%d, disparities %d..%d, window %d, %s kernel%s\n",
+              a.images[0].c_str(), a.images[1].c_str(), size_of(in.left).c_str(), result.width, result.height,
+              d.min_px, d.max_px, p.window, pipeline.simd_path() == autonomy::SimdPath::avx2 ? "AVX2" : "SSE2",
               with_models ? ", rectified through the camera models" : "");
-  std::printf("%-13s %10s   (mean over %ld run%s)\n", "stage", "ms", repeat, repeat == 1 ? "" : "s");
-  for (std::size_t k = 0; k < sum.size(); ++k) {
+  const auto runs = static_cast<double>(repeat);
+  std::printf("%-13s %10s   (mean CPU time over %ld run%s)\n", "stage", "ms", repeat, repeat == 1 ? "" : "s");
+  for (std::size_t k = 0; k < stage_sum.size(); ++k) {
     std::printf("%-13s %10.3f\n", std::string(autonomy::name(static_cast<autonomy::StereoStage>(k))).c_str(),
-                ms(sum[k]) / static_cast<double>(repeat));
+                ms(stage_sum[k]) / runs);
   }
-  std::printf("%-13s %10.3f\n", "total", ms(wall) / static_cast<double>(repeat));
+  std::printf("%-13s %10.3f   (wall clock)\n", "total", ms(wall) / runs);
   const double n = static_cast<double>(result.width) * static_cast<double>(result.height);
+  const auto share = [n](int c) { return n > 0 ? 100.0 * c / n : 0.0; };
   std::printf("%-13s %10s %8s\n", "filter", "pixels", "share");
   for (const auto f : autonomy::kStereoFilters) {
     const int c = result.removed[autonomy::index(f)];
-    std::printf("%-13s %10d %7.1f%%%s\n", std::string(autonomy::name(f)).c_str(), c, n > 0 ? 100.0 * c / n : 0.0,
+    std::printf("%-13s %10d %7.1f%%%s\n", std::string(autonomy::name(f)).c_str(), c, share(c),
                 p.enabled(f) ? "" : "   (off)");
   }
-  std::printf("%-13s %10d %7.1f%%\n", "valid", result.valid_count, n > 0 ? 100.0 * result.valid_count / n : 0.0);
+  std::printf("%-13s %10d %7.1f%%\n", "valid", result.valid_count, share(result.valid_count));
   std::printf("outputs: %s/{disparity.pfm,disparity.png,reasons.png,rectified_left.png%s}\n", a.out_dir.c_str(),
               with_models ? ",points.ply" : "");
+}
+
+int run_stereo(Args args) {
+  StereoArgs a;
+  if (auto err = parse_args(args, a)) return bad(*err);
+  auto params = stereo_params(a);
+  if (!params) return bad(params.error());
+  auto in = load_inputs(a);
+  if (!in) return bad(in.error());
+  const bool with_models = in->setup.cameras.has_value();
+  auto pipeline = autonomy::StereoPipeline::create(*params, in->setup);
+  if (!pipeline) return bad(pipeline.error().message);
+
+  const long repeat = a.repeat.value_or(1);
+  autonomy::StereoResult result;
+  std::array<double, autonomy::kStereoStageCount> stage_sum{};
+  double wall = 0.0;
+  for (long i = 0; i < repeat; ++i) {
+    autonomy::StageTimes times;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (auto ok = pipeline->run(in->left.view(), in->right.view(), result, &times); !ok) return bad(ok.error().message);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (std::size_t k = 0; k < stage_sum.size(); ++k) stage_sum[k] += times.seconds[k];
+  }
+  auto files = render_outputs(result, with_models);
+  if (!files) {
+    std::fprintf(stderr, "rover stereo: internal error: %s\n", files.error().c_str());
+    return kExitInternalError;
+  }
+  if (auto ok = sim::write_files_atomically(a.out_dir, *files); !ok) {
+    std::fprintf(stderr, "rover stereo: %s\n", ok.error().c_str());
+    return kExitInternalError;
+  }
+  print_report(a, *in, *pipeline, result, stage_sum, wall, repeat);
   return kExitOk;
 }
 

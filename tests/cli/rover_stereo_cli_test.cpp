@@ -119,7 +119,7 @@ TEST_F(RoverStereoCli, WritesTheDisparityOfAKnownPairInEveryFormat) {
                                    "blob", "triangulate", "total"}) {
     EXPECT_FALSE(param_row(stages, stage).empty()) << stage;
   }
-  EXPECT_TRUE(contains(r.out, "mean over 2 runs")) << r.out;
+  EXPECT_TRUE(contains(r.out, "mean CPU time over 2 runs")) << r.out;
 }
 
 TEST_F(RoverStereoCli, WithModelsWritesRoverFramePoints) {
