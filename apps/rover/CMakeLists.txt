@@ -1,6 +1,7 @@
 # apps/rover — the `rover` command line (SPEC.md). One file per subcommand; main.cpp dispatches.
 add_executable(rover
   main.cpp
+  options.cpp
   params.cpp
   drive.cpp
   check.cpp

@@ -5,17 +5,17 @@
 //
 // Exit: 0 the run completed (whatever the drive's outcome); 2 bad input (nothing written);
 // 1 internal error; 3 the run completed but the scenario's own `expect:` block was not met.
-#include <algorithm>
 #include <array>
 #include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "mer/sim/outputs.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
@@ -25,18 +25,6 @@ namespace mer::rover {
 namespace {
 
 constexpr int kExitExpectationMissed = 3;
-
-int bad(const std::string& message) {
-  std::fprintf(stderr, "rover drive: %s\n", message.c_str());
-  return kExitBadInput;
-}
-
-std::optional<double> parse_double(std::string_view text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 struct DriveArgs {
   std::optional<std::string> scenario_path;
@@ -65,10 +53,9 @@ std::optional<std::string> apply_option(std::string_view flag, std::string_view 
       return "unknown profile '" + std::string(v) + "' (known: spirit, opportunity)";
     }
   } else {  // --param
-    const auto eq = v.find('=');
-    const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(v.substr(eq + 1));
-    if (!num) return "--param '" + std::string(v) + "' is not NAME=NUMBER";
-    d.options.params.emplace_back(std::string(v.substr(0, eq)), *num);
+    auto param = parse_param(v);
+    if (!param) return "--param '" + std::string(v) + "' is not NAME=NUMBER";
+    d.options.params.push_back(*std::move(param));
   }
   return std::nullopt;
 }
@@ -77,18 +64,10 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
   static constexpr std::array<std::string_view, 4> kValued = {"--out", "--seed", "--profile", "--param"};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
-    const auto* const flag = std::find_if(kValued.begin(), kValued.end(), [&](std::string_view f) {
-      return a == f || (a.starts_with(f) && a.size() > f.size() && a[f.size()] == '=');
-    });
-    if (flag != kValued.end()) {
-      std::string_view value;
-      if (a == *flag) {
-        if (i + 1 == args.size()) return std::string(*flag) + " needs a value";
-        value = args[++i];
-      } else {
-        value = a.substr(flag->size() + 1);
-      }
-      if (auto err = apply_option(*flag, value, d)) return err;
+    auto option = valued_option(args, i, kValued);
+    if (!option) return option.error();
+    if (*option) {
+      if (auto err = apply_option((*option)->flag, (*option)->value, d)) return err;
     } else if (a == "--quiet") {
       d.options.progress = false;
     } else if (a.starts_with("-")) {
@@ -105,7 +84,7 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
 int run_drive(Args args) {
   DriveArgs d;
   d.options.progress = true;
-  if (auto err = parse_args(args, d)) return bad(*err);
+  if (auto err = parse_args(args, d)) return bad_input("drive", *err);
   const std::optional<std::string>& scenario_path = d.scenario_path;
   const std::string& out_dir = d.out_dir;
   sim::RunOptions& options = d.options;

@@ -7,15 +7,15 @@
 // Exit: 0 done; 2 bad input (one line naming the file or flag and the problem; nothing written);
 // 1 internal error (e.g. the output directory cannot be written).
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <optional>
 #include <string>
-#include <system_error>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "mer/autonomy/opencv_image.hpp"
 #include "mer/autonomy/stereo.hpp"
 #include "mer/autonomy/stereo_files.hpp"
@@ -26,25 +26,6 @@
 namespace mer::rover {
 
 namespace {
-
-int bad(const std::string& message) {
-  std::fprintf(stderr, "rover stereo: %s\n", message.c_str());
-  return kExitBadInput;
-}
-
-std::optional<long> parse_int(std::string_view text) {
-  long v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || text.empty()) return std::nullopt;
-  return v;
-}
-
-std::optional<double> parse_double(std::string_view text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || text.empty()) return std::nullopt;
-  return v;
-}
 
 struct StereoArgs {
   std::vector<std::string> images;
@@ -60,7 +41,7 @@ struct StereoArgs {
 // One valued option (from "--flag value" or "--flag=value"); an error message or nothing.
 std::optional<std::string> apply_option(const std::string& f, std::string_view value, StereoArgs& a) {
   const auto integer = [&](long min, std::optional<long>& into) -> std::optional<std::string> {
-    const auto v = parse_int(value);
+    const auto v = parse_whole(value);
     if (!v || *v < min) return f + " '" + std::string(value) + "' must be a whole number >= " + std::to_string(min);
     into = *v;
     return std::nullopt;
@@ -83,10 +64,9 @@ std::optional<std::string> apply_option(const std::string& f, std::string_view v
     a.profile = *p;
   }
   if (f == "--param") {
-    const auto eq = value.find('=');
-    const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(value.substr(eq + 1));
-    if (!num) return "--param '" + std::string(value) + "' is not NAME=NUMBER";
-    a.params.emplace_back(std::string(value.substr(0, eq)), *num);
+    auto param = parse_param(value);
+    if (!param) return "--param '" + std::string(value) + "' is not NAME=NUMBER";
+    a.params.push_back(*std::move(param));
   }
   return std::nullopt;
 }
@@ -107,22 +87,14 @@ std::optional<std::string> parse_args(Args args, StereoArgs& a) {
       i += 2;
       continue;
     }
-    const auto* const flag = std::find_if(kValued.begin(), kValued.end(), [&](std::string_view f) {
-      return arg == f || (arg.starts_with(f) && arg.size() > f.size() && arg[f.size()] == '=');
-    });
-    if (flag == kValued.end()) {
+    auto option = valued_option(args, i, kValued);
+    if (!option) return option.error();
+    if (!*option) {
       if (arg.starts_with("-")) return "unknown option '" + std::string(arg) + "' (see 'rover stereo --help')";
       a.images.emplace_back(arg);
       continue;
     }
-    std::string_view value;
-    if (arg == *flag) {
-      if (i + 1 == args.size()) return std::string(*flag) + " needs a value";
-      value = args[++i];
-    } else {
-      value = arg.substr(flag->size() + 1);
-    }
-    if (auto err = apply_option(std::string(*flag), value, a)) return err;
+    if (auto err = apply_option(std::string((*option)->flag), (*option)->value, a)) return err;
   }
   if (a.images.size() != 2) {
     return "needs exactly two images, LEFT and RIGHT (got " + std::to_string(a.images.size()) + ")";
@@ -286,14 +258,14 @@ void print_report(const StereoArgs& a, const Inputs& in, const autonomy::StereoP
 
 int run_stereo(Args args) {
   StereoArgs a;
-  if (auto err = parse_args(args, a)) return bad(*err);
+  if (auto err = parse_args(args, a)) return bad_input("stereo", *err);
   auto params = stereo_params(a);
-  if (!params) return bad(params.error());
+  if (!params) return bad_input("stereo", params.error());
   auto in = load_inputs(a);
-  if (!in) return bad(in.error());
+  if (!in) return bad_input("stereo", in.error());
   const bool with_models = in->setup.cameras.has_value();
   auto pipeline = autonomy::StereoPipeline::create(*params, in->setup);
-  if (!pipeline) return bad(pipeline.error().message);
+  if (!pipeline) return bad_input("stereo", pipeline.error().message);
 
   const long repeat = a.repeat.value_or(1);
   autonomy::StereoResult result;
@@ -302,7 +274,7 @@ int run_stereo(Args args) {
   for (long i = 0; i < repeat; ++i) {
     autonomy::StageTimes times;
     const auto t0 = std::chrono::steady_clock::now();
-    if (auto ok = pipeline->run(in->left.view(), in->right.view(), result, &times); !ok) return bad(ok.error().message);
+    if (auto ok = pipeline->run(in->left.view(), in->right.view(), result, &times); !ok) return bad_input("stereo", ok.error().message);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (std::size_t k = 0; k < stage_sum.size(); ++k) stage_sum[k] += times.seconds[k];
   }
@@ -311,7 +283,7 @@ int run_stereo(Args args) {
     std::fprintf(stderr, "rover stereo: internal error: %s\n", files.error().c_str());
     return kExitInternalError;
   }
-  if (auto ok = sim::write_files_atomically(a.out_dir, *files); !ok) {
+  if (auto ok = sim::write_files(a.out_dir, *files); !ok) {
     std::fprintf(stderr, "rover stereo: %s\n", ok.error().c_str());
     return kExitInternalError;
   }

@@ -1593,13 +1593,13 @@ tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrai
   const std::array<OutputFile, 4> files = {
       OutputFile{kOutputFileNames[0], report_json(run)},
       OutputFile{kOutputFileNames[1], telemetry_csv(run)},
-      OutputFile{kOutputFileNames[2], std::string(reinterpret_cast<const char*>(png->data()), png->size())},
+      OutputFile{kOutputFileNames[2],
+                 std::string(reinterpret_cast<const char*>(png->data()), png->size())},
       OutputFile{kOutputFileNames[3], report_html(run, *png)}};
-  return write_files_atomically(dir, files);
+  return write_files(dir, files);
 }
 
-tl::expected<void, std::string> write_files_atomically(const fs::path& dir,
-                                                       std::span<const OutputFile> files) {
+tl::expected<void, std::string> write_files(const fs::path& dir, std::span<const OutputFile> files) {
   // 2. The output directory (with parents).
   std::error_code ec;
   fs::path target = fs::absolute(dir, ec);
@@ -1628,7 +1628,7 @@ tl::expected<void, std::string> write_files_atomically(const fs::path& dir,
 
   // 4. Write and sync every file there.
   for (const OutputFile& f : files) {
-    if (auto ok = write_file(temp.path() / f.name, f.contents); !ok) return ok;
+    if (auto ok = write_file(temp.path() / f.name, f.bytes); !ok) return ok;
   }
 
   // 5. Check the targets, and keep a hard link to each existing older file for rollback.

@@ -5,8 +5,9 @@
 # only the fuzz target (default kernel_fuzz; also stereo_fuzz, tests/autonomy/fuzz) (-j2) and
 # fuzzes for N seconds (default 60) from the committed seed corpus (default
 # tests/kernel/fuzz/corpus) plus the build's own growing corpus (<build>/corpus for kernel_fuzz,
-# <build>/corpus-NAME for other targets, kept between runs). Exit status: 0 clean; non-zero on a crash, a sanitizer report or an oracle failure (the
-# input is saved under <build>/artifacts/; replay it with `<build>/.../kernel_fuzz FILE`,
+# <build>/corpus-NAME for other targets, kept between runs). Exit status: 0 clean; non-zero on a
+# crash, a sanitizer report or an oracle failure (the input is saved under <build>/artifacts/
+# (artifacts-NAME for other targets); replay it with `<build>/.../kernel_fuzz FILE`,
 # MER_FUZZ_TRACE=1 prints every event). Prints executions per second and the total.
 #
 # Longer runs:

@@ -133,15 +133,15 @@ struct MapGeometry {
 inline constexpr std::array<const char*, 4> kOutputFileNames = {"report.json", "telemetry.csv",
                                                                 "map.png", "report.html"};
 
-// Writes the four files into dir (created, with parents, if needed), by write_files_atomically.
+// Writes the four files into dir (created, with parents, if needed), by write_files.
 [[nodiscard]] tl::expected<void, std::string> write_outputs(const RunRecord& run,
                                                             const Terrain& terrain,
                                                             const std::filesystem::path& dir);
 
 // One output file: its name inside the output directory and its bytes.
 struct OutputFile {
-  std::string name;
-  std::string contents;
+  std::string name;   // a plain file name (no directory part)
+  std::string bytes;
 };
 
 // Writes files into dir (created, with parents, if needed). Used by `rover drive` and
@@ -157,7 +157,7 @@ struct OutputFile {
 // had before (only a failure of the rollback itself, reported in the message, can leave a mix).
 // The temporary directory is removed on every path. Other files in dir are left alone.
 // The error message names the path concerned and the OS reason (strerror).
-[[nodiscard]] tl::expected<void, std::string> write_files_atomically(
+[[nodiscard]] tl::expected<void, std::string> write_files(
     const std::filesystem::path& dir, std::span<const OutputFile> files);
 
 }  // namespace mer::sim
