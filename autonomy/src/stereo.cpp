@@ -165,7 +165,8 @@ void box_downsample(GrayView in, int k, GrayImage& out, std::vector<std::uint16_
     std::uint8_t* o = out.row(y);
     for (int x = 0; x < w; ++x) {
       unsigned s = 0;
-      for (int dx = 0; dx < k; ++dx) s += acc[static_cast<std::size_t>(x * k + dx)];
+      const std::uint16_t* const group = acc.data() + static_cast<std::ptrdiff_t>(x) * k;
+      for (int dx = 0; dx < k; ++dx) s += group[dx];
       o[x] = static_cast<std::uint8_t>((s + kk / 2) / kk);
     }
   }
@@ -182,7 +183,9 @@ struct Moments {
 };
 
 Moments moments(const std::array<std::uint32_t, 256>& hist, const std::array<std::uint8_t, 256>& lut) {
-  double n = 0.0, s = 0.0, s2 = 0.0;
+  double n = 0.0;
+  double s = 0.0;
+  double s2 = 0.0;
   for (std::size_t v = 0; v < 256; ++v) {
     const double c = hist[v];
     const double g = lut[v];
@@ -339,6 +342,21 @@ struct ClassifyInputs {
   bool border_on, subpixel;
 };
 
+// The lowest set bit's filter index + 1 (0: valid) of a per-pixel verdict: selects from the last
+// per-pixel filter to the first (written out: a loop here would stop the vectoriser).
+[[gnu::always_inline]] inline std::uint8_t first_filter_code(unsigned bits) {
+  static_assert(index(StereoFilter::lrlos) == 6, "the per-pixel filters are the first seven");
+  unsigned code = 0;
+  code = (bits & (1U << 6U)) != 0 ? 7U : code;
+  code = (bits & (1U << 5U)) != 0 ? 6U : code;
+  code = (bits & (1U << 4U)) != 0 ? 5U : code;
+  code = (bits & (1U << 3U)) != 0 ? 4U : code;
+  code = (bits & (1U << 2U)) != 0 ? 3U : code;
+  code = (bits & (1U << 1U)) != 0 ? 2U : code;
+  code = (bits & 1U) != 0 ? 1U : code;
+  return static_cast<std::uint8_t>(code);
+}
+
 // The per-pixel filters of one correlated row (border, fixed mask, flat, range edge, ambiguity,
 // curvature, LRLOS): each verdict a bit in filter order, the reason the first set bit. Pointers are
 // __restrict parameters and the body is bitwise & and | on 0/1 integers (no && or ||): no
@@ -356,7 +374,7 @@ void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, c
   const int last = in.last;
   for (std::size_t x = in.x_from; x < in.x_to; ++x) {
     const int j = bi[x];
-    const unsigned none = static_cast<unsigned>(j == 0xFFFF);
+    const auto none = static_cast<unsigned>(j == 0xFFFF);
     const int c0 = bc[x];
     const int cm = cmv[x];
     const int cp = cpv[x];
@@ -367,11 +385,11 @@ void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, c
     const int lr = rj[x] - j;
     const unsigned b_border = (border_static & static_cast<unsigned>(sb[x] != 0)) | none |
                               static_cast<unsigned>(rok[x] == 0);
-    const unsigned b_mask = static_cast<unsigned>(fm[x] != 0);
+    const auto b_mask = static_cast<unsigned>(fm[x] != 0);
     const unsigned b_flat = (has_m & static_cast<unsigned>(cm == c0)) | (has_p & static_cast<unsigned>(cp == c0));
     const unsigned b_edge = static_cast<unsigned>(j == 0) | static_cast<unsigned>(j == last);
-    const unsigned b_amb = static_cast<unsigned>(amb[x] != 0);
-    const unsigned b_curv = static_cast<unsigned>(curvature < in.min_curv);
+    const auto b_amb = static_cast<unsigned>(amb[x] != 0);
+    const auto b_curv = static_cast<unsigned>(curvature < in.min_curv);
     const unsigned b_lr = static_cast<unsigned>(lr > in.tol) | static_cast<unsigned>(lr < -in.tol);
     unsigned bits = (b_border << index(StereoFilter::border)) | (b_mask << index(StereoFilter::fixed_mask)) |
                     (b_flat << index(StereoFilter::flat)) | (b_edge << index(StereoFilter::range_edge)) |
@@ -381,18 +399,7 @@ void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, c
     // off, and nothing else.
     bits &= in.enabled_bits | border_bit;
     bits = none != 0 ? border_bit : bits;
-    // The lowest set bit's filter index + 1 (0: valid): selects from the last per-pixel filter
-    // to the first (written out: a loop here would stop the vectoriser).
-    static_assert(index(StereoFilter::lrlos) == 6, "the per-pixel filters are the first seven");
-    unsigned code = 0;
-    code = (bits & (1U << 6U)) != 0 ? 7U : code;
-    code = (bits & (1U << 5U)) != 0 ? 6U : code;
-    code = (bits & (1U << 4U)) != 0 ? 5U : code;
-    code = (bits & (1U << 3U)) != 0 ? 4U : code;
-    code = (bits & (1U << 2U)) != 0 ? 3U : code;
-    code = (bits & (1U << 1U)) != 0 ? 2U : code;
-    code = (bits & 1U) != 0 ? 1U : code;
-    why[x] = static_cast<std::uint8_t>(code);
+    why[x] = first_filter_code(bits);
     ref[x] = static_cast<std::int32_t>(refine_on & has_m & has_p & static_cast<unsigned>(curvature > 0));
     num[x] = cm - cp;
     den[x] = 2 * std::max(curvature, 1);
@@ -565,10 +572,23 @@ struct StereoPipeline::State {
   std::vector<std::uint8_t> right_ok;
   std::vector<std::uint32_t> push_mask;
 
+  tl::expected<void, StereoFailure> set_up_cameras(const StereoCameras& cams);
+  tl::expected<void, StereoFailure> set_fixed_mask(GrayImage mask);
   tl::expected<void, StereoFailure> prepare(int w, int h);
+  void sourced_masks();
+  void border_mask();
+  tl::expected<void, StereoFailure> rectified_fixed_mask();
+  [[nodiscard]] tl::expected<void, StereoFailure> check_inputs(GrayView left, GrayView right) const;
+  tl::expected<void, StereoFailure> downsample_and_rectify(GrayView left, GrayView right, GrayImage& rl,
+                                                           GrayImage& rr, StageTimer& timer);
+  void photometric(GrayImage& rl, GrayImage& rr);
+  void prefilter(const GrayImage& rl, const GrayImage& rr);
   tl::expected<void, StereoFailure> run(GrayView left, GrayView right, StereoResult& out, StageTimes* times);
+  detail::CorrelatorRow correlator_setup(int d_count, int lanes);
+  void finish_row(StereoResult& out, const ClassifyInputs& in, int y);
   void correlate(StereoResult& out);
   void overhang(StereoResult& out);
+  void label_row(const float* d, std::size_t base);
   void blob(StereoResult& out);
   void triangulate(StereoResult& out);
 };
@@ -583,94 +603,130 @@ DisparityRange StereoPipeline::disparities() const noexcept { return state_->ran
 const std::optional<platform::LinearPair>& StereoPipeline::linear_pair() const noexcept { return state_->pair; }
 SimdPath StereoPipeline::simd_path() const noexcept { return state_->simd; }
 
+namespace {
+
+tl::expected<SimdPath, StereoFailure> resolve_simd(SimdPath requested) {
+  switch (requested) {
+    case SimdPath::automatic: return avx2_available() ? SimdPath::avx2 : SimdPath::baseline;
+    case SimdPath::baseline: return SimdPath::baseline;
+    case SimdPath::avx2:
+      if (!avx2_available()) return failure(StereoError::bad_params, "the AVX2 kernel needs an AVX2 CPU");
+      return SimdPath::avx2;
+  }
+  return failure(StereoError::bad_params, "unknown SIMD path");
+}
+
+tl::expected<void, StereoFailure> check_models(const StereoCameras& cams) {
+  for (const auto* m : {&cams.left, &cams.right}) {
+    if (auto ok = platform::validate(*m); !ok) {
+      return failure(StereoError::bad_model, std::string(m == &cams.left ? "left" : "right") +
+                                                 " camera model: " + std::string(platform::name(ok.error())));
+    }
+  }
+  if (cams.left.width_px != cams.right.width_px || cams.left.height_px != cams.right.height_px) {
+    return failure(StereoError::bad_model, "the two camera models describe images of different sizes");
+  }
+  if (cams.left.width_px > kMaxInputSide || cams.left.height_px > kMaxInputSide) {
+    return failure(StereoError::bad_model, "camera models larger than 16384 px are not supported");
+  }
+  return {};
+}
+
+tl::expected<DisparityRange, StereoFailure> checked_range(DisparityRange d, bool cameras) {
+  if (d.min_px < 0 || d.max_px < d.min_px) {
+    return failure(StereoError::bad_range, "disparity range [" + std::to_string(d.min_px) + ", " +
+                                               std::to_string(d.max_px) + "] is empty or negative");
+  }
+  if (cameras && d.min_px < 1) {
+    return failure(StereoError::bad_range, "with camera models the least disparity must be >= 1 (0 is infinitely far)");
+  }
+  return d;
+}
+
+// The disparities of the search range [min_range_m, max_range_m] for a pair.
+tl::expected<DisparityRange, StereoFailure> search_range(const platform::LinearPair& pair, const StereoParams& p) {
+  const double fb = pair.focal_px * pair.baseline_m;
+  const double dmax = std::ceil(fb / p.min_range_m);
+  const double dmin = std::floor(fb / p.max_range_m);
+  if (!(dmax < 1e6)) return failure(StereoError::bad_range, "the search range gives absurd disparities");
+  return DisparityRange{std::max(1, static_cast<int>(dmin)), std::max(1, static_cast<int>(dmax))};
+}
+
+}  // namespace
+
+// The models at the processed resolution, the pair that is correlated in (linearized and
+// rectified through remap tables, or already aligned), and the disparities of the search range
+// unless a range was given.
+tl::expected<void, StereoFailure> StereoPipeline::State::set_up_cameras(const StereoCameras& cams) {
+  if (auto ok = check_models(cams); !ok) return ok;
+  const int k = params.downsample;
+  input_width = cams.left.width_px;
+  input_height = cams.left.height_px;
+  const auto l = platform::downsample(cams.left, k);
+  const auto r = platform::downsample(cams.right, k);
+  if (!l || !r) return failure(StereoError::bad_model, "the models cannot be downsampled by " + std::to_string(k));
+  if (params.rectify) {
+    const auto linear = platform::linearize_pair(*l, *r);
+    if (!linear) {
+      return failure(StereoError::bad_model, "cannot linearize the pair: " + std::string(platform::name(linear.error())));
+    }
+    auto tl = platform::RemapTable::build(*l, linear->left, linear->width_px, linear->height_px);
+    auto tr = platform::RemapTable::build(*r, linear->right, linear->width_px, linear->height_px);
+    if (!tl || !tr) {
+      return failure(StereoError::bad_model, "cannot build the rectification tables: " +
+                                                 std::string(platform::name(tl ? tr.error() : tl.error())));
+    }
+    pair = *linear;
+    remap_left = *std::move(tl);
+    remap_right = *std::move(tr);
+  } else {
+    auto aligned = aligned_pair(StereoCameras{*l, *r});
+    if (!aligned) return tl::unexpected(aligned.error());
+    pair = *aligned;
+  }
+  cameras = cams;
+  if (range_request) return {};
+  auto searched = search_range(*pair, params);
+  if (!searched) return tl::unexpected(searched.error());
+  range = *searched;
+  return {};
+}
+
+tl::expected<void, StereoFailure> StereoPipeline::State::set_fixed_mask(GrayImage mask) {
+  if (mask.empty()) return {};
+  if (input_width > 0) {
+    const int w = input_width / params.downsample;
+    const int h = input_height / params.downsample;
+    if (mask.width() != w || mask.height() != h) {
+      return failure(StereoError::bad_mask, "the fixed mask is " + size_text(mask.width(), mask.height()) +
+                                                " but the downsampled left image is " + size_text(w, h));
+    }
+  }
+  fixed_mask_input = std::move(mask);
+  return {};
+}
+
 tl::expected<StereoPipeline, StereoFailure> StereoPipeline::create(const StereoParams& params,
                                                                    StereoSetup setup) {
   if (auto ok = validate_params(params); !ok) return tl::unexpected(ok.error());
   auto st = std::make_unique<State>();
   st->params = params;
-  switch (params.simd) {
-    case SimdPath::automatic: st->simd = avx2_available() ? SimdPath::avx2 : SimdPath::baseline; break;
-    case SimdPath::baseline: st->simd = SimdPath::baseline; break;
-    case SimdPath::avx2:
-      if (!avx2_available()) return failure(StereoError::bad_params, "the AVX2 kernel needs an AVX2 CPU");
-      st->simd = SimdPath::avx2;
-      break;
-  }
+  const auto simd = resolve_simd(params.simd);
+  if (!simd) return tl::unexpected(simd.error());
+  st->simd = *simd;
   st->range_request = setup.disparities;
   st->wheels = platform::moving_vehicle_volumes(params.moving_mask_margin_m);
-  const int k = params.downsample;
-  if (setup.cameras) {
-    const StereoCameras& cams = *setup.cameras;
-    for (const auto* m : {&cams.left, &cams.right}) {
-      if (auto ok = platform::validate(*m); !ok) {
-        return failure(StereoError::bad_model, std::string(m == &cams.left ? "left" : "right") +
-                                                   " camera model: " + std::string(platform::name(ok.error())));
-      }
-    }
-    if (cams.left.width_px != cams.right.width_px || cams.left.height_px != cams.right.height_px) {
-      return failure(StereoError::bad_model, "the two camera models describe images of different sizes");
-    }
-    if (cams.left.width_px > kMaxInputSide || cams.left.height_px > kMaxInputSide) {
-      return failure(StereoError::bad_model, "camera models larger than 16384 px are not supported");
-    }
-    st->input_width = cams.left.width_px;
-    st->input_height = cams.left.height_px;
-    const auto l = platform::downsample(cams.left, k);
-    const auto r = platform::downsample(cams.right, k);
-    if (!l || !r) return failure(StereoError::bad_model, "the models cannot be downsampled by " + std::to_string(k));
-    if (params.rectify) {
-      const auto pair = platform::linearize_pair(*l, *r);
-      if (!pair) {
-        return failure(StereoError::bad_model,
-                       "cannot linearize the pair: " + std::string(platform::name(pair.error())));
-      }
-      auto tl = platform::RemapTable::build(*l, pair->left, pair->width_px, pair->height_px);
-      auto tr = platform::RemapTable::build(*r, pair->right, pair->width_px, pair->height_px);
-      if (!tl || !tr) {
-        return failure(StereoError::bad_model, "cannot build the rectification tables: " +
-                                                   std::string(platform::name(tl ? tr.error() : tl.error())));
-      }
-      st->pair = *pair;
-      st->remap_left = *std::move(tl);
-      st->remap_right = *std::move(tr);
-    } else {
-      auto pair = aligned_pair(StereoCameras{*l, *r});
-      if (!pair) return tl::unexpected(pair.error());
-      st->pair = *pair;
-    }
-    st->cameras = setup.cameras;
-    if (!setup.disparities) {
-      const double fb = st->pair->focal_px * st->pair->baseline_m;
-      const double dmax = std::ceil(fb / params.min_range_m);
-      const double dmin = std::floor(fb / params.max_range_m);
-      if (!(dmax < 1e6)) return failure(StereoError::bad_range, "the search range gives absurd disparities");
-      st->range = DisparityRange{std::max(1, static_cast<int>(dmin)), std::max(1, static_cast<int>(dmax))};
-    }
-  } else if (!setup.disparities) {
+  if (setup.disparities) {
+    const auto d = checked_range(*setup.disparities, setup.cameras.has_value());
+    if (!d) return tl::unexpected(d.error());
+    st->range = *d;
+  } else if (!setup.cameras) {
     return failure(StereoError::bad_range, "without camera models a disparity range must be given");
   }
-  if (setup.disparities) {
-    const DisparityRange d = *setup.disparities;
-    if (d.min_px < 0 || d.max_px < d.min_px) {
-      return failure(StereoError::bad_range, "disparity range [" + std::to_string(d.min_px) + ", " +
-                                                 std::to_string(d.max_px) + "] is empty or negative");
-    }
-    if (setup.cameras && d.min_px < 1) {
-      return failure(StereoError::bad_range, "with camera models the least disparity must be >= 1 (0 is infinitely far)");
-    }
-    st->range = d;
+  if (setup.cameras) {
+    if (auto ok = st->set_up_cameras(*setup.cameras); !ok) return tl::unexpected(ok.error());
   }
-  if (!setup.fixed_mask.empty()) {
-    if (st->input_width > 0) {
-      const int w = st->input_width / k;
-      const int h = st->input_height / k;
-      if (setup.fixed_mask.width() != w || setup.fixed_mask.height() != h) {
-        return failure(StereoError::bad_mask, "the fixed mask is " + size_text(setup.fixed_mask.width(), setup.fixed_mask.height()) +
-                                                  " but the downsampled left image is " + size_text(w, h));
-      }
-    }
-    st->fixed_mask_input = std::move(setup.fixed_mask);
-  }
+  if (auto ok = st->set_fixed_mask(std::move(setup.fixed_mask)); !ok) return tl::unexpected(ok.error());
   return StereoPipeline(std::move(st));
 }
 
@@ -691,52 +747,68 @@ tl::expected<void, StereoFailure> StereoPipeline::State::prepare(int w, int h) {
   if (w == width && h == height && !static_border.empty()) return {};
   width = w;
   height = h;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   const int r = params.window / 2;
-  left_sourced.assign(n, 1);
-  right_sourced.assign(n, 1);
-  if (remap_left && remap_right) {
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-        left_sourced[i] = remap_left->has_source(x, y) ? 1 : 0;
-        right_sourced[i] = remap_right->has_source(x, y) ? 1 : 0;
-      }
-    }
-  }
+  sourced_masks();
   window_ok(left_sourced, w, h, r, left_window_ok, integral);
   window_ok(right_sourced, w, h, r, right_window_ok, integral);
-  static_border.assign(n, 0);
+  border_mask();
+  return rectified_fixed_mask();
+}
+
+// Which rectified pixels have a source pixel in each eye (all of them without rectification).
+void StereoPipeline::State::sourced_masks() {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  left_sourced.assign(n, 1);
+  right_sourced.assign(n, 1);
+  if (!remap_left || !remap_right) return;
+  std::size_t i = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x, ++i) {
+      left_sourced[i] = remap_left->has_source(x, y) ? 1 : 0;
+      right_sourced[i] = remap_right->has_source(x, y) ? 1 : 0;
+    }
+  }
+}
+
+// The static border: the window off the image, a search the left edge cuts short, or a window
+// over unsourced pixels.
+void StereoPipeline::State::border_mask() {
+  const int r = params.window / 2;
   const long long dmax = range.max_px;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      const bool off = y < r || y >= h - r || x < r + range.min_px || x >= w - r;
+  static_border.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  std::size_t i = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x, ++i) {
+      const bool off = y < r || y >= height - r || x < r + range.min_px || x >= width - r;
       const bool cut_short = static_cast<long long>(x) - r - dmax < 0;
       static_border[i] = (off || cut_short || left_window_ok[i] == 0) ? 1 : 0;
     }
   }
+}
+
+// The fixed mask in the correlated frame (through the left remap table when rectifying).
+tl::expected<void, StereoFailure> StereoPipeline::State::rectified_fixed_mask() {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   fixed_mask.assign(n, 0);
-  if (!fixed_mask_input.empty()) {
-    if (remap_left) {
-      GrayImage rect;
-      if (!remap_left->apply(fixed_mask_input.view(), rect, 0)) {
-        return failure(StereoError::bad_mask, "the fixed mask does not match the left camera");
-      }
-      for (std::size_t i = 0; i < n; ++i) fixed_mask[i] = rect.data()[i] != 0 ? 1 : 0;
-    } else {
-      if (fixed_mask_input.width() != w || fixed_mask_input.height() != h) {
-        return failure(StereoError::bad_mask, "the fixed mask is " + size_text(fixed_mask_input.width(), fixed_mask_input.height()) +
-                                                  " but the correlated image is " + size_text(w, h));
-      }
-      for (std::size_t i = 0; i < n; ++i) fixed_mask[i] = fixed_mask_input.data()[i] != 0 ? 1 : 0;
+  if (fixed_mask_input.empty()) return {};
+  const std::uint8_t* source = fixed_mask_input.data();
+  GrayImage rect;
+  if (remap_left) {
+    if (!remap_left->apply(fixed_mask_input.view(), rect, 0)) {
+      return failure(StereoError::bad_mask, "the fixed mask does not match the left camera");
     }
+    source = rect.data();
+  } else if (fixed_mask_input.width() != width || fixed_mask_input.height() != height) {
+    return failure(StereoError::bad_mask, "the fixed mask is " +
+                                              size_text(fixed_mask_input.width(), fixed_mask_input.height()) +
+                                              " but the correlated image is " + size_text(width, height));
   }
+  for (std::size_t i = 0; i < n; ++i) fixed_mask[i] = source[i] != 0 ? 1 : 0;
   return {};
 }
 
-tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, GrayView right, StereoResult& out,
-                                                             StageTimes* times) {
+// The checks a run makes before it touches a pixel.
+tl::expected<void, StereoFailure> StereoPipeline::State::check_inputs(GrayView left, GrayView right) const {
   if (!left.valid() || !right.valid()) {
     return failure(StereoError::bad_image, std::string(left.valid() ? "right" : "left") + " image is empty");
   }
@@ -761,9 +833,14 @@ tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, Gray
     return failure(StereoError::bad_mask, "the fixed mask is " + size_text(fixed_mask_input.width(), fixed_mask_input.height()) +
                                               " but the downsampled image is " + size_text(left.width / k, left.height / k));
   }
-  StageTimer timer(times);
+  return {};
+}
 
-  // 1. downsample
+// Stages 1 and 2: downsampling into down_*, rectification into rl/rr.
+tl::expected<void, StereoFailure> StereoPipeline::State::downsample_and_rectify(GrayView left, GrayView right,
+                                                                                GrayImage& rl, GrayImage& rr,
+                                                                                StageTimer& timer) {
+  const int k = params.downsample;
   if (k > 1) {
     box_downsample(left, k, down_left, acc);
     box_downsample(right, k, down_right, acc);
@@ -772,10 +849,6 @@ tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, Gray
     copy_view(right, down_right);
   }
   timer.lap(StereoStage::downsample);
-
-  // 2. rectify
-  GrayImage& rl = out.rectified_left;
-  GrayImage& rr = out.rectified_right;
   if (remap_left && remap_right) {
     if (!remap_left->apply(down_left.view(), rl) || !remap_right->apply(down_right.view(), rr)) {
       return failure(StereoError::size_mismatch, "the downsampled images do not match the rectification tables");
@@ -785,6 +858,88 @@ tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, Gray
     std::swap(rr, down_right);
   }
   timer.lap(StereoStage::rectify);
+  return {};
+}
+
+// Stage 3: gamma on both eyes, then the right eye's mean and spread to the left's.
+void StereoPipeline::State::photometric(GrayImage& rl, GrayImage& rr) {
+  std::array<std::uint8_t, 256> lut_left{};
+  for (std::size_t v = 0; v < 256; ++v) {
+    const double g = params.gamma == 1.0 ? static_cast<double>(v)
+                                         : 255.0 * std::pow(static_cast<double>(v) / 255.0, params.gamma);
+    lut_left[v] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+  }
+  std::array<std::uint8_t, 256> lut_right = lut_left;
+  std::array<std::uint32_t, 256> hl{};
+  std::array<std::uint32_t, 256> hr{};
+  const bool masked = remap_left.has_value();
+  histogram(rl, masked ? &left_sourced : nullptr, hl);
+  histogram(rr, masked ? &right_sourced : nullptr, hr);
+  const Moments ml = moments(hl, lut_left);
+  const Moments mr = moments(hr, lut_left);
+  if (params.brightness_match) {
+    const double gain = mr.sd > 0.5 && ml.sd > 0.5 ? ml.sd / mr.sd : 1.0;
+    for (std::size_t v = 0; v < 256; ++v) {
+      const double m = (static_cast<double>(lut_left[v]) - mr.mean) * gain + ml.mean;
+      lut_right[v] = static_cast<std::uint8_t>(std::clamp(std::lround(m), 0L, 255L));
+    }
+  }
+  apply_lut(rl, lut_left);
+  apply_lut(rr, lut_right);
+  if (!masked) return;
+  // Unsourced pixels to the mean: no false edges for the prefilter.
+  const auto fill = static_cast<std::uint8_t>(std::clamp(std::lround(ml.mean), 0L, 255L));
+  const std::size_t n = rl.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (left_sourced[i] == 0) rl.data()[i] = fill;
+    if (right_sourced[i] == 0) rr.data()[i] = fill;
+  }
+}
+
+// Stage 4: the band-pass prefilter into pre_left/pre_right.
+void StereoPipeline::State::prefilter(const GrayImage& rl, const GrayImage& rr) {
+  switch (params.prefilter) {
+    case PrefilterKind::none:
+      pre_left = rl;
+      pre_right = rr;
+      return;
+    case PrefilterKind::xsobel:
+      prefilter_xsobel(rl, params.prefilter_cap, pre_left, sobel_row);
+      prefilter_xsobel(rr, params.prefilter_cap, pre_right, sobel_row);
+      return;
+    case PrefilterKind::box_difference:
+      prefilter_box_difference(rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln);
+      prefilter_box_difference(rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln);
+      return;
+  }
+}
+
+namespace {
+
+// Every pixel has exactly one reason: what each filter removed is the count of its reason.
+void count_reasons(StereoResult& out) {
+  std::array<int, kPixelReasonCount> counts{};
+  const auto* reasons = reinterpret_cast<const std::uint8_t*>(out.reason.data());  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  const std::size_t n = out.reason.size();
+  for (std::size_t reason = 0; reason < kPixelReasonCount; ++reason) {
+    const auto code = static_cast<std::uint8_t>(reason);
+    unsigned c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += reasons[i] == code ? 1U : 0U;  // vectorises
+    counts[reason] = static_cast<int>(c);
+  }
+  out.valid_count = counts[0];
+  for (std::size_t f = 0; f < kStereoFilterCount; ++f) out.removed[f] = counts[f + 1];
+}
+
+}  // namespace
+
+tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, GrayView right, StereoResult& out,
+                                                             StageTimes* times) {
+  if (auto ok = check_inputs(left, right); !ok) return ok;
+  StageTimer timer(times);
+  GrayImage& rl = out.rectified_left;
+  GrayImage& rr = out.rectified_right;
+  if (auto ok = downsample_and_rectify(left, right, rl, rr, timer); !ok) return ok;
   const int w = rl.width();
   const int h = rl.height();
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
@@ -795,59 +950,11 @@ tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, Gray
                                                std::to_string(detail::kMaxDisparityLanes) + ")");
   }
   if (auto ok = prepare(w, h); !ok) return ok;
-
-  // 3. photometric: gamma on both eyes, then the right eye's mean and spread to the left's.
-  {
-    std::array<std::uint8_t, 256> lut_left{};
-    for (std::size_t v = 0; v < 256; ++v) {
-      const double g = params.gamma == 1.0 ? static_cast<double>(v)
-                                           : 255.0 * std::pow(static_cast<double>(v) / 255.0, params.gamma);
-      lut_left[v] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
-    }
-    std::array<std::uint8_t, 256> lut_right = lut_left;
-    std::array<std::uint32_t, 256> hl{}, hr{};
-    const bool masked = remap_left.has_value();
-    histogram(rl, masked ? &left_sourced : nullptr, hl);
-    histogram(rr, masked ? &right_sourced : nullptr, hr);
-    const Moments ml = moments(hl, lut_left);
-    const Moments mr = moments(hr, lut_left);
-    if (params.brightness_match) {
-      const double gain = mr.sd > 0.5 && ml.sd > 0.5 ? ml.sd / mr.sd : 1.0;
-      for (std::size_t v = 0; v < 256; ++v) {
-        const double m = (static_cast<double>(lut_left[v]) - mr.mean) * gain + ml.mean;
-        lut_right[v] = static_cast<std::uint8_t>(std::clamp(std::lround(m), 0L, 255L));
-      }
-    }
-    apply_lut(rl, lut_left);
-    apply_lut(rr, lut_right);
-    if (masked) {  // unsourced pixels to the mean: no false edges for the prefilter
-      const auto fill_l = static_cast<std::uint8_t>(std::clamp(std::lround(ml.mean), 0L, 255L));
-      for (std::size_t i = 0; i < n; ++i) {
-        if (left_sourced[i] == 0) rl.data()[i] = fill_l;
-        if (right_sourced[i] == 0) rr.data()[i] = fill_l;
-      }
-    }
-  }
+  photometric(rl, rr);
   timer.lap(StereoStage::photometric);
-
-  // 4. prefilter
-  switch (params.prefilter) {
-    case PrefilterKind::none:
-      pre_left = rl;
-      pre_right = rr;
-      break;
-    case PrefilterKind::xsobel:
-      prefilter_xsobel(rl, params.prefilter_cap, pre_left, sobel_row);
-      prefilter_xsobel(rr, params.prefilter_cap, pre_right, sobel_row);
-      break;
-    case PrefilterKind::box_difference:
-      prefilter_box_difference(rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln);
-      prefilter_box_difference(rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln);
-      break;
-  }
+  prefilter(rl, rr);
   timer.lap(StereoStage::prefilter);
-
-  // 5. correlate (+ the per-pixel filters)
+  // 5. correlate (+ the per-pixel filters), then the region filters and the points.
   out.width = w;
   out.height = h;
   out.range = range;
@@ -862,38 +969,20 @@ tl::expected<void, StereoFailure> StereoPipeline::State::run(GrayView left, Gray
   timer.lap(StereoStage::blob);
   triangulate(out);
   timer.lap(StereoStage::triangulate);
-  // Every pixel has exactly one reason: what each filter removed is the count of its reason.
-  std::array<int, kPixelReasonCount> counts{};
-  const auto* reasons = reinterpret_cast<const std::uint8_t*>(out.reason.data());  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-  for (std::size_t reason = 0; reason < kPixelReasonCount; ++reason) {
-    const auto code = static_cast<std::uint8_t>(reason);
-    unsigned c = 0;
-    for (std::size_t i = 0; i < n; ++i) c += reasons[i] == code ? 1U : 0U;  // vectorises
-    counts[reason] = static_cast<int>(c);
-  }
-  out.valid_count = counts[0];
-  for (std::size_t f = 0; f < kStereoFilterCount; ++f) out.removed[f] = counts[f + 1];
+  count_reasons(out);
   return {};
 }
 
-void StereoPipeline::State::correlate(StereoResult& out) {
+// The correlator's arguments for this image, its buffers sized (the kernel fills them row by
+// row) and the right image mirrored per row, padded so every lane's load stays inside the row.
+detail::CorrelatorRow StereoPipeline::State::correlator_setup(int d_count, int lanes) {
   const int w = width;
   const int h = height;
   const int r = params.window / 2;
   const int d_min = range.min_px;
-  const int d_max_eff = std::min(range.max_px, w - 1);
-  const int d_count = d_max_eff - d_min + 1;
-  const bool border_on = params.enabled(StereoFilter::border);
-  // Every pixel starts as border (run() counts the reasons at the end): those the correlator
-  // never reaches stay border whether or not the filter is on (there is no disparity to keep),
-  // the rest of the static border only with it.
-  if (d_count <= 0 || w < 2 * r + 1 + d_min || h < 2 * r + 1) return;
-  constexpr int kMultiple = detail::kCorrelatorLaneMultiple;
-  const int lanes = (d_count + kMultiple - 1) / kMultiple * kMultiple;
   const auto ul = static_cast<std::size_t>(lanes);
   const auto uw = static_cast<std::size_t>(w);
-  // The right image mirrored per row, padded so every lane's load stays inside the row.
-  const int mirror_stride = (w + d_min + lanes + 2 * kMultiple + 15) / 16 * 16;
+  const int mirror_stride = (w + d_min + lanes + 2 * detail::kCorrelatorLaneMultiple + 15) / 16 * 16;
   mirror.assign(static_cast<std::size_t>(mirror_stride) * static_cast<std::size_t>(h), 0);
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* src = pre_right.row(y);
@@ -908,7 +997,6 @@ void StereoPipeline::State::correlate(StereoResult& out) {
   right_index.assign(uw, 0);
   right_scratch.assign(2 * ul, 0);
   vectors.assign(3 * ul * sizeof(std::uint16_t) / sizeof(detail::VectorBlock), detail::VectorBlock{});
-  const bool ambiguity_on = params.enabled(StereoFilter::ambiguity);
   detail::CorrelatorRow row;
   row.left = pre_left.data();
   row.right_mirror = mirror.data();
@@ -920,9 +1008,10 @@ void StereoPipeline::State::correlate(StereoResult& out) {
   row.d_count = d_count;
   row.lanes = lanes;
   // With the border filter on, pixels whose search the image edge cuts short are border anyway.
-  row.analyse_from = border_on ? r + range.max_px : r + d_min;
+  row.analyse_from = params.enabled(StereoFilter::border) ? r + range.max_px : r + d_min;
   row.right_eye = params.enabled(StereoFilter::lrlos);
-  row.uniqueness_q8 = ambiguity_on ? static_cast<int>(std::lround(params.uniqueness_pct * 2.56)) : -1;
+  row.uniqueness_q8 =
+      params.enabled(StereoFilter::ambiguity) ? static_cast<int>(std::lround(params.uniqueness_pct * 2.56)) : -1;
   row.column_sums = column_sums.data();
   row.cost_scratch = cost_scratch.data();
   row.vectors = vectors.data();
@@ -936,6 +1025,54 @@ void StereoPipeline::State::correlate(StereoResult& out) {
   row.right_index = right_index.data();
   row.right_scratch = right_scratch.data();
   detail::build_lane_masks(row);
+  for (auto* v : {&refine, &numerator, &denominator, &integer_d}) v->assign(uw, 0);
+  right_j.assign(uw, 0);
+  right_ok.assign(uw, 1);
+  return row;
+}
+
+// One correlated row y (pixels [in.x_from, in.x_to)) into reasons and disparities.
+void StereoPipeline::State::finish_row(StereoResult& out, const ClassifyInputs& in, int y) {
+  const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+  const bool check_right_window = in.border_on && remap_right.has_value();
+  // 1. The right eye's verdicts at x − d (gathers: the one scalar loop).
+  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
+    const unsigned j = best_index[x];
+    const std::size_t d = j == 0xFFFF ? 0U : static_cast<std::size_t>(in.d_min) + j;
+    right_j[x] = right_index[x - d];
+    right_ok[x] = check_right_window ? right_window_ok[base + x - d] : std::uint8_t{1};
+  }
+  // 2. Every filter's verdict as a bit, in filter order; the first set bit names the reason.
+  std::uint8_t* why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  classify_row(in, static_border.data() + base, fixed_mask.data() + base, best_index.data(), best_cost.data(),
+               cost_minus.data(), cost_plus.data(), ambiguous.data(), right_j.data(), right_ok.data(), why,
+               refine.data(), numerator.data(), denominator.data(), integer_d.data());
+  const std::int32_t* ref = refine.data();
+  const std::int32_t* num = numerator.data();
+  const std::int32_t* den = denominator.data();
+  const std::int32_t* id = integer_d.data();
+  // 3. Disparities of the row, vectorised: d + clamp(δ, ±½) where refinable, NaN where rejected.
+  float* __restrict disp = out.disparity.data() + base;
+  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
+    const float delta = std::clamp(static_cast<float>(num[x]) / static_cast<float>(den[x]), -0.5F, 0.5F);
+    const float value = static_cast<float>(id[x]) + (ref[x] != 0 ? delta : 0.0F);
+    disp[x] = why[x] == 0 ? value : kNaN;
+  }
+}
+
+void StereoPipeline::State::correlate(StereoResult& out) {
+  const int w = width;
+  const int h = height;
+  const int r = params.window / 2;
+  const int d_min = range.min_px;
+  const int d_count = std::min(range.max_px, w - 1) - d_min + 1;
+  // Every pixel starts as border (run() counts the reasons at the end): those the correlator
+  // never reaches stay border whether or not the filter is on (there is no disparity to keep),
+  // the rest of the static border only with it.
+  if (d_count <= 0 || w < 2 * r + 1 + d_min || h < 2 * r + 1) return;
+  constexpr int kMultiple = detail::kCorrelatorLaneMultiple;
+  const int lanes = (d_count + kMultiple - 1) / kMultiple * kMultiple;
+  detail::CorrelatorRow row = correlator_setup(d_count, lanes);
   const auto kernel = simd == SimdPath::avx2 ? &detail::correlate_row_avx2 : &detail::correlate_row_baseline;
   // Each filter's verdict is a bit, in filter order; the lowest set bit names the reason. Bits
   // of disabled filters are masked off, so the per-pixel work has no data-dependent branch.
@@ -945,99 +1082,132 @@ void StereoPipeline::State::correlate(StereoResult& out) {
                                StereoFilter::lrlos}) {
     if (params.enabled(f)) enabled_bits |= 1U << index(f);
   }
-  const bool subpixel = params.subpixel;
-  const int min_curv = params.min_curvature;
-  const int tol = params.lrlos_tolerance_px;
-  const int last = d_count - 1;
-  const bool check_right_window = border_on && remap_right.has_value();
-  for (auto* v : {&refine, &numerator, &denominator, &integer_d}) v->assign(uw, 0);
-  right_j.assign(uw, 0);
-  right_ok.assign(uw, 1);
+  ClassifyInputs in{0,
+                    static_cast<std::size_t>(w - r),
+                    d_min,
+                    d_count - 1,
+                    params.min_curvature,
+                    params.lrlos_tolerance_px,
+                    enabled_bits,
+                    params.enabled(StereoFilter::border),
+                    params.subpixel};
+  in.x_from = static_cast<std::size_t>(std::max(r + d_min, row.analyse_from));
   for (int y = r; y < h - r; ++y) {
     row.y = y;
     row.first = y == r;
     kernel(row);
-    const std::size_t base = static_cast<std::size_t>(y) * uw;
-    const auto x_from = static_cast<std::size_t>(std::max(r + d_min, row.analyse_from));
-    const auto x_to = static_cast<std::size_t>(w - r);
-    // 1. The right eye's verdicts at x − d (gathers: the one scalar loop).
-    for (std::size_t x = x_from; x < x_to; ++x) {
-      const unsigned j = best_index[x];
-      const std::size_t d = j == 0xFFFF ? 0U : static_cast<std::size_t>(d_min) + j;
-      right_j[x] = right_index[x - d];
-      right_ok[x] = check_right_window ? right_window_ok[base + x - d] : std::uint8_t{1};
-    }
-    // 2. Every filter's verdict as a bit, in filter order; the first set bit names the reason.
-    std::uint8_t* why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-    classify_row(ClassifyInputs{x_from, x_to, d_min, last, min_curv, tol, enabled_bits, border_on, subpixel},
-                 static_border.data() + base, fixed_mask.data() + base, best_index.data(), best_cost.data(),
-                 cost_minus.data(), cost_plus.data(), ambiguous.data(), right_j.data(), right_ok.data(), why,
-                 refine.data(), numerator.data(), denominator.data(), integer_d.data());
-    const std::int32_t* ref = refine.data();
-    const std::int32_t* num = numerator.data();
-    const std::int32_t* den = denominator.data();
-    const std::int32_t* id = integer_d.data();
-    // Disparities of the row, vectorised: d + clamp(δ, ±½) where refinable, NaN where rejected.
-    float* __restrict disp = out.disparity.data() + base;
-    for (std::size_t x = x_from; x < x_to; ++x) {
-      const float delta = std::clamp(static_cast<float>(num[x]) / static_cast<float>(den[x]), -0.5F, 0.5F);
-      const float value = static_cast<float>(id[x]) + (ref[x] != 0 ? delta : 0.0F);
-      disp[x] = why[x] == 0 ? value : kNaN;
-    }
+    finish_row(out, in, y);
   }
 }
+
+namespace {
+
+// The overhang filter's pieces, over one row of all columns (each loop vectorises).
+// The support of each column: the largest of its last k kept disparities (−1: none yet).
+void support_max(const float* support, std::size_t k, std::size_t uw, float* __restrict ref) {
+  for (std::size_t x = 0; x < uw; ++x) ref[x] = -1.0F;
+  for (std::size_t s = 0; s < k; ++s) {
+    const float* __restrict ring = support + s * uw;
+    for (std::size_t x = 0; x < uw; ++x) ref[x] = std::max(ref[x], ring[x]);
+  }
+}
+
+// Removes (NaN) the disparities that loom over their support; push[x] is all ones where the
+// pixel is kept and valid. Masks, not branches: NaN disparities (invalid pixels) compare false,
+// so they are neither removed nor pushed. Returns whether any pixel was removed.
+bool remove_looming(float* __restrict disp, const float* __restrict ref, float factor, std::size_t uw,
+                    std::uint32_t* __restrict push) {
+  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+  unsigned row_removed = 0;
+  for (std::size_t x = 0; x < uw; ++x) {
+    const auto looms = static_cast<std::uint32_t>(ref[x] >= 0.0F) & static_cast<std::uint32_t>(disp[x] > ref[x] * factor);
+    const auto valid = static_cast<std::uint32_t>(disp[x] >= 0.0F);
+    row_removed |= looms;
+    push[x] = (valid & ~looms) * 0xFFFFFFFFU;
+    const std::uint32_t m = looms * 0xFFFFFFFFU;
+    disp[x] = std::bit_cast<float>((bits(kNaN) & m) | (bits(disp[x]) & ~m));
+  }
+  return row_removed != 0;
+}
+
+// Shifts each column's support register by one where push is set, the row's disparity in front.
+void push_support(const float* __restrict disp, const std::uint32_t* __restrict push, std::size_t k, std::size_t uw,
+                  float* support) {
+  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+  for (std::size_t s = k - 1; s > 0; --s) {
+    float* __restrict to = support + s * uw;
+    const float* __restrict below = support + (s - 1) * uw;
+    for (std::size_t x = 0; x < uw; ++x) to[x] = std::bit_cast<float>((bits(below[x]) & push[x]) | (bits(to[x]) & ~push[x]));
+  }
+  float* __restrict first = support;
+  for (std::size_t x = 0; x < uw; ++x) first[x] = std::bit_cast<float>((bits(disp[x]) & push[x]) | (bits(first[x]) & ~push[x]));
+}
+
+// The blob filter's links of one row: left[x] joins x to x − 1, up[x] joins x to the row above
+// (above = nullptr on the first row). NaN (no disparity) fails every comparison, so a link needs
+// two valid pixels.
+void link_row(const float* __restrict d, const float* __restrict above, std::size_t uw, float step,
+              std::uint8_t* __restrict left, std::uint8_t* __restrict up) {
+  left[0] = 0;
+  for (std::size_t x = 1; x < uw; ++x) left[x] = std::abs(d[x] - d[x - 1]) <= step ? 1 : 0;
+  if (above == nullptr) {
+    for (std::size_t x = 0; x < uw; ++x) up[x] = 0;
+    return;
+  }
+  for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
+}
+
+}  // namespace
 
 // Bottom-up, all columns at once: a pixel whose disparity exceeds every one of the nearest
 // overhang_support_px kept disparities below it in its column by the overhang fraction
 // (range r < (1 − f)·r_ref, with r ∝ 1/d) looms back toward the cameras and is removed; a kept
-// pixel pushes its disparity into its column's support (a shift register, −1 = empty). The
-// loops run across columns, so they vectorise.
+// pixel pushes its disparity into its column's support (a shift register, −1 = empty).
 void StereoPipeline::State::overhang(StereoResult& out) {
-  const int w = width;
-  const int h = height;
-  const auto uw = static_cast<std::size_t>(w);
+  const auto uw = static_cast<std::size_t>(width);
   const auto k = static_cast<std::size_t>(params.overhang_support_px);
   support.assign(uw * k, -1.0F);
   support_row.resize(uw);
   push_mask.resize(uw);
   const auto factor = static_cast<float>(1.0 / (1.0 - params.overhang_fraction));
-  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-  const auto from_bits = [](std::uint32_t u) { return std::bit_cast<float>(u); };
-  float* __restrict ref = support_row.data();
-  std::uint32_t* __restrict push = push_mask.data();
-  for (int y = h - 1; y >= 0; --y) {
+  for (int y = height - 1; y >= 0; --y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    float* __restrict disp = out.disparity.data() + base;
-    for (std::size_t x = 0; x < uw; ++x) ref[x] = -1.0F;
-    for (std::size_t s = 0; s < k; ++s) {
-      const float* __restrict ring = support.data() + s * uw;
-      for (std::size_t x = 0; x < uw; ++x) ref[x] = std::max(ref[x], ring[x]);
-    }
-    // Masks, not branches (so the loops vectorise): NaN disparities (invalid pixels) compare
-    // false, so they are neither removed nor pushed.
-    unsigned row_removed = 0;
-    for (std::size_t x = 0; x < uw; ++x) {
-      const auto looms = static_cast<std::uint32_t>(ref[x] >= 0.0F) & static_cast<std::uint32_t>(disp[x] > ref[x] * factor);
-      const auto valid = static_cast<std::uint32_t>(disp[x] >= 0.0F);
-      row_removed |= looms;
-      push[x] = (valid & ~looms) * 0xFFFFFFFFU;
-      const std::uint32_t m = looms * 0xFFFFFFFFU;
-      disp[x] = from_bits((bits(kNaN) & m) | (bits(disp[x]) & ~m));
-    }
-    if (row_removed != 0) {
+    float* disp = out.disparity.data() + base;
+    support_max(support.data(), k, uw, support_row.data());
+    if (remove_looming(disp, support_row.data(), factor, uw, push_mask.data())) {
       for (std::size_t x = 0; x < uw; ++x) {
-        if (std::isnan(disp[x]) && out.reason[base + x] == PixelReason::valid) {
-          out.reason[base + x] = PixelReason::overhang;
-        }
+        if (std::isnan(disp[x]) && out.reason[base + x] == PixelReason::valid) out.reason[base + x] = PixelReason::overhang;
       }
     }
-    for (std::size_t s = k - 1; s > 0; --s) {
-      float* __restrict to = support.data() + s * uw;
-      const float* __restrict below = support.data() + (s - 1) * uw;
-      for (std::size_t x = 0; x < uw; ++x) to[x] = from_bits((bits(below[x]) & push[x]) | (bits(to[x]) & ~push[x]));
+    push_support(disp, push_mask.data(), k, uw, support.data());
+  }
+}
+
+// Labels the runs of linked pixels of row y: a run takes a new provisional label, and is united
+// with the runs above it it links to (parents always point to smaller labels).
+void StereoPipeline::State::label_row(const float* d, std::size_t base) {
+  const auto uw = static_cast<std::size_t>(width);
+  const auto root = [&](std::int32_t l) {
+    while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
+    return l;
+  };
+  std::int32_t current = -1;
+  std::int32_t last_above = -1;
+  for (std::size_t x = 0; x < uw; ++x) {
+    if (std::isnan(d[x])) continue;
+    if (link_left[x] == 0) {  // a new run
+      current = static_cast<std::int32_t>(parent.size());
+      parent.push_back(current);
+      last_above = -1;
     }
-    float* __restrict first = support.data();
-    for (std::size_t x = 0; x < uw; ++x) first[x] = from_bits((bits(disp[x]) & push[x]) | (bits(first[x]) & ~push[x]));
+    labels[base + x] = current;
+    if (link_up[x] == 0) continue;
+    const std::int32_t above = labels[base + x - uw];
+    if (above == last_above) continue;
+    last_above = above;
+    const std::int32_t a = root(current);
+    const std::int32_t b = root(above);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
   }
 }
 
@@ -1048,67 +1218,30 @@ void StereoPipeline::State::overhang(StereoResult& out) {
 // always point to smaller labels, and one pass resolves every label to its root: the labels
 // depend on nothing but the image.
 void StereoPipeline::State::blob(StereoResult& out) {
-  const int w = width;
-  const int h = height;
-  const auto uw = static_cast<std::size_t>(w);
-  const std::size_t n = uw * static_cast<std::size_t>(h);
+  const auto uw = static_cast<std::size_t>(width);
+  const std::size_t n = uw * static_cast<std::size_t>(height);
   labels.assign(n, -1);
   parent.clear();
   link_left.resize(uw);
   link_up.resize(uw);
   const auto step = static_cast<float>(params.blob_step_px);
-  const auto root = [&](std::int32_t l) {
-    while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
-    return l;
-  };
   const float* disp = out.disparity.data();
-  for (int y = 0; y < h; ++y) {
+  for (int y = 0; y < height; ++y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    const float* __restrict d = disp + base;
-    std::uint8_t* __restrict left = link_left.data();
-    std::uint8_t* __restrict up = link_up.data();
-    // NaN (no disparity) fails every comparison, so a link needs two valid pixels.
-    left[0] = 0;
-    for (std::size_t x = 1; x < uw; ++x) left[x] = std::abs(d[x] - d[x - 1]) <= step ? 1 : 0;
-    if (y == 0) {
-      for (std::size_t x = 0; x < uw; ++x) up[x] = 0;
-    } else {
-      const float* __restrict above = d - uw;
-      for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
-    }
-    std::int32_t current = -1;
-    std::int32_t last_above = -1;
-    for (std::size_t x = 0; x < uw; ++x) {
-      if (std::isnan(d[x])) continue;
-      if (left[x] == 0) {  // a new run
-        current = static_cast<std::int32_t>(parent.size());
-        parent.push_back(current);
-        last_above = -1;
-      }
-      labels[base + x] = current;
-      if (up[x] != 0) {
-        const std::int32_t above = labels[base + x - uw];
-        if (above != last_above) {
-          last_above = above;
-          const std::int32_t a = root(current);
-          const std::int32_t b = root(above);
-          if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-        }
-      }
-    }
+    link_row(disp + base, y == 0 ? nullptr : disp + base - uw, uw, step, link_left.data(), link_up.data());
+    label_row(disp + base, base);
   }
   // Parents point to smaller labels, so one ascending pass resolves every label to its root.
-  for (std::size_t l = 0; l < parent.size(); ++l) parent[l] = parent[static_cast<std::size_t>(parent[l])];
+  for (std::int32_t& p : parent) p = parent[static_cast<std::size_t>(p)];
   region_size.assign(parent.size(), 0);
+  const auto region = [&](std::size_t i) { return static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])]); };
   for (std::size_t i = 0; i < n; ++i) {
-    if (labels[i] >= 0) ++region_size[static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])])];
+    if (labels[i] >= 0) ++region_size[region(i)];
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (labels[i] < 0) continue;
-    if (region_size[static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])])] < params.blob_min_px) {
-      out.reason[i] = PixelReason::blob;
-      out.disparity[i] = kNaN;
-    }
+    if (labels[i] < 0 || region_size[region(i)] >= params.blob_min_px) continue;
+    out.reason[i] = PixelReason::blob;
+    out.disparity[i] = kNaN;
   }
 }
 
@@ -1135,14 +1268,11 @@ void StereoPipeline::State::triangulate(StereoResult& out) {
   const double fb = f * pair->baseline_m;
   const bool mask_on = params.enabled(StereoFilter::moving_mask);
   // The box around all the wheels' volumes: a point outside it needs no cylinder test.
-  double box_x0 = 1e300, box_x1 = -1e300, box_y0 = 1e300, box_y1 = -1e300, box_z0 = 1e300, box_z1 = -1e300;
+  math::Vec3 box_lo = math::Vec3::Constant(1e300);
+  math::Vec3 box_hi = math::Vec3::Constant(-1e300);
   for (const platform::WheelSweptVolume& v : wheels) {
-    box_x0 = std::min(box_x0, v.x_m - v.radius_m);
-    box_x1 = std::max(box_x1, v.x_m + v.radius_m);
-    box_y0 = std::min(box_y0, v.y_m - v.radius_m);
-    box_y1 = std::max(box_y1, v.y_m + v.radius_m);
-    box_z0 = std::min(box_z0, v.z_min_m);
-    box_z1 = std::max(box_z1, v.z_max_m);
+    box_lo = box_lo.cwiseMin(math::Vec3{v.x_m - v.radius_m, v.y_m - v.radius_m, v.z_min_m});
+    box_hi = box_hi.cwiseMax(math::Vec3{v.x_m + v.radius_m, v.y_m + v.radius_m, v.z_max_m});
   }
   for (int y = 0; y < h; ++y) {
     const math::Vec3 row_dir = m.a + (static_cast<double>(y) - vc) * v_step;
@@ -1152,8 +1282,7 @@ void StereoPipeline::State::triangulate(StereoResult& out) {
       const auto d = static_cast<double>(out.disparity[i]);
       const double z = fb / d;
       const math::Vec3 p = m.c + z * (row_dir + (static_cast<double>(x) - hc) * h_step);
-      const bool near_wheels = p.x() >= box_x0 && p.x() <= box_x1 && p.y() >= box_y0 && p.y() <= box_y1 &&
-                               p.z() >= box_z0 && p.z() <= box_z1;
+      const bool near_wheels = (p.array() >= box_lo.array()).all() && (p.array() <= box_hi.array()).all();
       if (mask_on && near_wheels) {
         bool inside = false;
         for (const platform::WheelSweptVolume& v : wheels) {

@@ -134,7 +134,7 @@ constexpr int kLanes = 16;
   return static_cast<std::uint16_t>(_mm256_extract_epi16(v, 15));
 }
 
-#include "stereo_kernel.inc"
+#include "stereo_kernel.inc"  // NOLINT(readability-duplicate-include): the kernel again, for AVX2
 
 }  // namespace avx2
 

@@ -374,17 +374,29 @@ CameraModelKind CameraModel::kind() const noexcept {
   return static_cast<CameraModelKind>(geometry.index());
 }
 
+namespace {
+
+// One of the vectors every model has (std::get_if, unlike std::visit, cannot throw).
+template <typename Get>
+const Vec3& common_vector(const CameraModel& model, Get get) noexcept {
+  if (const auto* m = std::get_if<Cahv>(&model.geometry)) return get(*m);
+  if (const auto* m = std::get_if<Cahvor>(&model.geometry)) return get(*m);
+  return get(*std::get_if<Cahvore>(&model.geometry));
+}
+
+}  // namespace
+
 const Vec3& CameraModel::c() const noexcept {
-  return std::visit([](const auto& m) -> const Vec3& { return m.c; }, geometry);
+  return common_vector(*this, [](const auto& m) -> const Vec3& { return m.c; });
 }
 const Vec3& CameraModel::a() const noexcept {
-  return std::visit([](const auto& m) -> const Vec3& { return m.a; }, geometry);
+  return common_vector(*this, [](const auto& m) -> const Vec3& { return m.a; });
 }
 const Vec3& CameraModel::h() const noexcept {
-  return std::visit([](const auto& m) -> const Vec3& { return m.h; }, geometry);
+  return common_vector(*this, [](const auto& m) -> const Vec3& { return m.h; });
 }
 const Vec3& CameraModel::v() const noexcept {
-  return std::visit([](const auto& m) -> const Vec3& { return m.v; }, geometry);
+  return common_vector(*this, [](const auto& m) -> const Vec3& { return m.v; });
 }
 
 tl::expected<void, CameraError> validate(const CameraModel& model) {
@@ -451,13 +463,13 @@ tl::expected<Vec2, CameraError> project_direction_unchecked(const CameraModel& m
                                                             const Vec3& d) {
   switch (model.kind()) {
     case CameraModelKind::cahv: {
-      const Cahv& m = std::get<Cahv>(model.geometry);
+      const auto& m = std::get<Cahv>(model.geometry);
       const auto img = cahv_image(m.a, m.h, m.v, d);
       if (!img) return fail(img.error());
       return img->pixel;
     }
     case CameraModelKind::cahvor: {
-      const Cahvor& m = std::get<Cahvor>(model.geometry);
+      const auto& m = std::get<Cahvor>(model.geometry);
       const auto dist = cahvor_distort(m, d);
       if (!dist) return fail(dist.error());
       const auto img = cahv_image(m.a, m.h, m.v, dist->p);
@@ -496,7 +508,7 @@ tl::expected<CameraModel, CameraError> downsample(const CameraModel& model, int 
     return fail(CameraError::bad_size);
   }
   CameraModel out = model;
-  const double k = static_cast<double>(factor);
+  const auto k = static_cast<double>(factor);
   const double shift = 0.5 * (k - 1.0);
   std::visit(
       [&](auto& m) {
@@ -533,7 +545,7 @@ tl::expected<LinearPair, CameraError> linearize_pair(const CameraModel& left,
   a -= a.dot(b_hat) * b_hat;
   if (!(a.norm() > 1e-6)) return fail(CameraError::bad_pair);
   a.normalize();
-  const Vec3 h_unit = b_hat;
+  const Vec3& h_unit = b_hat;
   const Vec3 v_unit = a.cross(h_unit);
   if (!(h_unit.dot(pl->h_unit) > 0.0) || !(v_unit.dot(pl->v_unit) > 0.0)) {
     return fail(CameraError::bad_pair);
@@ -579,8 +591,8 @@ tl::expected<RemapTable, CameraError> RemapTable::build(const CameraModel& sourc
   t.source_height_ = source.height_px;
   t.entries_.assign(static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px),
                     Entry{});
-  const double max_x = static_cast<double>(source.width_px - 1);
-  const double max_y = static_cast<double>(source.height_px - 1);
+  const auto max_x = static_cast<double>(source.width_px - 1);
+  const auto max_y = static_cast<double>(source.height_px - 1);
   for (int y = 0; y < height_px; ++y) {
     for (int x = 0; x < width_px; ++x) {
       const Vec3 d = cahv_direction(target.a, target.h, target.v,

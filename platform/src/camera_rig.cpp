@@ -62,7 +62,7 @@ tl::expected<CameraModel, CameraError> make_camera_model(const CameraMount& moun
   const Vec3 a = q * Vec3::UnitX();
   const Vec3 h_unit = -(q * Vec3::UnitY());
   const Vec3 v_unit = -(q * Vec3::UnitZ());
-  const double n = static_cast<double>(lens.sensor_px);
+  const auto n = static_cast<double>(lens.sensor_px);
   const double centre = 0.5 * (n - 1.0);
   const double half = 0.5 * lens.fov_rad;
   double edge = 0.0;  // the lens's χ' at half the field of view
@@ -158,15 +158,20 @@ GrayImage fixed_vehicle_mask(CameraId camera, int width, int height) {
   GrayImage mask(width, height, 0);
   if (width <= 0 || height <= 0) return mask;
   // Usable rectangle at 256 × 256: [x0, x1) × [y0, y1).
-  int x0 = 0, x1 = 256, y0 = 0, y1 = 256;
+  int x0 = 0;
+  int x1 = 256;
+  int y0 = 0;
+  const int y1 = 256;
   switch (camera) {
     case CameraId::navcam: return mask;
     case CameraId::front_hazcam: x0 = 36; x1 = 220; break;           // 184 × 256
     case CameraId::rear_hazcam: x0 = 74; x1 = 182; y0 = 40; break;   // 108 × 216
   }
   const auto scale = [](int v, int size) { return static_cast<int>((static_cast<long>(v) * size) / 256); };
-  const int ux0 = scale(x0, width), ux1 = scale(x1, width);
-  const int uy0 = scale(y0, height), uy1 = scale(y1, height);
+  const int ux0 = scale(x0, width);
+  const int ux1 = scale(x1, width);
+  const int uy0 = scale(y0, height);
+  const int uy1 = scale(y1, height);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const bool usable = x >= ux0 && x < ux1 && y >= uy0 && y < uy1;

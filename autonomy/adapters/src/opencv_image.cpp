@@ -49,7 +49,7 @@ platform::GrayImage to_gray_image(const cv::Mat& gray) {
   if (gray.empty() || gray.type() != CV_8UC1) return out;
   out.resize(gray.cols, gray.rows);
   for (int y = 0; y < gray.rows; ++y) {
-    const std::uint8_t* src = gray.ptr<std::uint8_t>(y);
+    const auto* src = gray.ptr<std::uint8_t>(y);
     std::copy(src, src + gray.cols, out.row(y));
   }
   return out;

@@ -35,7 +35,7 @@ std::string disparity_pfm(const StereoResult& r) {
   std::size_t at = header;
   for (int y = r.height - 1; y >= 0; --y) {  // PFM stores the bottom row first
     for (int x = 0; x < r.width; ++x) {
-      std::uint32_t bits = std::bit_cast<std::uint32_t>(r.disparity[r.pixel(x, y)]);
+      auto bits = std::bit_cast<std::uint32_t>(r.disparity[r.pixel(x, y)]);
       for (int k = 0; k < 4; ++k) {  // little-endian, whatever the host
         out[at++] = static_cast<char>(bits & 0xFFU);
         bits >>= 8U;
@@ -65,12 +65,12 @@ tl::expected<std::string, std::string> disparity_png16(const StereoResult& r) {
 tl::expected<std::string, std::string> reasons_png(const StereoResult& r) {
   cv::Mat m(r.height, r.width, CV_8UC3);
   for (int y = 0; y < r.height; ++y) {
-    auto* row = m.ptr<std::uint8_t>(y);
-    for (int x = 0; x < r.width; ++x) {
+    auto* px = m.ptr<std::uint8_t>(y);
+    for (int x = 0; x < r.width; ++x, px += 3) {
       const Rgb c = kReasonColours[static_cast<std::size_t>(r.reason[r.pixel(x, y)])];
-      row[3 * x] = c.b;  // OpenCV's order
-      row[3 * x + 1] = c.g;
-      row[3 * x + 2] = c.r;
+      px[0] = c.b;  // OpenCV's order
+      px[1] = c.g;
+      px[2] = c.r;
     }
   }
   return encode(m);

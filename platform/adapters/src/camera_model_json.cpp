@@ -60,7 +60,7 @@ CameraModel parse_node(const YAML::Node& root) {
   const YAML::Node kind_node = root["model"];
   if (!kind_node.IsDefined()) fail(root, "missing key 'model' (CAHV, CAHVOR or CAHVORE)");
   if (!kind_node.IsScalar()) fail(kind_node, "'model' must be CAHV, CAHVOR or CAHVORE");
-  const std::string kind = kind_node.Scalar();
+  const std::string& kind = kind_node.Scalar();
   std::set<std::string> allowed = {"model", "width", "height", "C", "A", "H", "V"};
   if (kind == "CAHVOR" || kind == "CAHVORE") allowed.insert({"O", "R"});
   if (kind == "CAHVORE") allowed.insert({"E", "linearity"});
@@ -68,16 +68,23 @@ CameraModel parse_node(const YAML::Node& root) {
     fail(kind_node, "unknown model '" + kind + "' (known: CAHV, CAHVOR, CAHVORE)");
   }
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    if (allowed.count(key) == 0) fail(entry.first, "unknown key '" + key + "' for a " + kind + " model");
+    const auto key = entry.first.as<std::string>();
+    if (!allowed.contains(key)) {
+      fail(entry.first, std::string("unknown key '").append(key).append("' for a ").append(kind).append(" model"));
+    }
   }
   for (const std::string& key : allowed) {
-    if (!root[key].IsDefined()) fail(root, "missing key '" + key + "' for a " + kind + " model");
+    if (!root[key].IsDefined()) {
+      fail(root, std::string("missing key '").append(key).append("' for a ").append(kind).append(" model"));
+    }
   }
   CameraModel m;
   m.width_px = size(root, "width");
   m.height_px = size(root, "height");
-  const math::Vec3 c = vec3(root, "C"), a = vec3(root, "A"), h = vec3(root, "H"), v = vec3(root, "V");
+  const math::Vec3 c = vec3(root, "C");
+  const math::Vec3 a = vec3(root, "A");
+  const math::Vec3 h = vec3(root, "H");
+  const math::Vec3 v = vec3(root, "V");
   if (kind == "CAHV") {
     m.geometry = Cahv{c, a, h, v};
   } else if (kind == "CAHVOR") {

@@ -213,8 +213,8 @@ class StereoPipeline {
  public:
   [[nodiscard]] static tl::expected<StereoPipeline, StereoFailure> create(const StereoParams& params,
                                                                           StereoSetup setup);
-  StereoPipeline(StereoPipeline&&) noexcept;
-  StereoPipeline& operator=(StereoPipeline&&) noexcept;
+  StereoPipeline(StereoPipeline&& other) noexcept;
+  StereoPipeline& operator=(StereoPipeline&& other) noexcept;
   ~StereoPipeline();
 
   [[nodiscard]] tl::expected<StereoResult, StereoFailure> run(platform::GrayView left,
