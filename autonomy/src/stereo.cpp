@@ -494,13 +494,13 @@ bool avx2_available() noexcept {
 #endif
 }
 
-StereoParams StereoParams::from(const platform::ParamSet& p) {
+StereoParams StereoParams::from(const platform::ParamSet& params) {
   StereoParams s;
-  const auto count = [&](const char* n) { return static_cast<int>(p.get(n)); };
-  const auto flag = [&](const char* n) { return p.get(n) != 0.0; };
+  const auto count = [&](const char* n) { return static_cast<int>(params.get(n)); };
+  const auto flag = [&](const char* n) { return params.get(n) != 0.0; };
   s.downsample = count("nav.stereo_downsample");
   s.rectify = flag("nav.stereo_rectify");
-  s.gamma = p.get("nav.stereo_gamma");
+  s.gamma = params.get("nav.stereo_gamma");
   s.brightness_match = flag("nav.stereo_brightness_match");
   switch (count("nav.stereo_prefilter")) {
     case 0: s.prefilter = PrefilterKind::none; break;
@@ -516,20 +516,20 @@ StereoParams StereoParams::from(const platform::ParamSet& p) {
   s.enable(StereoFilter::range_edge, flag("nav.stereo_filter_range_edge"));
   s.enable(StereoFilter::flat, flag("nav.stereo_filter_flat"));
   s.enable(StereoFilter::ambiguity, flag("nav.stereo_filter_ambiguity"));
-  s.uniqueness_pct = p.get("nav.stereo_uniqueness_pct");
+  s.uniqueness_pct = params.get("nav.stereo_uniqueness_pct");
   s.enable(StereoFilter::curvature, flag("nav.stereo_filter_curvature"));
   s.min_curvature = count("nav.stereo_min_curvature");
   s.enable(StereoFilter::lrlos, flag("nav.stereo_filter_lrlos"));
   s.lrlos_tolerance_px = count("nav.stereo_lrlos_tolerance_px");
   s.enable(StereoFilter::overhang, flag("nav.stereo_filter_overhang"));
-  s.overhang_fraction = p.get("nav.stereo_overhang_fraction");
+  s.overhang_fraction = params.get("nav.stereo_overhang_fraction");
   s.overhang_support_px = count("nav.stereo_overhang_support_px");
   s.enable(StereoFilter::blob, flag("nav.stereo_filter_blob"));
   s.blob_min_px = count("nav.stereo_blob_min_px");
-  s.blob_step_px = p.get("nav.stereo_blob_step_px");
+  s.blob_step_px = params.get("nav.stereo_blob_step_px");
   s.enable(StereoFilter::moving_mask, flag("nav.stereo_filter_moving_mask"));
-  s.min_range_m = p.get("nav.stereo_min_range_m");
-  s.max_range_m = p.get("nav.stereo_max_range_m");
+  s.min_range_m = params.get("nav.stereo_min_range_m");
+  s.max_range_m = params.get("nav.stereo_max_range_m");
   return s;
 }
 

@@ -21,6 +21,11 @@ void build_lane_masks(CorrelatorRow& row) noexcept {
   }
 }
 
+// The intrinsics are on purpose: one integer kernel, written once (stereo_kernel.inc) over these
+// few wrappers and compiled for two ISAs chosen at run time, so both give the same bits
+// (std::experimental::simd offers neither the saturating u16 ops nor that guarantee). Hence
+// portability-simd-intrinsics is off in the root .clang-tidy.
+
 // ---- SSE2: 8 lanes --------------------------------------------------------------------------
 namespace sse2 {
 

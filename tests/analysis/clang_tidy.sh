@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR — runs clang-tidy with -p BUILD_DIR (its
-# compile_commands.json) on every kernel source, apps/ and tests/analysis/header_check.cpp (which
-# includes tests/kernel/support/). kernel/ is checked against kernel/.clang-tidy (the strict
+# compile_commands.json) on every kernel source, the vision code (platform's camera models, rig,
+# camera parameters and camera-model JSON adapter; autonomy's stereo pipeline and its OpenCV
+# adapters), apps/ and tests/analysis/header_check.cpp (which includes tests/kernel/support/).
+# kernel/ is checked against kernel/.clang-tidy (the strict
 # profile), the rest against the root .clang-tidy; headers are checked through the sources that
 # include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default 2) files at
 # a time.
@@ -15,7 +17,8 @@ db="$build/compile_commands.json"
 
 cd "$src"
 files=()
-for f in kernel/src/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
+for f in kernel/src/*.cpp platform/src/camera_*.cpp platform/adapters/src/*.cpp autonomy/src/stereo*.cpp \
+         autonomy/adapters/src/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
   [ -f "$f" ] || continue
   if ! grep -qF "\"file\": \"$src/$f\"" "$db"; then
     echo "clang_tidy: $f is not in $db: is it part of a target?" >&2
