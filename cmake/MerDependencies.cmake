@@ -7,7 +7,8 @@
 #   opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs    autonomy (adapters only)
 #   mer::bullet   Bullet, double precision          sim
 #   fcl           FCL 0.7 (brings ccd, octomap)     sim ground truth, differential tests
-#   yaml-cpp      scenario files                    sim / apps (adapters only)
+#   yaml-cpp      scenario files                    sim (the strict YAML reader, an adapter)
+#   nlohmann_json::nlohmann_json  report.json       sim outputs (an adapter); tests read JSON
 #   tl::expected  errors as values                  anywhere but the kernel
 #   PkgConfig::Z3 Z3 C/C++ API                      proofs
 #   rapidcheck rapidcheck_gtest                     property tests (<rapidcheck/gtest.h>)
@@ -19,6 +20,7 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
 find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(tl-expected REQUIRED CONFIG)
 find_package(rapidcheck REQUIRED CONFIG)
 find_package(GTest REQUIRED CONFIG)

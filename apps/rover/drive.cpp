@@ -110,8 +110,7 @@ int run_drive(Args args) {
   const std::string& out_dir = d.out_dir;
   sim::RunOptions& options = d.options;
 
-  auto scenario = scenario_path ? sim::load_scenario(*scenario_path)
-                                : sim::parse_scenario(sim::default_scenario_yaml(), "<built-in default>");
+  auto scenario = scenario_path ? sim::load_scenario(*scenario_path) : sim::default_scenario();
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().text().c_str());
     return kExitBadInput;
@@ -122,8 +121,8 @@ int run_drive(Args args) {
   }
   auto run = sim::run_scenario(*scenario, options);
   if (!run) {
-    std::fprintf(stderr, "rover drive: %s\n", run.error().message.c_str());
-    return run.error().bad_input ? kExitBadInput : kExitInternalError;
+    std::fprintf(stderr, "rover drive: %s\n", run.error().text().c_str());
+    return run.error().bad_input() ? kExitBadInput : kExitInternalError;
   }
   if (auto written = sim::write_outputs(run->record, run->terrain, out_dir); !written) {
     std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <numbers>
 #include <string>
 #include <utility>
 
@@ -17,61 +16,17 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "mer/platform/math.hpp"
 #include "mer/sim/rock_shape.hpp"
 
 namespace mer::sim {
-
-int rock_hull_faces(RockShape shape, std::vector<int>& faces) {
-  constexpr int n = kRockAzimuths;
-  faces.clear();
-  int count = 0;
-  auto ring = [](int base, int i) { return base + (i % n); };
-  // Bottom ring 0..n-1, clockwise seen from above = counter-clockwise from below (outside).
-  faces.push_back(n);
-  for (int i = n - 1; i >= 0; --i) faces.push_back(i);
-  ++count;
-  auto quad_band = [&](int lower, int upper) {  // same azimuths: planar trapezoids
-    for (int i = 0; i < n; ++i) {
-      faces.insert(faces.end(), {4, ring(lower, i), ring(lower, i + 1), ring(upper, i + 1), ring(upper, i)});
-      ++count;
-    }
-  };
-  switch (shape) {
-    case RockShape::block: {
-      quad_band(0, n);
-      faces.push_back(n);
-      for (int i = 0; i < n; ++i) faces.push_back(n + i);
-      ++count;
-      return count;
-    }
-    case RockShape::dome: {
-      const int r0 = n;          // elevation 0, azimuths i
-      const int r30 = 2 * n;     // elevation 30, azimuths i + 1/2
-      const int r60 = 3 * n;     // elevation 60, azimuths i + 1/2
-      const int apex = 4 * n;
-      quad_band(0, r0);
-      for (int i = 0; i < n; ++i) {  // antiprism band between r0 and the half-step offset r30
-        faces.insert(faces.end(), {3, ring(r0, i), ring(r0, i + 1), ring(r30, i)});
-        faces.insert(faces.end(), {3, ring(r30, i), ring(r0, i + 1), ring(r30, i + 1)});
-        count += 2;
-      }
-      quad_band(r30, r60);
-      for (int i = 0; i < n; ++i) {
-        faces.insert(faces.end(), {3, ring(r60, i), ring(r60, i + 1), apex});
-        ++count;
-      }
-      return count;
-    }
-  }
-  return count;
-}
 
 namespace {
 
 using fcl::Vector3d;
 using Matrix3d = fcl::Matrix3d;
 using Transform3d = fcl::Transform3d;
-using Quat = Eigen::Quaterniond;
+using Quat = math::Quat;
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
 constexpr std::size_t kBody = 0;
@@ -81,7 +36,6 @@ constexpr std::size_t kTerrainBit = 0;
 constexpr std::size_t kRockBit = 1;
 // Steering angles come in lf lr rf rr order; wheels in lf lm lr rf rm rr order.
 constexpr std::array<int, 6> kSteerOfWheel = {0, -1, 1, 2, -1, 3};
-constexpr double kRockCell_m = 1.0;
 // Distances are measured to obstacles within this range of a part only; farther ones never lower
 // min_clearance_m.
 constexpr double kClearanceRange_m = 0.4;
@@ -90,30 +44,6 @@ constexpr double kClearanceRange_m = 0.4;
 constexpr double kTerrainLookahead_m = 0.5;
 // A bound on sub-steps per observe() (a 20 km teleport at 1 cm margin); keeps the loop finite.
 constexpr std::uint64_t kMaxSubsteps = 1'000'000;
-
-struct Aabb {
-  Vector3d lo;
-  Vector3d hi;
-};
-
-bool overlaps(const Aabb& a, const Aabb& b) {
-  return a.lo.x() <= b.hi.x() && b.lo.x() <= a.hi.x() && a.lo.y() <= b.hi.y() &&
-         b.lo.y() <= a.hi.y() && a.lo.z() <= b.hi.z() && b.lo.z() <= a.hi.z();
-}
-
-double gap(const Aabb& a, const Aabb& b) {  // Euclidean distance between two boxes (0 if overlapping)
-  double s = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = std::max({0.0, a.lo[k] - b.hi[k], b.lo[k] - a.hi[k]});
-    s += d * d;
-  }
-  return std::sqrt(s);
-}
-
-Aabb grow(const Aabb& a, double d) {
-  const Vector3d e(d, d, d);
-  return {a.lo - e, a.hi + e};
-}
 
 // World AABB of a box (or a cylinder's bounding box) of local half extents `half`.
 Aabb world_aabb(const Transform3d& tf, const Vector3d& half) {
@@ -125,7 +55,7 @@ Aabb world_aabb(const Transform3d& tf, const Vector3d& half) {
   return {tf.translation() - ext, tf.translation() + ext};
 }
 
-Vector3d to_eigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
+Vector3d to_eigen(const Vec3& v) { return {v[0], v[1], v[2]}; }  // rover_model.hpp's arrays
 
 struct Pose {
   double t_s = 0.0;
@@ -164,11 +94,6 @@ Pose interpolate(const Pose& a, const Pose& b, double s) {
 double rotation_angle(const Quat& a, const Quat& b) {
   const double c = std::min(1.0, std::abs(a.dot(b)));
   return 2.0 * std::acos(c);
-}
-
-double tilt_deg(const Quat& q) {
-  const Matrix3d r = q.toRotationMatrix();
-  return std::atan2(std::hypot(r(0, 2), r(1, 2)), r(2, 2)) * 180.0 / std::numbers::pi;
 }
 
 // Convex polygon (counter-clockwise) vs disc: overlap when the centre is inside or an edge is
@@ -218,18 +143,11 @@ std::vector<std::array<double, 2>> convex_hull_2d(std::vector<std::array<double,
 }  // namespace
 
 struct GroundTruth::Impl {
-  struct RockEntry {
-    Aabb box;
-    bool tall = false;  // exposed height > step_limit_m: a wheel hazard
-    std::unique_ptr<fcl::Convexd> convex;
-  };
   struct Tile {
-    std::unique_ptr<Bvh> bvh;
-    double max_z_m = -std::numeric_limits<double>::infinity();
-    bool empty = true;
+    std::unique_ptr<Bvh> bvh;  // built on first use
   };
   struct Zone {
-    kernel::Keepout zone;
+    KeepoutInForce zone;
     bool inside = false;
   };
   struct PartState {  // one checked pose, per part
@@ -238,6 +156,8 @@ struct GroundTruth::Impl {
     Aabb exact;
   };
 
+  std::unique_ptr<WorldIndex> owned_world;  // when constructed from a Terrain
+  const WorldIndex& world;
   const Terrain& terrain;
   RoverModel model;
   double margin_m;
@@ -248,18 +168,9 @@ struct GroundTruth::Impl {
   double body_reach_m = 0.0;   // largest distance from R's origin to an inflated box corner
   double wheel_reach_m = 0.0;  // largest distance from a wheel centre to its inflated cylinder
 
-  // Terrain: node grid and tiles.
-  double origin_x = 0.0, origin_y = 0.0, res = 1.0;
-  std::size_t nodes_x = 0, nodes_y = 0, cells_x = 0, cells_y = 0, tiles_x = 0, tiles_y = 0;
-  std::vector<Tile> tiles;
-
-  // Rocks: entries plus a uniform grid of indices.
-  std::vector<RockEntry> rocks;
-  double grid_x0 = 0.0, grid_y0 = 0.0;
-  std::size_t grid_nx = 1, grid_ny = 1;
-  std::vector<std::vector<std::uint32_t>> grid;
-  std::vector<std::uint32_t> stamp;
-  std::uint32_t query = 0;
+  std::vector<Tile> tiles;                          // FCL meshes of the index's tiles
+  std::vector<bool> tall;                           // per rock: exposed height > step_limit_m
+  std::vector<std::unique_ptr<fcl::Convexd>> convex;  // per rock, built on first use
   std::vector<std::uint32_t> candidates;
 
   // The last terrain distance computed for the body and the panel, where: as the part moves by at
@@ -284,7 +195,9 @@ struct GroundTruth::Impl {
   SafetyRecord record;
   std::uint64_t poses = 0;
 
-  Impl(const Terrain& t, const RoverModel& m, double margin) : terrain(t), model(m), margin_m(margin) {
+  Impl(std::unique_ptr<WorldIndex> owned, const WorldIndex& w, const RoverModel& m, double margin,
+       std::vector<KeepoutInForce> keepouts)
+      : owned_world(std::move(owned)), world(w), terrain(w.terrain()), model(m), margin_m(margin) {
     const Vector3d inflate(margin, margin, margin);
     body_half = to_eigen(model.body.half_m);
     panel_half = to_eigen(model.panel.half_m);
@@ -305,166 +218,79 @@ struct GroundTruth::Impl {
     }
     box_reach_m = {body_half.norm(), panel_half.norm()};
     touch_bound_m = std::sqrt(3.0) * margin + 1e-6;
-    build_terrain_index();
-    build_rock_index();
+    tiles.resize(world.tiles_x() * world.tiles_y());
+    const std::vector<Rock>& rocks = terrain.rocks();
+    tall.resize(rocks.size());
+    for (std::size_t k = 0; k < rocks.size(); ++k) tall[k] = rocks[k].height_m > model.step_limit_m;
+    convex.resize(rocks.size());
+    for (const KeepoutInForce& z : keepouts) zones.push_back(Zone{z, false});
   }
 
   // ---- terrain ------------------------------------------------------------------------------
-  void build_terrain_index() {
-    const TerrainSpec& spec = terrain.spec();
-    origin_x = spec.origin_x_m;
-    origin_y = spec.origin_y_m;
-    res = spec.resolution_m;
-    nodes_x = terrain.points_x();
-    nodes_y = terrain.points_y();
-    if (nodes_x < 2 || nodes_y < 2) return;
-    cells_x = nodes_x - 1;
-    cells_y = nodes_y - 1;
-    tiles_x = (cells_x + kTileCells - 1) / kTileCells;
-    tiles_y = (cells_y + kTileCells - 1) / kTileCells;
-    tiles.resize(tiles_x * tiles_y);
-    const auto& h = terrain.heights();
-    for (std::size_t iy = 0; iy < nodes_y; ++iy) {
-      for (std::size_t ix = 0; ix < nodes_x; ++ix) {
-        const double z = h[iy * nodes_x + ix];
-        // A node belongs to every tile whose cells use it.
-        const std::size_t tx1 = std::min(ix, cells_x - 1) / kTileCells;
-        const std::size_t tx0 = (ix == 0 ? 0 : ix - 1) / kTileCells;
-        const std::size_t ty1 = std::min(iy, cells_y - 1) / kTileCells;
-        const std::size_t ty0 = (iy == 0 ? 0 : iy - 1) / kTileCells;
-        for (std::size_t ty = ty0; ty <= ty1; ++ty) {
-          for (std::size_t tx = tx0; tx <= tx1; ++tx) {
-            Tile& tile = tiles[ty * tiles_x + tx];
-            tile.max_z_m = std::max(tile.max_z_m, z);
-          }
-        }
-      }
-    }
-  }
-
-  // The cell index range [c0, c1] under [lo, hi] along one axis; false when outside the field.
-  static bool cell_range(double lo, double hi, double origin, double step, std::size_t cells,
-                         std::size_t& c0, std::size_t& c1) {
-    const double f0 = std::floor((lo - origin) / step);
-    const double f1 = std::floor((hi - origin) / step);
-    const double last = static_cast<double>(cells);
-    if (!(f1 >= 0.0) || !(f0 <= last)) return false;  // also rejects NaN
-    // A box touching the far edge (f = cells) still meets the last cell.
-    c0 = static_cast<std::size_t>(std::clamp(f0, 0.0, last - 1.0));
-    c1 = static_cast<std::size_t>(std::clamp(f1, 0.0, last - 1.0));
-    return true;
-  }
-
-  struct CellBox {
-    std::size_t cx0, cx1, cy0, cy1;
-  };
-
-  bool cells_under(const Aabb& box, CellBox& cb) const {
-    if (tiles.empty()) return false;
-    return cell_range(box.lo.x(), box.hi.x(), origin_x, res, cells_x, cb.cx0, cb.cx1) &&
-           cell_range(box.lo.y(), box.hi.y(), origin_y, res, cells_y, cb.cy0, cb.cy1);
-  }
-
-  double max_node_height(const CellBox& cb) const {
-    const auto& h = terrain.heights();
-    double m = -std::numeric_limits<double>::infinity();
-    for (std::size_t iy = cb.cy0; iy <= cb.cy1 + 1; ++iy) {
-      const double* row = h.data() + iy * nodes_x;
-      for (std::size_t ix = cb.cx0; ix <= cb.cx1 + 1; ++ix) m = std::max(m, row[ix]);
-    }
-    return m;
-  }
-
-  double max_tile_height(const CellBox& cb) const {
-    double m = -std::numeric_limits<double>::infinity();
-    for (std::size_t ty = cb.cy0 / kTileCells; ty <= cb.cy1 / kTileCells; ++ty) {
-      for (std::size_t tx = cb.cx0 / kTileCells; tx <= cb.cx1 / kTileCells; ++tx) {
-        m = std::max(m, tiles[ty * tiles_x + tx].max_z_m);
-      }
-    }
-    return m;
-  }
-
   const Bvh& tile_bvh(std::size_t tx, std::size_t ty) {
-    Tile& tile = tiles[ty * tiles_x + tx];
+    Tile& tile = tiles[ty * world.tiles_x() + tx];
     if (tile.bvh) return *tile.bvh;
-    const std::size_t cx0 = tx * kTileCells;
-    const std::size_t cx1 = std::min(cx0 + kTileCells, cells_x);  // exclusive
-    const std::size_t cy0 = ty * kTileCells;
-    const std::size_t cy1 = std::min(cy0 + kTileCells, cells_y);
-    const std::size_t nx = cx1 - cx0 + 1;
-    const std::size_t ny = cy1 - cy0 + 1;
-    std::vector<Vector3d> vertices;
-    vertices.reserve(nx * ny);
-    const auto& h = terrain.heights();
-    for (std::size_t iy = cy0; iy <= cy1; ++iy) {
-      for (std::size_t ix = cx0; ix <= cx1; ++ix) {
-        vertices.emplace_back(origin_x + static_cast<double>(ix) * res,
-                              origin_y + static_cast<double>(iy) * res, h[iy * nodes_x + ix]);
-      }
-    }
+    const TileMesh mesh = world.tile_mesh(tx, ty);
     std::vector<fcl::Triangle> triangles;
-    triangles.reserve(2 * (nx - 1) * (ny - 1));
-    for (std::size_t j = 0; j + 1 < ny; ++j) {
-      for (std::size_t i = 0; i + 1 < nx; ++i) {
-        const std::size_t a = j * nx + i;  // (i, j)
-        const std::size_t b = a + 1;       // (i+1, j)
-        const std::size_t c = a + nx;      // (i, j+1)
-        const std::size_t d = c + 1;       // (i+1, j+1)
-        triangles.emplace_back(a, b, c);   // diagonal b-c, as btHeightfieldTerrainShape's default
-        triangles.emplace_back(b, d, c);
-      }
-    }
+    triangles.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     tile.bvh = std::make_unique<Bvh>();
-    tile.bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-    tile.bvh->addSubModel(vertices, triangles);
+    tile.bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
+    tile.bvh->addSubModel(mesh.vertices, triangles);
     tile.bvh->endModel();
     tile.bvh->computeLocalAABB();
-    tile.empty = false;
     return *tile.bvh;
   }
 
-  bool terrain_collides(const fcl::CollisionGeometryd& geom, const Transform3d& tf, const Aabb& box) {
-    CellBox cb{};
-    if (!cells_under(box, cb)) return false;
-    if (box.lo.z() > max_tile_height(cb)) return false;
-    if (box.lo.z() > max_node_height(cb)) return false;
-    const fcl::CollisionRequestd request;
-    for (std::size_t ty = cb.cy0 / kTileCells; ty <= cb.cy1 / kTileCells; ++ty) {
-      for (std::size_t tx = cb.cx0 / kTileCells; tx <= cb.cx1 / kTileCells; ++tx) {
-        fcl::CollisionResultd result;
-        if (fcl::collide(&geom, tf, &tile_bvh(tx, ty), Transform3d::Identity(), request, result) > 0) {
-          return true;
-        }
+  // The tiles holding the cells, in row order.
+  template <typename Visit>
+  static void for_each_tile(const CellRange& cb, Visit&& visit) {
+    constexpr std::size_t n = WorldIndex::kTileCells;
+    for (std::size_t ty = cb.cy0 / n; ty <= cb.cy1 / n; ++ty) {
+      for (std::size_t tx = cb.cx0 / n; tx <= cb.cx1 / n; ++tx) {
+        if (!visit(tx, ty)) return;
       }
     }
-    return false;
+  }
+
+  bool terrain_collides(const fcl::CollisionGeometryd& geom, const Transform3d& tf, const Aabb& box) {
+    const auto cb = world.cells_under(box);
+    if (!cb) return false;
+    if (box.lo.z() > world.max_tile_height(*cb)) return false;
+    if (box.lo.z() > world.max_node_height(*cb)) return false;
+    const fcl::CollisionRequestd request;
+    bool hit = false;
+    for_each_tile(*cb, [&](std::size_t tx, std::size_t ty) {
+      fcl::CollisionResultd result;
+      hit = fcl::collide(&geom, tf, &tile_bvh(tx, ty), Transform3d::Identity(), request, result) > 0;
+      return !hit;
+    });
+    return hit;
   }
 
   // True when the grid heights alone prove every terrain point is farther than d_m from the box
   // (d_m = 0: strictly above the terrain): outside the box's cells grown by d_m the distance is
   // >= d_m; inside, no node (and so no triangle) reaches above the box's bottom minus d_m.
   bool terrain_at_least(const Aabb& box, double d_m) const {
-    CellBox cb{};
-    if (!cells_under(grow(box, d_m), cb)) return true;
-    if (box.lo.z() - max_tile_height(cb) > d_m) return true;
-    return box.lo.z() - max_node_height(cb) > d_m;
+    const auto cb = world.cells_under(box.grown(d_m));
+    if (!cb) return true;
+    if (box.lo.z() - world.max_tile_height(*cb) > d_m) return true;
+    return box.lo.z() - world.max_node_height(*cb) > d_m;
   }
 
   // min(distance from the geometry to the terrain, kTerrainLookahead_m): a lower bound on the
   // distance to all of the terrain, exact when below the look-ahead.
   double terrain_distance(const fcl::CollisionGeometryd& geom, const Transform3d& tf, const Aabb& box) {
     double best = kTerrainLookahead_m;
-    CellBox cb{};
-    if (!cells_under(grow(box, best), cb)) return best;
-    if (box.lo.z() - max_tile_height(cb) >= best) return best;
-    if (box.lo.z() - max_node_height(cb) >= best) return best;
+    const auto cb = world.cells_under(box.grown(best));
+    if (!cb) return best;
+    if (box.lo.z() - world.max_tile_height(*cb) >= best) return best;
+    if (box.lo.z() - world.max_node_height(*cb) >= best) return best;
     const fcl::DistanceRequestd request;
-    for (std::size_t ty = cb.cy0 / kTileCells; ty <= cb.cy1 / kTileCells; ++ty) {
-      for (std::size_t tx = cb.cx0 / kTileCells; tx <= cb.cx1 / kTileCells; ++tx) {
-        best = std::min(best, safe_distance(geom, tf, tile_bvh(tx, ty), request));
-      }
-    }
+    for_each_tile(*cb, [&](std::size_t tx, std::size_t ty) {
+      best = std::min(best, safe_distance(geom, tf, tile_bvh(tx, ty), request));
+      return true;
+    });
     return best;
   }
 
@@ -480,80 +306,25 @@ struct GroundTruth::Impl {
   }
 
   // ---- rocks --------------------------------------------------------------------------------
-  void build_rock_index() {
-    const TerrainSpec& spec = terrain.spec();
-    grid_x0 = spec.origin_x_m;
-    grid_y0 = spec.origin_y_m;
-    grid_nx = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(spec.size_x_m / kRockCell_m)));
-    grid_ny = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(spec.size_y_m / kRockCell_m)));
-    grid.assign(grid_nx * grid_ny, {});
-    rocks.resize(terrain.rocks().size());
-    stamp.assign(rocks.size(), 0);
-    for (std::size_t k = 0; k < rocks.size(); ++k) {
-      const Rock& rock = terrain.rocks()[k];
-      const RockFrame f = rock_frame(rock, terrain);
-      const double r = 0.5 * rock.diameter_m;
-      rocks[k].box = {Vector3d(rock.x_m - r, rock.y_m - r, f.bottom_z_m),
-                      Vector3d(rock.x_m + r, rock.y_m + r, f.top_z_m)};
-      rocks[k].tall = rock.height_m > model.step_limit_m;
-      std::size_t gx0 = 0, gx1 = 0, gy0 = 0, gy1 = 0;
-      grid_range(rocks[k].box, gx0, gx1, gy0, gy1);
-      for (std::size_t gy = gy0; gy <= gy1; ++gy) {
-        for (std::size_t gx = gx0; gx <= gx1; ++gx) grid[gy * grid_nx + gx].push_back(static_cast<std::uint32_t>(k));
-      }
-    }
-  }
-
-  // Clamped cell ranges: monotone, so two overlapping boxes always share a cell.
-  void grid_range(const Aabb& box, std::size_t& gx0, std::size_t& gx1, std::size_t& gy0,
-                  std::size_t& gy1) const {
-    auto idx = [](double v, double origin, std::size_t n) {
-      const double f = std::floor((v - origin) / kRockCell_m);
-      if (!(f >= 0.0)) return std::size_t{0};
-      return static_cast<std::size_t>(std::min(f, static_cast<double>(n - 1)));
-    };
-    gx0 = idx(box.lo.x(), grid_x0, grid_nx);
-    gx1 = idx(box.hi.x(), grid_x0, grid_nx);
-    gy0 = idx(box.lo.y(), grid_y0, grid_ny);
-    gy1 = idx(box.hi.y(), grid_y0, grid_ny);
-  }
-
   // Rocks whose box overlaps `box` (wheels: tall ones only), each once, in index order.
   const std::vector<std::uint32_t>& rocks_near(const Aabb& box, bool tall_only) {
-    candidates.clear();
-    if (rocks.empty()) return candidates;
-    if (++query == 0) {
-      std::fill(stamp.begin(), stamp.end(), 0);
-      query = 1;
-    }
-    std::size_t gx0 = 0, gx1 = 0, gy0 = 0, gy1 = 0;
-    grid_range(box, gx0, gx1, gy0, gy1);
-    for (std::size_t gy = gy0; gy <= gy1; ++gy) {
-      for (std::size_t gx = gx0; gx <= gx1; ++gx) {
-        for (const std::uint32_t k : grid[gy * grid_nx + gx]) {
-          if (stamp[k] == query) continue;
-          stamp[k] = query;
-          if (tall_only && !rocks[k].tall) continue;
-          if (overlaps(rocks[k].box, box)) candidates.push_back(k);
-        }
-      }
-    }
-    std::sort(candidates.begin(), candidates.end());
+    world.rocks_overlapping(box, candidates);
+    if (tall_only) std::erase_if(candidates, [&](std::uint32_t k) { return !tall[k]; });
     return candidates;
   }
 
   const fcl::Convexd& rock_convex(std::size_t k) {
-    RockEntry& e = rocks[k];
-    if (!e.convex) {
+    std::unique_ptr<fcl::Convexd>& c = convex[k];
+    if (!c) {
       const Rock& rock = terrain.rocks()[k];
       auto vertices = std::make_shared<std::vector<Vector3d>>();
       for (const Vertex& v : rock_hull_vertices(rock, terrain)) vertices->emplace_back(v[0], v[1], v[2]);
       auto faces = std::make_shared<std::vector<int>>();
       const int face_count = rock_hull_faces(rock.shape, *faces);
-      e.convex = std::make_unique<fcl::Convexd>(vertices, face_count, faces);
-      e.convex->computeLocalAABB();
+      c = std::make_unique<fcl::Convexd>(vertices, face_count, faces);
+      c->computeLocalAABB();
     }
-    return *e.convex;
+    return *c;
   }
 
   // Index of the first rock the geometry touches, or -1.
@@ -574,8 +345,8 @@ struct GroundTruth::Impl {
     const double reach = std::min(best, kClearanceRange_m);
     const fcl::DistanceRequestd request;
     // rock_convex() leaves `candidates` alone, so iterating it directly is safe.
-    for (const std::uint32_t k : rocks_near(grow(box, reach), false)) {
-      if (gap(rocks[k].box, box) >= std::min(best, kClearanceRange_m)) continue;
+    for (const std::uint32_t k : rocks_near(box.grown(reach), false)) {
+      if (world.rock(k).box.gap(box) >= std::min(best, kClearanceRange_m)) continue;
       const double d = safe_distance(geom, tf, rock_convex(k), request);
       if (d < kClearanceRange_m) best = std::min(best, d);
     }
@@ -596,7 +367,7 @@ struct GroundTruth::Impl {
     };
     parts[kBody] = box_part(model.body, body_half_inflated, body_half);
     parts[kPanel] = box_part(model.panel, panel_half_inflated, panel_half);
-    const Matrix3d axle_to_y = Eigen::AngleAxisd(0.5 * std::numbers::pi, Vector3d::UnitX()).toRotationMatrix();
+    const Matrix3d axle_to_y = Eigen::AngleAxisd(math::kHalfPi, Vector3d::UnitX()).toRotationMatrix();
     for (std::size_t w = 0; w < 6; ++w) {
       const int steer = kSteerOfWheel[w];
       const double angle = steer >= 0 ? pose.steer_rad[static_cast<std::size_t>(steer)] : 0.0;
@@ -683,7 +454,9 @@ struct GroundTruth::Impl {
     }
     const auto footprint = convex_hull_2d(std::move(corners));
     for (Zone& z : zones) {
-      const bool inside = polygon_overlaps_disc(footprint, z.zone.x_m, z.zone.y_m, z.zone.radius_m);
+      const kernel::Keepout& k = z.zone.zone;
+      const bool inside = z.zone.in_force_at(pose.t_s) &&
+                          polygon_overlaps_disc(footprint, k.x_m, k.y_m, k.radius_m);
       if (inside && !z.inside) ++record.keepout_entries;
       z.inside = inside;
     }
@@ -701,8 +474,8 @@ struct GroundTruth::Impl {
         ++record.hazard_contacts;
         HazardEvent e;
         e.t_s = pose.t_s;
-        e.part = std::string(kGroundTruthPartNames[p]);
-        e.what = kind == kTerrainBit ? "terrain" : "rock";
+        e.part = static_cast<TruthPart>(p);
+        e.what = kind == kTerrainBit ? ObstacleKind::terrain : ObstacleKind::rock;
         if (kind == kRockBit) {
           const Rock& rock = terrain.rocks()[static_cast<std::size_t>(c.rock[p])];
           e.x_m = rock.x_m;
@@ -716,7 +489,7 @@ struct GroundTruth::Impl {
     }
     in_contact = c.bits;
     record.min_clearance_m = std::isfinite(min_clearance_m) ? min_clearance_m : 0.0;
-    record.max_tilt_deg = std::max(record.max_tilt_deg, tilt_deg(pose.q_WR));
+    record.max_tilt_deg = std::max(record.max_tilt_deg, math::rad_to_deg(math::tilt_rad(pose.q_WR)));
     update_keepouts(pose);
   }
 
@@ -748,26 +521,18 @@ struct GroundTruth::Impl {
   }
 };
 
-GroundTruth::GroundTruth(const Terrain& terrain, const RoverModel& model, double margin_m)
-    : impl_(std::make_unique<Impl>(terrain, model, margin_m)) {}
+GroundTruth::GroundTruth(const WorldIndex& world, const RoverModel& model, double margin_m,
+                         std::vector<KeepoutInForce> keepouts)
+    : impl_(std::make_unique<Impl>(nullptr, world, model, margin_m, std::move(keepouts))) {}
+
+GroundTruth::GroundTruth(const Terrain& terrain, const RoverModel& model, double margin_m,
+                         std::vector<KeepoutInForce> keepouts) {
+  auto world = std::make_unique<WorldIndex>(terrain);
+  const WorldIndex& ref = *world;
+  impl_ = std::make_unique<Impl>(std::move(world), ref, model, margin_m, std::move(keepouts));
+}
 
 GroundTruth::~GroundTruth() = default;
-
-void GroundTruth::set_keepouts(std::span<const kernel::Keepout> zones) {
-  std::vector<Impl::Zone> next;
-  next.reserve(zones.size());
-  for (const kernel::Keepout& z : zones) {
-    Impl::Zone entry{z, false};
-    for (const Impl::Zone& old : impl_->zones) {
-      if (old.zone.x_m == z.x_m && old.zone.y_m == z.y_m && old.zone.radius_m == z.radius_m) {
-        entry.inside = old.inside;
-        break;
-      }
-    }
-    next.push_back(entry);
-  }
-  impl_->zones = std::move(next);
-}
 
 void GroundTruth::observe(const TrueRoverState& state) { impl_->observe(state); }
 
@@ -779,5 +544,14 @@ PoseContacts GroundTruth::contacts_at(const TrueRoverState& state) {
 const SafetyRecord& GroundTruth::record() const { return impl_->record; }
 
 std::uint64_t GroundTruth::poses_checked() const { return impl_->poses; }
+
+std::vector<KeepoutInForce> GroundTruth::keepouts() const {
+  std::vector<KeepoutInForce> out;
+  out.reserve(impl_->zones.size());
+  for (const Impl::Zone& z : impl_->zones) out.push_back(z.zone);
+  return out;
+}
+
+const WorldIndex& GroundTruth::world() const { return impl_->world; }
 
 }  // namespace mer::sim

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
-#include <numbers>
 
 #include "mer/autonomy/navigator.hpp"
 #include "mer/platform/flight_software.hpp"
+#include "mer/platform/math.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/sim/ground_truth.hpp"
 #include "mer/sim/sim_hardware.hpp"
@@ -21,8 +21,6 @@ namespace mer::sim {
 namespace {
 
 using platform::ObjectId;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
@@ -89,13 +87,8 @@ std::vector<platform::Uplink> to_uplinks(const SequencedCommand& c, std::uint32_
 // ---- the fault injector ---------------------------------------------------------------------
 
 std::optional<std::size_t> motor_index(const std::string& target) {
-  static constexpr std::array<std::string_view, 10> kNames = {
-      "wheel_lf", "wheel_lm", "wheel_lr", "wheel_rf", "wheel_rm",
-      "wheel_rr", "steer_lf", "steer_lr", "steer_rf", "steer_rr"};
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (target == kNames[i]) return i;
-  }
-  return std::nullopt;
+  const auto m = parse_motor(target);
+  return m ? std::optional(static_cast<std::size_t>(*m)) : std::nullopt;
 }
 
 std::optional<ObjectId> object_named(std::string_view n) {
@@ -170,10 +163,10 @@ class FaultInjector {
       case FaultKind::pot_bad: d.pot_bad = on; break;
       case FaultKind::imu_dropout: d.imu_dropout = on; break;
       case FaultKind::imu_bias:  // magnitude: deg/s on the yaw axis (default 0.5)
-        d.gyro_bias_rps[2] = on ? f.magnitude.value_or(0.5) * kDegToRad : 0.0;
+        d.gyro_bias_rps[2] = on ? math::deg_to_rad(f.magnitude.value_or(0.5)) : 0.0;
         break;
       case FaultKind::imu_spike:  // magnitude: deg of roll rate integrated over one cycle (45)
-        if (on) d.gyro_bias_rps[0] = f.magnitude.value_or(45.0) * kDegToRad / platform::kCycle_s;
+        if (on) d.gyro_bias_rps[0] = math::deg_to_rad(f.magnitude.value_or(45.0)) / platform::kCycle_s;
         break;
       case FaultKind::camera_fail:
       case FaultKind::image_corrupt: break;  // applied to each frame while active
@@ -218,33 +211,14 @@ class FaultInjector {
 
 // ---- poses ----------------------------------------------------------------------------------
 
+math::Quat attitude(const TrueRoverState& s) { return math::Quat(s.q_WR[0], s.q_WR[1], s.q_WR[2], s.q_WR[3]); }
+
 Pose6 pose_of(const TrueRoverState& s) {
-  const auto& q = s.q_WR;
-  Pose6 p;
-  p.x_m = s.p_WR[0];
-  p.y_m = s.p_WR[1];
-  p.z_m = s.p_WR[2];
-  p.heading_rad = std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
-  p.pitch_rad = std::asin(std::clamp(2.0 * (q[0] * q[2] - q[3] * q[1]), -1.0, 1.0));
-  p.roll_rad = std::atan2(2.0 * (q[0] * q[1] + q[2] * q[3]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]));
-  return p;
+  const math::HeadingPitchRoll e = math::heading_pitch_roll(attitude(s));
+  return Pose6{s.p_WR[0], s.p_WR[1], s.p_WR[2], e.heading_rad, e.roll_rad, e.pitch_rad};
 }
 
-double tilt_deg(const TrueRoverState& s) {
-  const auto& q = s.q_WR;
-  const double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);  // R's z axis . world up
-  return std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg;
-}
-
-std::string kind_name(kernel::PrimitiveKind k) {
-  switch (k) {
-    case kernel::PrimitiveKind::arc: return "arc";
-    case kernel::PrimitiveKind::turn_in_place: return "turn_in_place";
-    case kernel::PrimitiveKind::steer: return "steer";
-    case kernel::PrimitiveKind::cal_steering: return "cal_steering";
-  }
-  return "?";
-}
+double tilt_deg(const TrueRoverState& s) { return math::rad_to_deg(math::tilt_rad(attitude(s))); }
 
 // The record of one drive primitive, when it is proposed (or, for a directed one, admitted).
 StepRecord step_record(const kernel::Primitive& p, double t_s, int index, int command_index) {
@@ -252,10 +226,10 @@ StepRecord step_record(const kernel::Primitive& p, double t_s, int index, int co
   s.index = index;
   s.t_s = t_s;
   s.command_index = command_index;
-  s.kind = kind_name(p.kind);
+  s.kind = p.kind;
   s.curvature_per_m = p.curvature_per_m;
   s.length_m = p.length_m;
-  s.turn_deg = p.turn_rad * kRadToDeg;
+  s.turn_deg = math::rad_to_deg(p.turn_rad);
   return s;
 }
 
@@ -272,23 +246,26 @@ std::string fmt(const char* f, double a, const std::string& b = {}) {
 std::vector<std::string> check_expectation(const Expectation& e, const RunRecord& r) {
   std::vector<std::string> bad;
   if (e.outcomes) {
-    std::vector<std::string> got;
+    std::vector<CommandOutcome> got;
     for (const CommandRecord& c : r.commands) {
       if (!c.realtime) got.push_back(c.outcome);
     }
     for (std::size_t i = 0; i < std::max(got.size(), e.outcomes->size()); ++i) {
-      const std::string want = i < e.outcomes->size() ? (*e.outcomes)[i] : "(none)";
-      const std::string have = i < got.size() ? got[i] : "(none)";
-      if (want != have) bad.push_back("command " + std::to_string(i) + ": expected " + want + ", got " + have);
+      const std::string_view want = i < e.outcomes->size() ? name((*e.outcomes)[i]) : "(none)";
+      const std::string_view have = i < got.size() ? name(got[i]) : "(none)";
+      if (want != have) {
+        bad.push_back("command " + std::to_string(i) + ": expected " + std::string(want) + ", got " +
+                      std::string(have));
+      }
     }
   }
   if (e.faults) {
-    std::vector<std::string> got;
+    std::vector<kernel::FaultType> got;
     for (const FaultRecord& f : r.kernel.faults) got.push_back(f.type);
     if (got != *e.faults) {
       std::string g, w;
-      for (const auto& s : got) g += (g.empty() ? "" : ",") + s;
-      for (const auto& s : *e.faults) w += (w.empty() ? "" : ",") + s;
+      for (const auto t : got) g += (g.empty() ? "" : ",") + std::string(kernel::name(t));
+      for (const auto t : *e.faults) w += (w.empty() ? "" : ",") + std::string(kernel::name(t));
       bad.push_back("faults: expected [" + w + "], got [" + g + "]");
     }
   }
@@ -322,16 +299,18 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   platform::ParamSet params = platform::ParamSet::for_profile(to_platform(profile));
   for (const ParamOverride& p : scenario.params) {
     if (auto err = params.set(p.name, p.value)) {
-      return tl::unexpected(RunError{true, scenario.file + ":" + std::to_string(p.line) + ": " + *err});
+      return tl::unexpected(RunError{RunErrorKind::bad_parameter, scenario.file, p.line, *err});
     }
   }
   for (const auto& [n, v] : options.params) {
-    if (auto err = params.set(n, v)) return tl::unexpected(RunError{true, "--param: " + *err});
+    if (auto err = params.set(n, v)) {
+      return tl::unexpected(RunError{RunErrorKind::bad_parameter, "", 0, "--param: " + *err});
+    }
   }
   for (const FaultSpec& f : scenario.faults) {
     if (f.kind == FaultKind::message_loss || f.kind == FaultKind::message_delay) {
       if (const auto r = FaultInjector::route(f); !r) {
-        return tl::unexpected(RunError{true, scenario.file + ":" + std::to_string(f.line) + ": " + r.error()});
+        return tl::unexpected(RunError{RunErrorKind::bad_fault_route, scenario.file, f.line, r.error()});
       }
     }
   }
@@ -342,7 +321,10 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   // The sol starts from a safe pose: no generated rock within the rover's turning disc.
   spec.clear_zones.push_back(ClearZone{scenario.rover.x_m, scenario.rover.y_m, 1.5});
   auto terrain = generate_terrain(spec, seed);
-  if (!terrain) return tl::unexpected(RunError{true, scenario.file + ": terrain: " + terrain.error().message});
+  if (!terrain) {
+    return tl::unexpected(
+        RunError{RunErrorKind::bad_terrain, scenario.file, 0, "terrain: " + terrain.error().message});
+  }
   // The terrain lives in the result from here on: the hardware and the ground truth refer to it.
   RunResult result{RunRecord{}, std::move(*terrain), {}};
   const Terrain& world = result.terrain;
@@ -358,12 +340,17 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   hw_config.noise.current_a = params.get("sim.current_noise_a");
   const double steps_per_cycle = platform::kCycle_s / hw_config.physics.dt_s;
   if (std::fabs(steps_per_cycle - std::round(steps_per_cycle)) > 1e-9) {
-    return tl::unexpected(RunError{true, "parameter 'sim.dt_s' must divide the 0.125 s cycle into whole steps"});
+    return tl::unexpected(RunError{RunErrorKind::bad_time_step, "", 0,
+                                   "parameter 'sim.dt_s' must divide the 0.125 s cycle into whole steps"});
   }
   auto hw = SimHardware::create(world, scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad,
                                 hw_config, seed ^ 0x9E3779B97F4A7C15ULL);
-  if (!hw) return tl::unexpected(RunError{false, "simulator: " + hw.error()});
-  GroundTruth truth(world, hw_config.physics.model, params.get("sim.fcl_margin_m"));
+  if (!hw) return tl::unexpected(RunError{RunErrorKind::simulator, "", 0, "simulator: " + hw.error()});
+  // The oracle's inputs: the world (its index, shared with the image renderer to come), the rover
+  // model and the ground's keep-outs from the scenario. Never the flight software's state.
+  const WorldIndex world_index(world);
+  GroundTruth truth(world_index, hw_config.physics.model, params.get("sim.fcl_margin_m"),
+                    ground_keepouts(scenario));
 
   // The flight software.
   autonomy::WaypointNavigator navigator(params);
@@ -373,7 +360,9 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   config.sol_start_ms = scenario.sol.start_ms;
   config.tod_limit_ms = scenario.sol.tod_limit_ms;
   auto fsw_or = platform::FlightSoftware::create(config, navigator);
-  if (!fsw_or) return tl::unexpected(RunError{true, fsw_or.error()});
+  if (!fsw_or) {
+    return tl::unexpected(RunError{RunErrorKind::bad_flight_software_config, "", 0, fsw_or.error()});
+  }
   platform::FlightSoftware& fsw = **fsw_or;
 
   std::vector<platform::Uplink> sequence;
@@ -398,19 +387,23 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   rec.scenario = scenario.name;
   rec.scenario_file = scenario.file;
   rec.seed = seed;
-  rec.profile = std::string(platform::name(to_platform(profile)));
+  rec.profile = profile;
   rec.version = kMerVersion;
   rec.terrain.area_m2 = result.terrain.area_m2();
   rec.terrain.rocks_total = result.terrain.rocks().size();
   rec.terrain.rocks_by_min_diameter = count_rocks_by_min_diameter(result.terrain.rocks());
   for (std::size_t i = 0; i < scenario.sequence.size(); ++i) {
-    rec.commands.push_back(CommandRecord{static_cast<int>(i), scenario.sequence[i].cmd, "not_run", {}, {}, 0.0, 0.0, false});
+    rec.commands.push_back(CommandRecord{static_cast<int>(i), scenario.sequence[i].kind(),
+                                         CommandOutcome::not_run, {}, {}, 0.0, 0.0, false});
   }
   for (std::size_t i = 0; i < scenario.realtime.size(); ++i) {
     rec.commands.push_back(CommandRecord{static_cast<int>(scenario.sequence.size() + i),
-                                         scenario.realtime[i].command.cmd, "not_run", {}, {}, 0.0, 0.0, true});
+                                         scenario.realtime[i].command.kind(), CommandOutcome::not_run,
+                                         {}, {}, 0.0, 0.0, true});
   }
   std::map<kernel::CommandId, std::uint32_t> id_to_index;
+  std::vector<bool> started(rec.commands.size(), false);
+  std::vector<bool> completed(rec.commands.size(), false);
   constexpr std::size_t kNoStep = static_cast<std::size_t>(-1);
   std::size_t open_step = kNoStep;  // index into rec.steps of the primitive in motion
   double step_true_start = 0.0;
@@ -455,17 +448,6 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     // 4. ground truth and records.
     const TrueRoverState& now = hw.value()->truth();
     c0 = Clock::now();
-    {
-      const auto& st = fsw.kernel_state();
-      truth.set_keepouts(std::span<const kernel::Keepout>(st.keepouts.data(), st.keepout_count));
-      for (std::size_t i = 0; i < st.keepout_count; ++i) {
-        const kernel::Keepout& k = st.keepouts[i];
-        const bool known = std::any_of(rec.keepouts.begin(), rec.keepouts.end(), [&](const kernel::Keepout& o) {
-          return o.x_m == k.x_m && o.y_m == k.y_m && o.radius_m == k.radius_m;
-        });
-        if (!known) rec.keepouts.push_back(k);
-      }
-    }
     truth.observe(now);
     truth_wall += seconds_since(c0);
     true_distance += std::hypot(now.p_WR[0] - last_truth.p_WR[0], now.p_WR[1] - last_truth.p_WR[1]);
@@ -481,7 +463,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
           // A proposed primitive was logged as a step when proposed; a directed one is admitted
           // on its command and becomes a step here.
           const bool pending_proposal =
-              !rec.steps.empty() && !rec.steps.back().admitted && rec.steps.back().veto.empty();
+              !rec.steps.empty() && !rec.steps.back().admitted && !rec.steps.back().veto;
           if (!pending_proposal) {
             const auto it = id_to_index.find(admit->grant.command());
             const int command = it == id_to_index.end() ? -1 : static_cast<int>(it->second);
@@ -492,12 +474,12 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
           open_step = rec.steps.size() - 1;
           step_true_start = true_distance;
         } else if (const auto* v = std::get_if<kernel::Veto>(a)) {
-          ++rec.kernel.vetoed[std::string(kernel::name(v->reason))];
-          if (!v->command && !rec.steps.empty() && !rec.steps.back().admitted && rec.steps.back().veto.empty()) {
-            rec.steps.back().veto = std::string(kernel::name(v->reason));
+          ++rec.kernel.vetoed[v->reason];
+          if (!v->command && !rec.steps.empty() && !rec.steps.back().admitted && !rec.steps.back().veto) {
+            rec.steps.back().veto = v->reason;
           }
         } else if (const auto* f = std::get_if<kernel::FaultRaised>(a)) {
-          rec.kernel.faults.push_back(FaultRecord{ts, std::string(kernel::name(f->type)), std::string(kernel::name(f->cls))});
+          rec.kernel.faults.push_back(FaultRecord{ts, f->type, f->cls});
           rec.messages.push_back(fmt("t=%.3f s: kernel fault %s", ts, std::string(kernel::name(f->type))));
         }
       } else if (const auto* p = std::get_if<platform::ProposalLog>(&e.body)) {
@@ -509,20 +491,21 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
       } else if (const auto* cs = std::get_if<platform::CommandStarted>(&e.body)) {
         id_to_index[cs->id] = cs->index;
         CommandRecord& c = rec.commands[cs->index];
-        if (c.outcome == "not_run") {
-          c.outcome = "running";
+        if (!started[cs->index]) {
+          started[cs->index] = true;
           c.start_s = ts;
         }
       } else if (const auto* cd = std::get_if<platform::CommandDone>(&e.body)) {
         CommandRecord& c = rec.commands[cd->index];
         c.end_s = ts;
-        // One scenario command may be several uplinks (KEEPOUT add lists): the worst outcome wins.
-        const std::string outcome(kernel::name(cd->outcome));
-        if (c.outcome == "running" || c.outcome == "not_run" || c.outcome == "success") {
-          c.outcome = outcome;
-          if (cd->fault) c.fault = std::string(kernel::name(*cd->fault));
-          if (cd->veto) c.veto = std::string(kernel::name(*cd->veto));
+        // One scenario command may be several uplinks (KEEPOUT add lists): the first outcome other
+        // than success stays.
+        if (!completed[cd->index] || c.outcome == CommandOutcome::success) {
+          c.outcome = to_command_outcome(cd->outcome);
+          if (cd->fault) c.fault = *cd->fault;
+          if (cd->veto) c.veto = *cd->veto;
         }
+        completed[cd->index] = true;
       } else if (const auto* pe = std::get_if<platform::PrimitiveEndLog>(&e.body)) {
         if (open_step != kNoStep) {
           StepRecord& s = rec.steps[open_step];
@@ -543,12 +526,12 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
       row.true_pose = pose_of(now);
       row.est_pose = fsw.pose().pose;
       row.tilt_deg = tilt_deg(now);
-      row.rocker_deg = now.rocker_left_rad * kRadToDeg;
-      row.bogie_left_deg = now.bogie_left_rad * kRadToDeg;
-      row.bogie_right_deg = now.bogie_right_rad * kRadToDeg;
+      row.rocker_deg = math::rad_to_deg(now.rocker_left_rad);
+      row.bogie_left_deg = math::rad_to_deg(now.bogie_left_rad);
+      row.bogie_right_deg = math::rad_to_deg(now.bogie_right_rad);
       for (std::size_t i = 0; i < kernel::kMotorCount; ++i) row.current_a[i] = frame.motors[i].current_a;
-      row.kernel_mode = std::string(kernel::name(kernel::mode_id(fsw.kernel_state().mode)));
-      if (const auto p = fsw.active_primitive()) row.primitive = kind_name(p->kind);
+      row.kernel_mode = kernel::mode_id(fsw.kernel_state().mode);
+      if (const auto p = fsw.active_primitive()) row.primitive = p->kind;
       rec.telemetry.push_back(std::move(row));
     }
     if (options.progress && t >= next_progress) {
@@ -569,11 +552,15 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
       break;
     }
   }
-  for (CommandRecord& c : rec.commands) {
-    if (c.outcome == "running") {
-      c.outcome = "not_run";  // started but never completed before the sol ended
-      c.end_s = t;
-    }
+  for (std::size_t i = 0; i < rec.commands.size(); ++i) {
+    if (started[i] && !completed[i]) rec.commands[i].end_s = t;  // never completed: stays not_run
+  }
+  // The zones the map and report.json show: the ground's, those in force at some time of the sol.
+  for (const KeepoutInForce& z : truth.keepouts()) {
+    const bool known = std::any_of(rec.keepouts.begin(), rec.keepouts.end(), [&](const kernel::Keepout& o) {
+      return o.x_m == z.zone.x_m && o.y_m == z.zone.y_m && o.radius_m == z.zone.radius_m;
+    });
+    if (z.from_s <= t && z.from_s < z.until_s && !known) rec.keepouts.push_back(z.zone);
   }
 
   // Drive summary.

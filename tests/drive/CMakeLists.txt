@@ -10,6 +10,9 @@
 file(GLOB _mer_scenarios CONFIGURE_DEPENDS
   "${PROJECT_SOURCE_DIR}/scenarios/*.yaml"
   "${PROJECT_SOURCE_DIR}/scenarios/faults/*.yaml")
+# scenarios/default.yaml is the built-in default (`rover drive` with no SCENARIO): a 100 m drive
+# with no expect: block, so not a scenario test.
+list(FILTER _mer_scenarios EXCLUDE REGEX "/default\\.yaml$")
 foreach(_file IN LISTS _mer_scenarios)
   file(RELATIVE_PATH _rel "${PROJECT_SOURCE_DIR}/scenarios" "${_file}")
   string(REGEX REPLACE "\\.yaml$" "" _name "${_rel}")

@@ -21,7 +21,7 @@ RunResult run_text(const std::string& yaml) {
   RunOptions o;
   o.progress = false;
   auto r = run_scenario(*s, o);
-  if (!r) ADD_FAILURE() << r.error().message;
+  if (!r) ADD_FAILURE() << r.error().text();
   return std::move(*r);
 }
 
@@ -42,7 +42,7 @@ TEST(DriveRunner, SameScenarioAndSeedGiveByteIdenticalReportAndTelemetry) {
 
 TEST(DriveRunner, StraightArcEndsWithinCentimetresOfItsLength) {
   const RunResult r = run_text(flat("  - {cmd: ARC, length_m: 2.0}\n"));
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_NEAR(p.x_m, 2.0, 0.05);
   EXPECT_NEAR(p.y_m, 0.0, 0.03);
@@ -53,7 +53,7 @@ TEST(DriveRunner, StraightArcEndsWithinCentimetresOfItsLength) {
 TEST(DriveRunner, CurvedArcEndsOnItsCircle) {
   // r = 2 m to the left: centre (0, 2); 1 m of path turns the heading by 0.5 rad.
   const RunResult r = run_text(flat("  - {cmd: ARC, length_m: 1.0, radius_m: 2.0}\n"));
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_NEAR(std::hypot(p.x_m, p.y_m - 2.0), 2.0, 0.05);
   EXPECT_NEAR(p.heading_rad, 0.5, 3.0 * kDeg);
@@ -62,8 +62,8 @@ TEST(DriveRunner, CurvedArcEndsOnItsCircle) {
 
 TEST(DriveRunner, TurnInPlaceEndsAtItsHeading) {
   const RunResult r = run_text(flat("  - {cmd: TURN_IN_PLACE, by_deg: 90}\n  - {cmd: TURN_IN_PLACE, heading_deg: -45}\n"));
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success");
-  ASSERT_EQ(r.record.commands.at(1).outcome, "success");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success);
+  ASSERT_EQ(r.record.commands.at(1).outcome, CommandOutcome::success);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_NEAR(p.heading_rad, -45.0 * kDeg, 2.0 * kDeg);
   EXPECT_LT(std::hypot(p.x_m, p.y_m), 0.08);  // about the point between the middle wheels
@@ -77,11 +77,11 @@ TEST(DriveRunner, MotionErrorStopsAtOnceAndLatchesUntilCleared) {
            "  - {cmd: CLEAR_MOTION_ERROR}\n  - {cmd: ARC, length_m: 0.5}\n",
            "[{at_s: 20, kind: contact_switch, duration_s: 5}]"));
   const RunRecord& rec = r.record;
-  ASSERT_EQ(rec.commands.at(0).outcome, "motion_error");
-  EXPECT_EQ(rec.commands.at(0).fault, "CSW");
-  EXPECT_EQ(rec.commands.at(1).outcome, "vetoed");
-  EXPECT_EQ(rec.commands.at(3).outcome, "success");
-  EXPECT_EQ(rec.commands.at(4).outcome, "success");
+  ASSERT_EQ(rec.commands.at(0).outcome, CommandOutcome::motion_error);
+  EXPECT_EQ(rec.commands.at(0).fault, kernel::FaultType::CSW);
+  EXPECT_EQ(rec.commands.at(1).outcome, CommandOutcome::vetoed);
+  EXPECT_EQ(rec.commands.at(3).outcome, CommandOutcome::success);
+  EXPECT_EQ(rec.commands.at(4).outcome, CommandOutcome::success);
   ASSERT_FALSE(rec.kernel.faults.empty());
   const double t_fault = rec.kernel.faults.front().t_s;
   EXPECT_NEAR(t_fault, 20.125, 0.13);  // detected in the cycle the switch closed
@@ -110,7 +110,7 @@ TEST(DriveRunner, BlindGoToWaypointReachesA20mGoalOnRockFreeGround) {
       "name: goto\nseed: 5\nprofile: spirit\nterrain: {size_m: [30, 16]}\n"
       "rover: {x: 0, y: 0, heading_deg: 30}\nsol: {start: \"11:00\", tod_limit: \"13:00\"}\n"
       "sequence:\n  - {cmd: GO_TO_WAYPOINT, x: 20, y: 3, tolerance_m: 0.5, mode: blind_goto, timeout_s: 3000}\n");
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success") << r.record.commands.at(0).fault.value_or("");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success) << name(r.record.commands.at(0).outcome);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_LT(std::hypot(p.x_m - 20.0, p.y_m - 3.0), 0.6);
   EXPECT_GT(r.record.drive.autonav_steps, 15U);

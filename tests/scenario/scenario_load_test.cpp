@@ -18,6 +18,7 @@
 namespace {
 
 using mer::sim::FaultKind;
+using Kind = mer::sim::InputErrorKind;
 using mer::sim::parse_scenario;
 using mer::sim::Scenario;
 using mer::sim::ScenarioError;
@@ -48,13 +49,17 @@ Scenario load_ok(const std::string& text) {
   return s.has_value() ? *s : Scenario{};
 }
 
-// Asserts the line and that the message contains every phrase.
-void expect_error(const std::string& text, int line, std::initializer_list<std::string> phrases) {
+// Asserts the kind, the line and the key path of the error, and that its message is one line
+// that names the key path first (the message's wording is for people; tests match the kind).
+void expect_error(const std::string& text, int line, Kind kind, const std::string& key) {
   const ScenarioError e = error_of(text);
   EXPECT_EQ(e.file, "t.yaml");
+  EXPECT_EQ(e.kind, kind) << mer::sim::name(e.kind) << " instead, for: " << e.text();
   EXPECT_EQ(e.line, line) << e.text();
-  for (const std::string& p : phrases) {
-    EXPECT_NE(e.message.find(p), std::string::npos) << "missing '" << p << "' in: " << e.text();
+  EXPECT_EQ(e.key, key) << e.text();
+  EXPECT_FALSE(e.message.empty());
+  if (!key.empty()) {
+    EXPECT_EQ(e.message.rfind(key + ": ", 0), 0U) << e.text();
   }
   EXPECT_EQ(e.text().find('\n'), std::string::npos) << "message must be one line: " << e.text();
 }
@@ -75,6 +80,8 @@ TEST(ScenarioLibrary, EveryFileInScenariosLoadsWithAnExpectation) {
     EXPECT_EQ(s->file, path.string());
     EXPECT_FALSE(s->name.empty());
     EXPECT_FALSE(s->sequence.empty()) << path;
+    // default.yaml is what `rover drive` runs with no SCENARIO: no expectation of its own.
+    if (path.filename() == "default.yaml") continue;
     EXPECT_FALSE(s->expect.empty()) << path << " has no expect: block";
     if (s->expect.outcomes) {
       EXPECT_EQ(s->expect.outcomes->size(), s->sequence.size()) << path;
@@ -113,6 +120,17 @@ TEST(ScenarioLibrary, FlatArcsSpellsTheFourPrimitives) {
   EXPECT_EQ(*s->expect.hazard_contacts_max, 0U);
 }
 
+// The built-in default is scenarios/default.yaml, embedded byte for byte at build time.
+TEST(DefaultScenario, IsTheFileInScenariosEmbedded) {
+  std::ifstream in(std::string(MER_SCENARIOS_DIR) + "/default.yaml", std::ios::binary);
+  ASSERT_TRUE(in.good());
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(mer::sim::default_scenario_yaml(), file);
+  const auto s = mer::sim::default_scenario();
+  ASSERT_TRUE(s.has_value()) << s.error().text();
+  EXPECT_EQ(s->file, mer::sim::kDefaultScenarioFile);
+}
+
 TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
   const auto s = parse_scenario(mer::sim::default_scenario_yaml(), "<built-in>");
   ASSERT_TRUE(s.has_value()) << s.error().text();
@@ -132,7 +150,7 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
   ASSERT_TRUE(s->sol.tod_limit_ms.has_value());
   EXPECT_EQ(*s->sol.tod_limit_ms, 15U * 3'600'000U + 30U * 60'000U);
   ASSERT_EQ(s->sequence.size(), 1U);
-  EXPECT_EQ(s->sequence[0].cmd, "GO_TO_WAYPOINT");
+  EXPECT_EQ(s->sequence[0].kind(), mer::sim::CommandKind::go_to_waypoint);
   const auto& g = std::get<mer::sim::GoToWaypointCommand>(s->sequence[0].body);
   EXPECT_EQ(g.x_m, 100.0);
   EXPECT_EQ(g.y_m, 0.0);
@@ -182,7 +200,7 @@ TEST(ScenarioValues, DefaultsAndConversions) {
   EXPECT_EQ(*s.sequence[7].timeout_s, 10.0);
   ASSERT_EQ(s.realtime.size(), 1U);
   EXPECT_EQ(s.realtime[0].at_s, 5.0);
-  EXPECT_EQ(s.realtime[0].command.cmd, "STOP_DRIVING");
+  EXPECT_EQ(s.realtime[0].command.kind(), mer::sim::CommandKind::stop_driving);
   ASSERT_EQ(s.faults.size(), 1U);
   EXPECT_EQ(s.faults[0].kind, FaultKind::pot_bad);
   EXPECT_EQ(*s.faults[0].at_step, 2U);
@@ -236,7 +254,7 @@ TEST(ScenarioValues, ParamsAreCheckedForTheProfile) {
   EXPECT_EQ(s.params[0].name, "max_image_step_m");
   EXPECT_EQ(s.params[0].value, 1.8);
   EXPECT_EQ(s.params[0].line, 4);
-  expect_error("name: t\nprofile: spirit\n" + tail, 4, {"params.max_image_step_m", "1.8"});
+  expect_error("name: t\nprofile: spirit\n" + tail, 4, Kind::out_of_range, "params.max_image_step_m");
 }
 
 TEST(ScenarioValues, ExpectBlock) {
@@ -249,8 +267,8 @@ TEST(ScenarioValues, ExpectBlock) {
                              "  hazard_contacts_max: 0\n"
                              "  keepout_entries_max: 3\n");
   EXPECT_EQ(s.expect.line, 9);
-  EXPECT_EQ(*s.expect.outcomes, std::vector<std::string>{"motion_error"});
-  EXPECT_EQ(*s.expect.faults, std::vector<std::string>{"TILT"});
+  EXPECT_EQ(*s.expect.outcomes, std::vector<mer::sim::CommandOutcome>{mer::sim::CommandOutcome::motion_error});
+  EXPECT_EQ(*s.expect.faults, std::vector<mer::kernel::FaultType>{mer::kernel::FaultType::TILT});
   EXPECT_EQ(s.expect.final_within_m->radius_m, 0.5);
   EXPECT_EQ(*s.expect.hazard_contacts_max, 0U);
   EXPECT_EQ(*s.expect.keepout_entries_max, 3U);
@@ -260,139 +278,137 @@ TEST(ScenarioValues, ExpectBlock) {
 
 TEST(ScenarioErrors, UnknownKeyNamesItAndTheAllowedOnes) {
   expect_error(kHead + "  - {cmd: ARC, length_m: 1}\nrocks: []\n", 9,
-               {"rocks: unknown key", "allowed: name, seed, profile"});
+               Kind::unknown_key, "rocks");
   expect_error(kHead + "  - {cmd: ARC, length_m: 1}\n  - {cmd: ARC, length_m: 1, radius: 2}\n", 9,
-               {"sequence[1].radius: unknown key for ARC", "radius_m", "curvature_per_m"});
+               Kind::unknown_key, "sequence[1].radius");
   expect_error("name: t\nterrain:\n  size_m: [10, 10]\n  hills: [{x: 0, y: 0, r: 1, height_m: 1}]\n"
                "sequence: [{cmd: WAIT, duration_s: 1}]\n",
-               4, {"terrain.hills[0].r: unknown key", "allowed: x, y, radius_m, height_m"});
+               4, Kind::unknown_key, "terrain.hills[0].r");
 }
 
 TEST(ScenarioErrors, WrongTypes) {
   expect_error(kHead + "  - {cmd: ARC, length_m: \"2\"}\n", 8,
-               {"sequence[0].length_m", "expected a number", "quoted string '2'"});
-  expect_error(kHead + "  - {cmd: ARC, length_m: two}\n", 8, {"expected a number", "'two'"});
+               Kind::wrong_type, "sequence[0].length_m");
+  expect_error(kHead + "  - {cmd: ARC, length_m: two}\n", 8, Kind::wrong_type, "sequence[0].length_m");
   expect_error("name: t\nterrain: {size_m: [10, 10]}\nsequence:\n  cmd: ARC\n", 4,
-               {"sequence: expected a list, got a mapping"});
+               Kind::wrong_type, "sequence");
   expect_error("name: t\nterrain: {size_m: 10}\nsequence: [{cmd: CAL_STEERING}]\n", 2,
-               {"terrain.size_m", "list of 2 numbers"});
+               Kind::wrong_type, "terrain.size_m");
   expect_error("name: [a]\nterrain: {size_m: [10, 10]}\nsequence: [{cmd: CAL_STEERING}]\n", 1,
-               {"name: expected a string, got a list"});
-  expect_error(kHead + "  - {cmd: KEEPOUT, clear: yes}\n", 8, {"sequence[0].clear", "true or false"});
+               Kind::wrong_type, "name");
+  expect_error(kHead + "  - {cmd: KEEPOUT, clear: yes}\n", 8, Kind::wrong_type, "sequence[0].clear");
   expect_error(kHead + "  - {cmd: ARC,\n     length_m: 1,\n     mode: [directed]}\n", 10,
-               {"sequence[0].mode: expected a string"});
+               Kind::wrong_type, "sequence[0].mode");
 }
 
 TEST(ScenarioErrors, MissingRequiredKeys) {
   expect_error("terrain: {size_m: [10, 10]}\nsequence: [{cmd: CAL_STEERING}]\n", 1,
-               {"missing required key 'name'"});
-  expect_error("name: t\nsequence: [{cmd: CAL_STEERING}]\n", 1, {"missing required key 'terrain'"});
-  expect_error("name: t\nterrain: {size_m: [10, 10]}\n", 1, {"missing required key 'sequence'"});
-  expect_error(kHead + "  - {length_m: 1}\n", 8, {"sequence[0]: missing required key 'cmd'"});
-  expect_error(kHead + "  - {cmd: GO_TO_WAYPOINT, x: 1}\n", 8, {"missing required key 'y'"});
+               Kind::missing_key, "");
+  expect_error("name: t\nsequence: [{cmd: CAL_STEERING}]\n", 1, Kind::missing_key, "");
+  expect_error("name: t\nterrain: {size_m: [10, 10]}\n", 1, Kind::missing_key, "");
+  expect_error(kHead + "  - {length_m: 1}\n", 8, Kind::missing_key, "sequence[0]");
+  expect_error(kHead + "  - {cmd: GO_TO_WAYPOINT, x: 1}\n", 8, Kind::missing_key, "sequence[0]");
   expect_error("name: t\nterrain: {size_m: [10, 10]}\nsequence: []\n", 3,
-               {"sequence: must hold at least one command"});
-  expect_error(kHead + "  - cmd: ARC\n    length_m:\n", 9, {"sequence[0].length_m: has no value"});
+               Kind::empty_value, "sequence");
+  expect_error(kHead + "  - cmd: ARC\n    length_m:\n", 9, Kind::empty_value, "sequence[0].length_m");
 }
 
 TEST(ScenarioErrors, OutOfRange) {
   expect_error("name: t\nterrain:\n  size_m: [10, 10]\n  hills:\n    - {x: 0, y: 0, radius_m: -2, height_m: 1}\n"
                "sequence: [{cmd: CAL_STEERING}]\n",
-               5, {"terrain.hills[0].radius_m: must be > 0, got -2"});
+               5, Kind::out_of_range, "terrain.hills[0].radius_m");
   expect_error("name: t\nterrain:\n  size_m: [10, 10]\n  soils: [{x: 0, y: 0, radius_m: 1, slip: 1.5}]\n"
                "sequence: [{cmd: CAL_STEERING}]\n",
-               4, {"terrain.soils[0].slip: must be in [0, 1], got 1.5"});
+               4, Kind::out_of_range, "terrain.soils[0].slip");
   expect_error("name: t\nterrain:\n  size_m: [10, 10]\n  rocks: {model: golombek-rapp, k: 0.6}\n"
                "sequence: [{cmd: CAL_STEERING}]\n",
-               4, {"terrain.rocks.k: must be in [0, 0.5], got 0.6"});
+               4, Kind::out_of_range, "terrain.rocks.k");
   expect_error(kHead + "  - {cmd: GO_TO_WAYPOINT, x: 1, y: 1, tolerance_m: 0}\n", 8,
-               {"sequence[0].tolerance_m: must be > 0, got 0"});
+               Kind::out_of_range, "sequence[0].tolerance_m");
   expect_error(kHead + "  - {cmd: WAIT, duration_s: 1, timeout_s: -5}\n", 8,
-               {"sequence[0].timeout_s: must be > 0, got -5"});
+               Kind::out_of_range, "sequence[0].timeout_s");
   expect_error("name: t\nterrain: {size_m: [10, -1]}\nsequence: [{cmd: CAL_STEERING}]\n", 2,
-               {"terrain.size_m[1]: must be > 0"});
+               Kind::out_of_range, "terrain.size_m[1]");
   expect_error("name: t\nterrain: {size_m: [10, 10], slope_deg: 61}\nsequence: [{cmd: CAL_STEERING}]\n", 2,
-               {"terrain.slope_deg: must be in [0, 60]"});
+               Kind::out_of_range, "terrain.slope_deg");
   expect_error("name: t\nterrain: {size_m: [100000, 100000]}\nsequence: [{cmd: CAL_STEERING}]\n", 2,
-               {"terrain.size_m", "grid points"});
+               Kind::out_of_range, "terrain.size_m");
   expect_error(kHead + "  - {cmd: TURN_TO_A_ROCK, wedge_deg: [30, -30]}\n", 8,
-               {"sequence[0].wedge_deg", "must be less than max"});
+               Kind::inconsistent, "sequence[0].wedge_deg");
   // The default origin puts the rover 5 m from the back edge: a field shorter than that
   // cannot hold it.
   expect_error("name: t\nrover: {x: 50}\nterrain: {size_m: [4, 10]}\nsequence: [{cmd: CAL_STEERING}]\n",
-               2, {"rover: start (50, 0) is outside the terrain [45, 49]"});
+               2, Kind::inconsistent, "rover");
   expect_error("name: t\nrover: {x: 50}\nterrain: {size_m: [10, 10], origin: [0, 0]}\n"
                "sequence: [{cmd: CAL_STEERING}]\n",
-               2, {"outside the terrain [0, 10] x [0, 10]"});
+               2, Kind::inconsistent, "rover");
   expect_error(kHead + "  - {cmd: ARC, length_m: 1, radius_m: 0}\n", 8,
-               {"sequence[0].radius_m: must not be 0", "TURN_IN_PLACE"});
+               Kind::out_of_range, "sequence[0].radius_m");
   expect_error(kHead + "  - {cmd: SET_PARAM, name: tilt_limit_deg, value: 99}\n", 8,
-               {"sequence[0].value", "tilt_limit_deg", "99"});
+               Kind::out_of_range, "sequence[0].value");
 }
 
 TEST(ScenarioErrors, NonFiniteNumbers) {
   expect_error(kHead + "  - {cmd: TURN_IN_PLACE, heading_deg: .nan}\n", 8,
-               {"sequence[0].heading_deg: must be a finite number, got '.nan'"});
-  expect_error(kHead + "  - {cmd: ARC, length_m: -.inf}\n", 8, {"must be a finite number", "-.inf"});
+               Kind::non_finite, "sequence[0].heading_deg");
+  expect_error(kHead + "  - {cmd: ARC, length_m: -.inf}\n", 8, Kind::non_finite, "sequence[0].length_m");
   expect_error("name: t\nrover: {heading_deg: .Inf}\nterrain: {size_m: [10, 10]}\n"
                "sequence: [{cmd: CAL_STEERING}]\n",
-               2, {"rover.heading_deg: must be a finite number"});
-  expect_error(kHead + "  - {cmd: ARC, length_m: 1e999}\n", 8, {"out of the range of a double"});
+               2, Kind::non_finite, "rover.heading_deg");
+  expect_error(kHead + "  - {cmd: ARC, length_m: 1e999}\n", 8, Kind::out_of_range, "sequence[0].length_m");
 }
 
 TEST(ScenarioErrors, UnknownCommand) {
   expect_error(kHead + "  - {cmd: ARC, length_m: 1}\n  - {cmd: DRIVE_FAST}\n", 9,
-               {"sequence[1].cmd: unknown command 'DRIVE_FAST'", "GO_TO_WAYPOINT"});
+               Kind::unknown_name, "sequence[1].cmd");
 }
 
 TEST(ScenarioErrors, UnknownModeAndModeNotAllowedForTheCommand) {
   expect_error(kHead + "  - {cmd: ARC, length_m: 1, mode: turbo}\n", 8,
-               {"sequence[0].mode: unknown driving mode 'turbo'", "autonav_visodom"});
+               Kind::unknown_name, "sequence[0].mode");
   expect_error(kHead + "  - {cmd: ARC, length_m: 1, mode: autonav}\n", 8,
-               {"mode 'autonav' is not allowed for ARC",
-                "allowed: directed, visodom, guarded, guarded_visodom"});
+               Kind::not_allowed, "sequence[0].mode");
   expect_error(kHead + "  - {cmd: GO_TO_WAYPOINT, x: 1, y: 1, mode: guarded}\n", 8,
-               {"mode 'guarded' is not allowed for GO_TO_WAYPOINT",
-                "blind_goto, visodom_goto, autonav, autonav_visodom"});
+               Kind::not_allowed, "sequence[0].mode");
 }
 
 TEST(ScenarioErrors, Faults) {
   const std::string seq = kHead + "  - {cmd: ARC, length_m: 1}\nfaults:\n";  // faults[0] on line 10
   expect_error(seq + "  - {at_s: 1, kind: gremlins}\n", 10,
-               {"faults[0].kind: unknown fault kind 'gremlins'", "motor_stall", "message_delay"});
+               Kind::unknown_name, "faults[0].kind");
   expect_error(seq + "  - {at_s: 1, kind: motor_stall, target: wheel_xx}\n", 10,
-               {"faults[0].target: unknown motor 'wheel_xx'", "wheel_lf"});
+               Kind::unknown_name, "faults[0].target");
   expect_error(seq + "  - {at_s: 1, kind: pot_bad, target: wheel_lf}\n", 10,
-               {"pot_bad needs a steering motor"});
+               Kind::not_allowed, "faults[0].target");
   expect_error(seq + "  - {at_s: 1, kind: camera_fail, target: pancam}\n", 10,
-               {"unknown camera 'pancam'", "navcam"});
+               Kind::unknown_name, "faults[0].target");
   expect_error(seq + "  - {at_s: 1, kind: message_loss, target: telepathy}\n", 10,
-               {"message route 'telepathy' is not FROM->TO", "DRIVE->KRN"});
+               Kind::wrong_type, "faults[0].target");
   expect_error(seq + "  - {at_s: 1, kind: message_delay, target: NAV->ELVIS}\n", 10,
-               {"names an unknown object 'ELVIS'", "MOBM"});
+               Kind::unknown_name, "faults[0].target");
   EXPECT_EQ(load_ok(seq + "  - {at_s: 1, kind: message_delay, target: NAV->MOBM, magnitude: 3}\n")
                 .faults.at(0).target,
             "NAV->MOBM");
   expect_error(seq + "  - {at_s: 1, kind: idd_unstow, target: wheel_lf}\n", 10,
-               {"idd_unstow takes no target"});
+               Kind::not_allowed, "faults[0].target");
   expect_error(seq + "  - {at_s: 1, kind: idd_unstow, magnitude: 3}\n", 10,
-               {"faults[0].magnitude", "takes no magnitude"});
+               Kind::not_allowed, "faults[0].magnitude");
   expect_error(seq + "  - {at_s: 1, at_step: 2, kind: imu_dropout}\n", 10,
-               {"faults[0]: give only one of 'at_s' and 'at_step'"});
-  expect_error(seq + "  - {kind: imu_dropout}\n", 10, {"faults[0]: needs one of 'at_s' or 'at_step'"});
-  expect_error(seq + "  - {at_step: 0, kind: imu_dropout}\n", 10, {"faults[0].at_step: must be >= 1"});
-  expect_error(seq + "  - {at_step: 1.5, kind: imu_dropout}\n", 10, {"expected a non-negative integer"});
-  expect_error(seq + "  - {at_s: -1, kind: imu_dropout}\n", 10, {"faults[0].at_s: must be >= 0"});
+               Kind::conflicting_keys, "faults[0]");
+  expect_error(seq + "  - {kind: imu_dropout}\n", 10, Kind::missing_key, "faults[0]");
+  expect_error(seq + "  - {at_step: 0, kind: imu_dropout}\n", 10, Kind::out_of_range, "faults[0].at_step");
+  expect_error(seq + "  - {at_step: 1.5, kind: imu_dropout}\n", 10, Kind::wrong_type, "faults[0].at_step");
+  expect_error(seq + "  - {at_s: -1, kind: imu_dropout}\n", 10, Kind::out_of_range, "faults[0].at_s");
   expect_error(seq + "  - {at_s: 1, kind: imu_dropout, duration_s: 0}\n", 10,
-               {"faults[0].duration_s: must be > 0"});
+               Kind::out_of_range, "faults[0].duration_s");
 }
 
 TEST(ScenarioErrors, BothRadiusAndCurvature) {
   expect_error(kHead + "  - cmd: ARC\n    length_m: 1\n    radius_m: 2\n    curvature_per_m: 0.5\n", 11,
-               {"sequence[0]: give only one of 'radius_m' and 'curvature_per_m'"});
-  expect_error(kHead + "  - {cmd: TURN_IN_PLACE}\n", 8, {"needs one of 'heading_deg' or 'by_deg'"});
+               Kind::conflicting_keys, "sequence[0]");
+  expect_error(kHead + "  - {cmd: TURN_IN_PLACE}\n", 8, Kind::missing_key, "sequence[0]");
   expect_error(kHead + "  - {cmd: KEEPOUT, add: [{x: 1, y: 1, radius_m: 1}], clear: true}\n", 8,
-               {"give only one of 'add' and 'clear'"});
+               Kind::conflicting_keys, "sequence[0]");
 }
 
 TEST(ScenarioErrors, TimesOfDay) {
@@ -401,113 +417,113 @@ TEST(ScenarioErrors, TimesOfDay) {
   EXPECT_EQ(load_ok(head + "sol: {start: \"09:05:07\"}\n" + tail).sol.start_ms,
             (9U * 3600U + 5U * 60U + 7U) * 1000U);
   EXPECT_EQ(load_ok(head + "sol: {start: 9:05}\n" + tail).sol.start_ms, 32'700'000U);
-  expect_error(head + "sol: {start: \"24:00\"}\n" + tail, 3, {"sol.start", "out of range"});
-  expect_error(head + "sol: {start: \"11:60\"}\n" + tail, 3, {"out of range"});
-  expect_error(head + "sol: {start: \"11:00:61\"}\n" + tail, 3, {"out of range"});
-  expect_error(head + "sol: {start: \"11h00\"}\n" + tail, 3, {"\"HH:MM\" or \"HH:MM:SS\""});
-  expect_error(head + "sol: {start: \"11:0\"}\n" + tail, 3, {"\"HH:MM\" or \"HH:MM:SS\""});
-  expect_error(head + "sol: {start: \"11:00:00:00\"}\n" + tail, 3, {"\"HH:MM\" or \"HH:MM:SS\""});
-  expect_error(head + "sol: {start: 11}\n" + tail, 3, {"\"HH:MM\""});
+  expect_error(head + "sol: {start: \"24:00\"}\n" + tail, 3, Kind::out_of_range, "sol.start");
+  expect_error(head + "sol: {start: \"11:60\"}\n" + tail, 3, Kind::out_of_range, "sol.start");
+  expect_error(head + "sol: {start: \"11:00:61\"}\n" + tail, 3, Kind::out_of_range, "sol.start");
+  expect_error(head + "sol: {start: \"11h00\"}\n" + tail, 3, Kind::wrong_type, "sol.start");
+  expect_error(head + "sol: {start: \"11:0\"}\n" + tail, 3, Kind::wrong_type, "sol.start");
+  expect_error(head + "sol: {start: \"11:00:00:00\"}\n" + tail, 3, Kind::wrong_type, "sol.start");
+  expect_error(head + "sol: {start: 11}\n" + tail, 3, Kind::wrong_type, "sol.start");
 }
 
 TEST(ScenarioErrors, TodLimitNotAfterStart) {
   const std::string text =
       "name: t\nterrain: {size_m: [10, 10]}\nsol:\n  start: \"13:00\"\n  tod_limit: \"12:59\"\n"
       "sequence: [{cmd: CAL_STEERING}]\n";
-  expect_error(text, 5, {"sol.tod_limit", "not after the start"});
+  expect_error(text, 5, Kind::inconsistent, "sol.tod_limit");
 }
 
 TEST(ScenarioErrors, YamlSyntaxKeepsYamlCppsLine) {
   expect_error(kHead + "  - {cmd: ARC, length_m: 1}\n  - {cmd: ARC, length_m: 1\nfaults: []\n", 10,
-               {"YAML syntax error"});
-  expect_error("name: t\n  bad indent: 1\nterrain: {}\n", 2, {"YAML syntax error"});
-  expect_error("name: t\nterrain: {size_m: [10, 10]}\n\tsequence: []\n", 3, {"YAML syntax error"});
+               Kind::yaml_syntax, "");
+  expect_error("name: t\n  bad indent: 1\nterrain: {}\n", 2, Kind::yaml_syntax, "");
+  expect_error("name: t\nterrain: {size_m: [10, 10]}\n\tsequence: []\n", 3, Kind::yaml_syntax, "");
 }
 
 TEST(ScenarioErrors, EmptyFile) {
-  expect_error("", 0, {"empty file"});
-  expect_error("\n  \n# only a comment\n", 0, {"empty file"});
+  expect_error("", 0, Kind::empty, "");
+  expect_error("\n  \n# only a comment\n", 0, Kind::empty, "");
 }
 
 TEST(ScenarioErrors, BinaryFiles) {
-  expect_error(std::string("name: t\nsequence: \0\n", 20), 2, {"not a text file", "NUL byte"});
-  expect_error("name: t\nterrain: x\n\xff\xfe\n", 3, {"not a text file", "invalid UTF-8"});
-  expect_error("name: \xc3\n", 1, {"invalid UTF-8"});            // truncated sequence
-  expect_error("name: \xc0\xaf\n", 1, {"invalid UTF-8"});        // overlong '/'
-  expect_error("name: \xed\xa0\x80\n", 1, {"invalid UTF-8"});    // a surrogate
-  expect_error("a: 1\n\x01\n", 2, {"control character 0x01"});
+  expect_error(std::string("name: t\nsequence: \0\n", 20), 2, Kind::not_text, "");
+  expect_error("name: t\nterrain: x\n\xff\xfe\n", 3, Kind::not_text, "");
+  expect_error("name: \xc3\n", 1, Kind::not_text, "");            // truncated sequence
+  expect_error("name: \xc0\xaf\n", 1, Kind::not_text, "");        // overlong '/'
+  expect_error("name: \xed\xa0\x80\n", 1, Kind::not_text, "");    // a surrogate
+  expect_error("a: 1\n\x01\n", 2, Kind::not_text, "");
   // Valid UTF-8 (an em dash in a comment) is text.
   load_ok("# \xe2\x80\x94 dash\n" + kHead + "  - {cmd: CAL_STEERING}\n");
 }
 
 TEST(ScenarioErrors, TopLevelNotAMapping) {
-  expect_error("- name: t\n- seed: 1\n", 1, {"top level must be a mapping", "a list"});
-  expect_error("# comment\n\njust words\n", 3, {"top level must be a mapping", "'just words'"});
+  expect_error("- name: t\n- seed: 1\n", 1, Kind::wrong_type, "");
+  expect_error("# comment\n\njust words\n", 3, Kind::wrong_type, "");
 }
 
 TEST(ScenarioErrors, DuplicateKeys) {
   expect_error(kHead + "  - {cmd: ARC, length_m: 1}\nseed: 4\n", 9,
-               {"seed: duplicate key (first given on line 2)"});
+               Kind::duplicate_key, "seed");
   expect_error(kHead + "  - {cmd: ARC, length_m: 1, length_m: 2}\n", 8,
-               {"sequence[0].length_m: duplicate key"});
+               Kind::duplicate_key, "sequence[0].length_m");
 }
 
 TEST(ScenarioErrors, SeveralDocuments) {
   // Reported at the second document's first node.
-  expect_error(kHead + "  - {cmd: CAL_STEERING}\n---\nname: u\n", 10, {"2 YAML documents"});
+  expect_error(kHead + "  - {cmd: CAL_STEERING}\n---\nname: u\n", 10, Kind::several_documents, "");
 }
 
 TEST(ScenarioErrors, SeedIsANonNegativeInteger) {
   const std::string tail = "terrain: {size_m: [10, 10]}\nsequence: [{cmd: CAL_STEERING}]\n";
   EXPECT_EQ(load_ok("name: t\nseed: 18446744073709551615\n" + tail).seed, 18446744073709551615ULL);
-  expect_error("name: t\nseed: -1\n" + tail, 2, {"seed: expected a non-negative integer"});
-  expect_error("name: t\nseed: 1.5\n" + tail, 2, {"seed: expected a non-negative integer"});
-  expect_error("name: t\nseed: 18446744073709551616\n" + tail, 2, {"non-negative integer"});
+  expect_error("name: t\nseed: -1\n" + tail, 2, Kind::wrong_type, "seed");
+  expect_error("name: t\nseed: 1.5\n" + tail, 2, Kind::wrong_type, "seed");
+  expect_error("name: t\nseed: 18446744073709551616\n" + tail, 2, Kind::wrong_type, "seed");
 }
 
 TEST(ScenarioErrors, ParamsAndProfiles) {
   const std::string tail = "terrain: {size_m: [10, 10]}\nsequence: [{cmd: CAL_STEERING}]\n";
   expect_error("name: t\nparams: {no_such_param: 1}\n" + tail, 2,
-               {"params.no_such_param: unknown parameter 'no_such_param'"});
+               Kind::unknown_name, "params.no_such_param");
   expect_error("name: t\nparams: {tilt_limit_deg: 50}\n" + tail, 2,
-               {"params.tilt_limit_deg", "50", "45"});
-  expect_error("name: t\nprofile: curiosity\n" + tail, 2, {"unknown profile 'curiosity'"});
+               Kind::out_of_range, "params.tilt_limit_deg");
+  expect_error("name: t\nprofile: curiosity\n" + tail, 2, Kind::unknown_name, "profile");
   expect_error("name: t\nterrain: {size_m: [10, 10]}\nsequence:\n  - {cmd: SET_PARAM, name: bogus, value: 1}\n",
-               4, {"sequence[0].name: unknown parameter 'bogus'"});
+               4, Kind::unknown_name, "sequence[0].name");
 }
 
 TEST(ScenarioErrors, RealtimeTakesOnlyRealtimeCommands) {
   expect_error(kHead + "  - {cmd: CAL_STEERING}\nrealtime:\n  - {at_s: 1, cmd: ARC, length_m: 1}\n", 10,
-               {"realtime[0].cmd", "cannot be real-time"});
+               Kind::not_allowed, "realtime[0].cmd");
   expect_error(kHead + "  - {cmd: CAL_STEERING}\nrealtime:\n  - {cmd: STOP_DRIVING}\n", 10,
-               {"realtime[0]: missing required key 'at_s'"});
+               Kind::missing_key, "realtime[0]");
 }
 
 TEST(ScenarioErrors, ExpectBlock) {
   const std::string seq = kHead + "  - {cmd: CAL_STEERING}\nexpect:\n";  // line 9
-  expect_error(seq + "  outcomes: [success, success]\n", 10, {"expect.outcomes: lists 2 outcomes for 1"});
-  expect_error(seq + "  outcomes: [fine]\n", 10, {"expect.outcomes[0]: unknown outcome 'fine'"});
-  expect_error(seq + "  faults: [MOT, OOPS]\n", 10, {"expect.faults[1]: unknown Table 1 fault type 'OOPS'"});
-  expect_error(seq + "  hazard_contacts_max: -1\n", 10, {"expect.hazard_contacts_max"});
+  expect_error(seq + "  outcomes: [success, success]\n", 10, Kind::inconsistent, "expect.outcomes");
+  expect_error(seq + "  outcomes: [fine]\n", 10, Kind::unknown_name, "expect.outcomes[0]");
+  expect_error(seq + "  faults: [MOT, OOPS]\n", 10, Kind::unknown_name, "expect.faults[1]");
+  expect_error(seq + "  hazard_contacts_max: -1\n", 10, Kind::wrong_type, "expect.hazard_contacts_max");
   expect_error(seq + "  final_within_m: {x: 1, y: 1}\n", 10,
-               {"expect.final_within_m: missing required key 'radius_m'"});
-  expect_error(seq + "  surprise: 1\n", 10, {"expect.surprise: unknown key"});
+               Kind::missing_key, "expect.final_within_m");
+  expect_error(seq + "  surprise: 1\n", 10, Kind::unknown_key, "expect.surprise");
 }
 
 TEST(ScenarioErrors, UnreadableFiles) {
   const auto missing = mer::sim::load_scenario("/nonexistent/dir/none.yaml");
   ASSERT_FALSE(missing.has_value());
+  EXPECT_EQ(missing.error().kind, Kind::unreadable);
   EXPECT_EQ(missing.error().line, 0);
-  EXPECT_EQ(missing.error().text(),
-            "/nonexistent/dir/none.yaml: cannot open: No such file or directory");
+  EXPECT_EQ(missing.error().file, "/nonexistent/dir/none.yaml");
   const auto dir = mer::sim::load_scenario(MER_SCENARIOS_DIR);
   ASSERT_FALSE(dir.has_value());
-  EXPECT_NE(dir.error().message.find("is a directory"), std::string::npos);
+  EXPECT_EQ(dir.error().kind, Kind::unreadable);
 }
 
 TEST(ScenarioErrors, TextFormat) {
-  EXPECT_EQ((ScenarioError{"a.yaml", 3, "x: bad"}).text(), "a.yaml:3: x: bad");
-  EXPECT_EQ((ScenarioError{"a.yaml", 0, "empty file"}).text(), "a.yaml: empty file");
+  EXPECT_EQ((ScenarioError{Kind::out_of_range, "a.yaml", 3, "x", "x: bad"}).text(), "a.yaml:3: x: bad");
+  EXPECT_EQ((ScenarioError{Kind::empty, "a.yaml", 0, "", "empty file"}).text(), "a.yaml: empty file");
 }
 
 TEST(FaultKinds, NamesRoundTrip) {

@@ -120,7 +120,8 @@ RC_GTEST_PROP(ScenarioProperty, AnInsertedUnknownKeyIsReportedByNameOnItsLine, (
   RC_PRE(text != base);
   const auto s = mer::sim::parse_scenario(text, "m.yaml");
   RC_ASSERT(!s.has_value());
-  RC_ASSERT(s.error().message.find("zz_unknown_key: unknown key") != std::string::npos);
+  RC_ASSERT(s.error().kind == mer::sim::InputErrorKind::unknown_key);
+  RC_ASSERT(s.error().key.ends_with("zz_unknown_key"));
   const std::size_t at = text.find("zz_unknown_key");
   const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
   RC_ASSERT(s.error().line == line);

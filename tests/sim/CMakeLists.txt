@@ -4,8 +4,13 @@ mer_add_gtest(sim_terrain_test LABELS sim SOURCES terrain_test.cpp LIBS mer_sim_
 mer_add_gtest(sim_ground_truth_test LABELS sim SOURCES ground_truth_test.cpp
   LIBS mer_sim_truth fcl)
 mer_add_gtest(sim_physics_test LABELS sim SOURCES physics_test.cpp LIBS mer_sim_physics)
-# Outputs of `rover drive` (report.json, telemetry.csv, map.png, report.html); nlohmann_json parses
-# report.json in the test only.
-find_package(nlohmann_json 3 REQUIRED)
-mer_add_gtest(sim_outputs_test LABELS sim SOURCES outputs_test.cpp
+# Outputs of `rover drive`: one test file per writer (outputs/), golden files in outputs/golden
+# (MER_UPDATE_GOLDEN=1 rewrites them). The SVG plot pieces are an internal header of sim/src.
+mer_add_gtest(sim_outputs_test LABELS sim
+  SOURCES outputs/text_test.cpp outputs/report_json_test.cpp outputs/telemetry_csv_test.cpp
+          outputs/map_png_test.cpp outputs/report_html_test.cpp outputs/summary_test.cpp
+          outputs/output_dir_test.cpp
   LIBS mer_sim_outputs nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+target_include_directories(sim_outputs_test PRIVATE "${PROJECT_SOURCE_DIR}/sim/src")
+target_compile_definitions(sim_outputs_test PRIVATE
+  MER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outputs/golden")

@@ -87,8 +87,8 @@ TEST(GroundTruth, BodyRestingOnTallRockIsOneHazardEpisode) {
   const SafetyRecord& r = truth.record();
   EXPECT_EQ(r.hazard_contacts, 1u);
   ASSERT_EQ(r.events.size(), 1u);
-  EXPECT_EQ(r.events[0].part, "body");
-  EXPECT_EQ(r.events[0].what, "rock");
+  EXPECT_EQ(r.events[0].part, TruthPart::body);
+  EXPECT_EQ(r.events[0].what, ObstacleKind::rock);
   EXPECT_DOUBLE_EQ(r.events[0].x_m, 0.0);
   EXPECT_DOUBLE_EQ(r.events[0].t_s, 0.0);
   EXPECT_EQ(r.min_clearance_m, 0.0);
@@ -162,8 +162,8 @@ TEST(GroundTruth, WheelAgainstARockTallerThanTheStepLimitIsAHazard) {
   GroundTruth truth(terrain, model, kMargin_m);
   truth.observe(pose(model, 0.0, 0.0, 0.0, 0.0));
   ASSERT_EQ(truth.record().hazard_contacts, 1u);
-  EXPECT_EQ(truth.record().events[0].part, "wheel_lf");
-  EXPECT_EQ(truth.record().events[0].what, "rock");
+  EXPECT_EQ(truth.record().events[0].part, TruthPart::wheel_lf);
+  EXPECT_EQ(truth.record().events[0].what, ObstacleKind::rock);
   EXPECT_NEAR(truth.record().events[0].x_m, rock_at_wheel_lf(0.3).x_m, 1e-12);
 }
 
@@ -181,7 +181,7 @@ TEST(GroundTruth, WheelAgainstARockBelowTheStepLimitIsNot) {
   GroundTruth strict(terrain, model, kMargin_m);
   strict.observe(pose(model, 0.0, 0.0, 0.0, 0.0));
   ASSERT_EQ(strict.record().hazard_contacts, 1u);
-  EXPECT_EQ(strict.record().events[0].part, "wheel_lf");
+  EXPECT_EQ(strict.record().events[0].part, TruthPart::wheel_lf);
 }
 
 TEST(GroundTruth, SteeringTurnsTheWheelCylinder) {
@@ -220,7 +220,7 @@ TEST(GroundTruth, AFastJumpThroughAThinPoleIsCaughtByInterpolation) {
   EXPECT_GE(truth.poses_checked(), 1u + 30u);
   EXPECT_LE(truth.poses_checked(), 1u + 31u);
   ASSERT_EQ(truth.record().hazard_contacts, 1u);
-  EXPECT_EQ(truth.record().events[0].part, "wheel_lf");
+  EXPECT_EQ(truth.record().events[0].part, TruthPart::wheel_lf);
   EXPECT_GT(truth.record().events[0].t_s, 0.0);
   EXPECT_LT(truth.record().events[0].t_s, 0.125);
 }
@@ -240,14 +240,10 @@ TEST(GroundTruth, AFastRotationIsSubdividedByTheFarthestPoint) {
 TEST(GroundTruth, KeepoutEntryIsCountedOncePerPassage) {
   const RoverModel model;
   const Terrain terrain = flat_terrain({}, 20.0);
-  GroundTruth truth(terrain, model, kMargin_m);
-  const std::vector<kernel::Keepout> zones = {{5.0, 0.0, 0.5}};
-  truth.set_keepouts(zones);
+  // A zone in force the whole drive, given twice (a ground that re-sends it is one zone).
+  GroundTruth truth(terrain, model, kMargin_m, {KeepoutInForce{{5.0, 0.0, 0.5}, 0.0}});
   int n = 0;
-  for (double x = 0.0; x <= 9.0; x += 0.05) {
-    truth.observe(pose(model, 0.125 * n++, x, 0.0, 0.0));
-    truth.set_keepouts(zones);  // re-sending the same zones changes nothing
-  }
+  for (double x = 0.0; x <= 9.0; x += 0.05) truth.observe(pose(model, 0.125 * n++, x, 0.0, 0.0));
   EXPECT_EQ(truth.record().keepout_entries, 1u);
   EXPECT_EQ(truth.record().hazard_contacts, 0u);
 }
@@ -256,9 +252,7 @@ TEST(GroundTruth, KeepoutFootprintIsThePanelRectangleExactly) {
   const RoverModel model;
   const Terrain terrain = flat_terrain({}, 20.0);
   auto entries = [&](double zx, double zy, double yaw) {
-    GroundTruth truth(terrain, model, kMargin_m);
-    const std::vector<kernel::Keepout> zones = {{zx, zy, 0.5}};
-    truth.set_keepouts(zones);
+    GroundTruth truth(terrain, model, kMargin_m, {KeepoutInForce{{zx, zy, 0.5}, 0.0}});
     truth.observe(pose(model, 0.0, 0.0, 0.0, 0.0, yaw));
     return truth.record().keepout_entries;
   };
@@ -276,21 +270,43 @@ TEST(GroundTruth, KeepoutFootprintIsThePanelRectangleExactly) {
   EXPECT_EQ(entries(0.7 + 0.5 + 0.005, 0.0, 90.0 * kDeg), 0u);
 }
 
-TEST(GroundTruth, KeepoutActivatedAroundTheRoverCountsAsAnEntry) {
+// A zone counts only while it is in force, by the checked pose's time: one coming into force
+// around the parked rover is an entry; lifted and put back, a second one.
+TEST(GroundTruth, KeepoutInForceAroundTheRoverCountsAsAnEntryEachTime) {
   const RoverModel model;
   const Terrain terrain = flat_terrain({});
-  GroundTruth truth(terrain, model, kMargin_m);
+  const kernel::Keepout zone{0.0, 0.0, 3.0};
+  GroundTruth truth(terrain, model, kMargin_m,
+                    {KeepoutInForce{zone, 0.1, 0.3}, KeepoutInForce{zone, 0.45}});
   truth.observe(pose(model, 0.0, 0.0, 0.0, 0.0));
-  const std::vector<kernel::Keepout> zones = {{0.0, 0.0, 3.0}};
-  truth.set_keepouts(zones);
+  EXPECT_EQ(truth.record().keepout_entries, 0u);  // not yet in force
   truth.observe(pose(model, 0.125, 0.0, 0.0, 0.0));
   truth.observe(pose(model, 0.25, 0.0, 0.0, 0.0));
   EXPECT_EQ(truth.record().keepout_entries, 1u);
-  truth.set_keepouts({});
-  truth.observe(pose(model, 0.375, 0.0, 0.0, 0.0));
-  truth.set_keepouts(zones);
-  truth.observe(pose(model, 0.5, 0.0, 0.0, 0.0));
+  truth.observe(pose(model, 0.375, 0.0, 0.0, 0.0));  // lifted at 0.3
+  truth.observe(pose(model, 0.5, 0.0, 0.0, 0.0));    // the second interval, from 0.45
   EXPECT_EQ(truth.record().keepout_entries, 2u);
+  ASSERT_EQ(truth.keepouts().size(), 2u);
+}
+
+// The zone's time is the interpolated pose's, not the cycle's: a zone coming into force in the
+// middle of a fast pass is entered from then on, one not yet in force is not.
+TEST(GroundTruth, KeepoutTimeIsThatOfTheCheckedPose) {
+  const RoverModel model;
+  const Terrain terrain = flat_terrain({}, 20.0);
+  // One observe() from x = -6 to x = 6 in a second: sub-steps of 2 cm, at times 0 .. 1 s. The
+  // panel (x +- 0.8) overlaps a zone of radius 0.5 at x = 3 for x in [1.7, 4.3]: t in
+  // [0.642, 0.858] s.
+  auto entries = [&](double from_s) {
+    GroundTruth truth(terrain, model, kMargin_m, {KeepoutInForce{{3.0, 0.0, 0.5}, from_s}});
+    truth.observe(pose(model, 0.0, -6.0, 0.0, 0.0));
+    truth.observe(pose(model, 1.0, 6.0, 0.0, 0.0));
+    return truth.record().keepout_entries;
+  };
+  EXPECT_EQ(entries(0.0), 1u);
+  EXPECT_EQ(entries(0.6), 1u);   // in force before the footprint reaches it
+  EXPECT_EQ(entries(0.8), 1u);   // in force while the footprint overlaps it: an entry then
+  EXPECT_EQ(entries(0.9), 0u);   // the footprint has left it by then
 }
 
 TEST(GroundTruth, TiltOfARolledPose) {
@@ -572,9 +588,8 @@ TEST(GroundTruth, HundredMetreDriveThroughTheFullRockField) {
   EXPECT_GT(f.record.hazard_contacts, 0u);
   EXPECT_EQ(f.record.events.size(), f.record.hazard_contacts);
   for (const HazardEvent& e : f.record.events) {
-    EXPECT_EQ(e.what, "rock");  // flat ground: nothing but rocks reaches the body
-    EXPECT_NE(std::find(kGroundTruthPartNames.begin(), kGroundTruthPartNames.end(), e.part),
-              kGroundTruthPartNames.end());
+    EXPECT_EQ(e.what, ObstacleKind::rock);  // flat ground: nothing but rocks reaches the body
+    EXPECT_LT(static_cast<std::size_t>(e.part), kTruthPartCount);
   }
   EXPECT_EQ(f.record.min_clearance_m, 0.0);
 }

@@ -19,12 +19,21 @@
 //                    below 0.4 m are measured (the rover on the ground always has the terrain
 //                    within 0.3 m). A drive during which nothing was observed (or nothing was
 //                    ever within range) reports 0, never +inf.
-//   keepout_entries  rising edges, per active keep-out disc, of "the rover's ground footprint
-//                    overlaps the disc". The footprint is the convex hull of the panel box's eight
-//                    corners projected onto the ground plane (the panel covers the wheels in x and
-//                    y, so it is the hull of wheels and panel). Exact convex-polygon-vs-disc test.
-//                    A zone activated while the footprint already overlaps it counts as an entry.
-//   max_tilt_deg     the largest angle between R's z axis and world up over the checked poses.
+//   keepout_entries  rising edges, per ground keep-out disc in force at the checked pose's time, of
+//                    "the rover's ground footprint overlaps the disc". The zones and when each is
+//                    in force are given at construction, from the scenario's uplinks
+//                    (scenario.hpp ground_keepouts(): what the ground sent, never what the
+//                    kernel holds, so a flight software that loses a zone cannot hide an entry).
+//                    The footprint is the convex hull of the panel box's eight corners projected
+//                    onto the ground plane (the panel covers the wheels in x and y, so it is the
+//                    hull of wheels and panel). Exact convex-polygon-vs-disc test. A zone coming
+//                    into force while the footprint already overlaps it counts as an entry.
+//   max_tilt_deg     the largest angle between R's z axis and world up over the checked poses
+//                    (math::tilt_rad).
+//
+// Inputs: the world (WorldIndex: terrain tiles and the rock grid, the same index the image
+// renderer queries), the rover model, the margin, the ground's keep-outs, and the simulator's true
+// states. Nothing of the flight software reaches it.
 //
 // Swept volume (sim-perf-anchors.md §3: FCL 0.7's continuous collision misses thin obstacles):
 // observe() interpolates between the previous and the new true state — position lerp, attitude
@@ -34,17 +43,17 @@
 // inflated part touches it. Every checked pose updates all four records.
 //
 // Geometry: each rock is the convex hull of rock_hull_vertices() (rock_shape.hpp), given to FCL as
-// an fcl::Convex with its faces (rock_hull_faces below). The terrain is the height field's grid
-// triangulated with the diagonal from (ix, iy+1) to (ix+1, iy) in every cell (the triangulation
-// Bullet's btHeightfieldTerrainShape uses by default), cut into tiles of kTileCells x kTileCells
-// cells whose BVHModel<OBBRSS> is built the first time a part comes near it. The mesh covers the
-// field only; outside it there is no terrain to touch. Rocks sit in a uniform grid of 1 m cells.
-// Narrow phase is skipped whenever a cheap bound proves it cannot matter (a part's world AABB
-// above the highest grid node beneath it; AABBs apart).
+// an fcl::Convex with its faces (rock_hull_faces). The terrain is the world index's tiles
+// (WorldIndex::tile_mesh: the grid triangulated with the diagonal from (ix, iy+1) to (ix+1, iy),
+// as Bullet's btHeightfieldTerrainShape does by default), each a BVHModel<OBBRSS> built the first
+// time a part comes near it. The mesh covers the field only; outside it there is no terrain to
+// touch. Rock candidates come from the index's rock grid. Narrow phase is skipped whenever a
+// cheap bound proves it cannot matter (a part's world AABB above the highest grid node beneath
+// it; AABBs apart).
 //
 // Example:
-//   mer::sim::GroundTruth truth(terrain, model, /*margin_m=*/0.01);
-//   truth.set_keepouts(zones);
+//   const mer::sim::WorldIndex world(terrain);
+//   mer::sim::GroundTruth truth(world, model, /*margin_m=*/0.01, mer::sim::ground_keepouts(scenario));
 //   for (each 8 Hz cycle) truth.observe(true_state);
 //   record.safety = truth.record();
 #pragma once
@@ -62,18 +71,13 @@
 #include "mer/sim/rover_model.hpp"
 #include "mer/sim/run_record.hpp"
 #include "mer/sim/terrain.hpp"
+#include "mer/sim/types.hpp"
+#include "mer/sim/world_index.hpp"
 
 namespace mer::sim {
 
-// The faces of the convex hull of rock_hull_vertices(rock, terrain), in fcl::Convex's layout
-// ([n, i0 .. i(n-1)] per face, counter-clockwise seen from outside), built from the vertex layout
-// rock_shape.hpp documents (rings of kRockAzimuths). Returns the face count.
-int rock_hull_faces(RockShape shape, std::vector<int>& faces);
-
-// The parts the oracle checks, in this order.
-inline constexpr std::size_t kGroundTruthParts = 8;
-inline constexpr std::array<std::string_view, kGroundTruthParts> kGroundTruthPartNames = {
-    "body", "panel", "wheel_lf", "wheel_lm", "wheel_lr", "wheel_rf", "wheel_rm", "wheel_rr"};
+// The parts the oracle checks, in TruthPart order (types.hpp).
+inline constexpr std::size_t kGroundTruthParts = kTruthPartCount;
 
 // Which (part, kind) pairs touch at one pose: bit 2 * part + 0 for the terrain, + 1 for a rock
 // (wheels never report the terrain).
@@ -81,16 +85,17 @@ using PoseContacts = std::bitset<2 * kGroundTruthParts>;
 
 class GroundTruth {
  public:
-  // Precondition: margin_m > 0 and finite (the interpolation step is 2 * margin_m). The terrain
-  // must outlive this object.
-  GroundTruth(const Terrain& terrain, const RoverModel& model, double margin_m);
+  // Precondition: margin_m > 0 and finite (the interpolation step is 2 * margin_m). The world
+  // (and its terrain) must outlive this object. `keepouts`: the ground's zones with the intervals
+  // they are in force (scenario.hpp ground_keepouts()).
+  GroundTruth(const WorldIndex& world, const RoverModel& model, double margin_m,
+              std::vector<KeepoutInForce> keepouts = {});
+  // The same with an index of its own over `terrain` (which must outlive this object).
+  GroundTruth(const Terrain& terrain, const RoverModel& model, double margin_m,
+              std::vector<KeepoutInForce> keepouts = {});
   ~GroundTruth();
   GroundTruth(const GroundTruth&) = delete;
   GroundTruth& operator=(const GroundTruth&) = delete;
-
-  // The keep-out zones active from now on. A zone equal (x, y, radius) to one active before keeps
-  // its inside/outside state, so re-sending the same list counts nothing twice.
-  void set_keepouts(std::span<const kernel::Keepout> zones);
 
   // Once per 8 Hz cycle with the rover's true state (wheel_centre_W and steer_rad included):
   // checks the poses interpolated from the previous state to this one (just this one the first
@@ -103,9 +108,12 @@ class GroundTruth {
 
   [[nodiscard]] const SafetyRecord& record() const;
   [[nodiscard]] std::uint64_t poses_checked() const;
+  // The zones it judges, as given.
+  [[nodiscard]] std::vector<KeepoutInForce> keepouts() const;
+  [[nodiscard]] const WorldIndex& world() const;
 
   // Terrain tile edge, in grid cells.
-  static constexpr std::size_t kTileCells = 8;
+  static constexpr std::size_t kTileCells = WorldIndex::kTileCells;
 
  private:
   struct Impl;

@@ -14,8 +14,6 @@
 #pragma once
 
 #include <array>
-#include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "mer/sim/terrain.hpp"
@@ -33,49 +31,17 @@ struct RockFrame {
   double top_z_m = 0.0;     // ground + height
 };
 
-inline RockFrame rock_frame(const Rock& rock, const Terrain& terrain) {
-  RockFrame f;
-  f.ground_z_m = terrain.height_at(rock.x_m, rock.y_m);
-  double lowest = f.ground_z_m;
-  const double r = 0.5 * rock.diameter_m;
-  for (int i = 0; i < kRockAzimuths; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / kRockAzimuths;
-    lowest = std::fmin(lowest, terrain.height_at(rock.x_m + r * std::cos(a), rock.y_m + r * std::sin(a)));
-  }
-  f.bottom_z_m = lowest - kRockEmbed_m;
-  f.top_z_m = f.ground_z_m + rock.height_m;
-  return f;
-}
+// The heights of a rock's hull over its terrain (a pure function of rock and terrain).
+[[nodiscard]] RockFrame rock_frame(const Rock& rock, const Terrain& terrain);
 
 // The hull's vertices in the world frame; deterministic (a pure function of rock and terrain).
-inline std::vector<Vertex> rock_hull_vertices(const Rock& rock, const Terrain& terrain) {
-  const RockFrame f = rock_frame(rock, terrain);
-  const double r = 0.5 * rock.diameter_m;
-  std::vector<Vertex> v;
-  v.reserve(4 * kRockAzimuths + 1);
-  for (int i = 0; i < kRockAzimuths; ++i) {  // bottom ring, embedded in the ground
-    const double a = 2.0 * std::numbers::pi * i / kRockAzimuths;
-    v.push_back({rock.x_m + r * std::cos(a), rock.y_m + r * std::sin(a), f.bottom_z_m});
-  }
-  if (rock.shape == RockShape::block) {
-    for (int i = 0; i < kRockAzimuths; ++i) {
-      const double a = 2.0 * std::numbers::pi * i / kRockAzimuths;
-      v.push_back({rock.x_m + r * std::cos(a), rock.y_m + r * std::sin(a), f.top_z_m});
-    }
-    return v;
-  }
-  constexpr std::array<double, 3> kElevations_deg = {0.0, 30.0, 60.0};
-  for (const double e_deg : kElevations_deg) {
-    const double e = e_deg * std::numbers::pi / 180.0;
-    const double ring_r = r * std::cos(e);
-    const double z = f.ground_z_m + rock.height_m * std::sin(e);
-    for (int i = 0; i < kRockAzimuths; ++i) {
-      const double a = 2.0 * std::numbers::pi * (i + 0.5 * (e_deg > 0.0 ? 1.0 : 0.0)) / kRockAzimuths;
-      v.push_back({rock.x_m + ring_r * std::cos(a), rock.y_m + ring_r * std::sin(a), z});
-    }
-  }
-  v.push_back({rock.x_m, rock.y_m, f.top_z_m});
-  return v;
-}
+// Layout: the bottom ring (kRockAzimuths, at bottom_z), then for a block the top ring, for a dome
+// the rings at elevations 0, 30 and 60 degrees (the last two offset by half an azimuth step) and
+// the apex.
+[[nodiscard]] std::vector<Vertex> rock_hull_vertices(const Rock& rock, const Terrain& terrain);
+
+// The faces of that hull, in fcl::Convex's layout ([n, i0 .. i(n-1)] per face, counter-clockwise
+// seen from outside), built from the vertex layout above. Returns the face count.
+int rock_hull_faces(RockShape shape, std::vector<int>& faces);
 
 }  // namespace mer::sim

@@ -1,6 +1,11 @@
 // run_record.hpp — everything one simulated sol produced, in the form the outputs are written
-// from (report.json, telemetry.csv, map.png, report.html; SPEC.md "Outputs"). The scenario runner
-// fills it; outputs.hpp writes it. Plain data, no behaviour.
+// from (report.json, telemetry.csv, map.png, report.html; SPEC.md "Outputs"). The run recorder
+// (run_recorder.hpp) fills it from the flight software's telemetry log and the ground truth;
+// outputs.hpp writes it. Plain data, no behaviour.
+//
+// Closed sets are typed (types.hpp and the kernel's enums): outcomes, faults, vetoes, primitive
+// kinds, kernel modes, ground-truth parts. Their spellings live in one name() each, used only by
+// the writers; nothing here holds a string that a program has to compare.
 #pragma once
 
 #include <array>
@@ -10,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "mer/kernel/faults.hpp"
+#include "mer/kernel/state.hpp"
 #include "mer/kernel/types.hpp"
+#include "mer/sim/types.hpp"
 
 namespace mer::sim {
 
@@ -25,20 +33,20 @@ struct Pose6 {
 };
 
 struct CommandRecord {
-  int index = 0;                    // 0-based position in the sequence (realtime: after them)
-  std::string cmd;                  // "ARC", "GO_TO_WAYPOINT", ...
-  std::string outcome;              // success | goal_error | motion_error | vetoed | not_run
-  std::optional<std::string> fault; // Table 1 type name ("TILT"), when the outcome is an error
-  std::optional<std::string> veto;  // the kernel's veto reason, when vetoed
-  double start_s = 0.0;             // seconds after the sol's start; not_run: 0
+  int index = 0;                       // 0-based position in the sequence (realtime: after them)
+  CommandKind cmd = CommandKind::arc;
+  CommandOutcome outcome = CommandOutcome::not_run;
+  std::optional<kernel::FaultType> fault;   // the Table 1 type, when the outcome is an error
+  std::optional<kernel::VetoReason> veto;   // the kernel's reason, when vetoed
+  double start_s = 0.0;                // seconds after the sol's start; not_run: 0
   double end_s = 0.0;
   bool realtime = false;
 };
 
 struct FaultRecord {
   double t_s = 0.0;
-  std::string type;   // Table 1 name
-  std::string cls;    // "goal" | "motion"
+  kernel::FaultType type = kernel::FaultType::TILT;
+  kernel::FaultClass cls = kernel::FaultClass::motion;
 };
 
 // One drive primitive the flight software asked for (admitted or vetoed).
@@ -46,12 +54,12 @@ struct StepRecord {
   int index = 0;          // 1-based: the Nth drive primitive of the sol
   double t_s = 0.0;       // when it was proposed
   int command_index = 0;
-  std::string kind;       // arc | turn_in_place | steer | cal_steering
+  kernel::PrimitiveKind kind = kernel::PrimitiveKind::arc;
   double curvature_per_m = 0.0;
   double length_m = 0.0;
   double turn_deg = 0.0;
   bool admitted = false;
-  std::string veto;       // the reason when vetoed
+  std::optional<kernel::VetoReason> veto;  // the reason when vetoed
   double end_s = 0.0;     // admitted: when the primitive ended
   double true_distance_m = 0.0;  // admitted: distance the rover's centre actually moved
   double odometry_distance_m = 0.0;
@@ -69,15 +77,15 @@ struct TelemetryRow {
   double bogie_left_deg = 0.0;
   double bogie_right_deg = 0.0;
   std::array<double, kernel::kMotorCount> current_a{};
-  std::string kernel_mode;  // idle latched stationary moving
-  std::string primitive;    // "" | arc | turn_in_place | steer | cal_steering
+  kernel::ModeId kernel_mode = kernel::ModeId::idle;
+  std::optional<kernel::PrimitiveKind> primitive;  // the primitive in motion, if any
 };
 
 // A ground-truth contact event (FCL): which part, against what, where.
 struct HazardEvent {
   double t_s = 0.0;
-  std::string part;   // "body", "wheel_lf", ...
-  std::string what;   // "terrain" | "rock"
+  TruthPart part = TruthPart::body;
+  ObstacleKind what = ObstacleKind::terrain;
   double x_m = 0.0;
   double y_m = 0.0;
 };
@@ -102,7 +110,7 @@ struct DriveRecord {
 
 struct KernelRecord {
   std::uint32_t admitted = 0;
-  std::map<std::string, std::uint32_t> vetoed;  // by reason name
+  std::map<kernel::VetoReason, std::uint32_t> vetoed;  // count by reason (writers: by name)
   std::vector<FaultRecord> faults;
 };
 
@@ -143,7 +151,7 @@ struct RunRecord {
   std::string scenario;      // scenario name
   std::string scenario_file;
   std::uint64_t seed = 0;
-  std::string profile;
+  ProfileName profile = ProfileName::spirit;
   std::string version;
   std::vector<CommandRecord> commands;
   DriveRecord drive;
@@ -154,7 +162,7 @@ struct RunRecord {
   TerrainRecord terrain;
   std::vector<StepRecord> steps;
   std::vector<TelemetryRow> telemetry;
-  std::vector<kernel::Keepout> keepouts;  // every zone that was ever active
+  std::vector<kernel::Keepout> keepouts;  // every ground zone in force at some time of the sol
   std::optional<MapLayer> map;
   std::vector<std::string> messages;      // notable events in time order ("t=12.3 s: TILT ...")
 };

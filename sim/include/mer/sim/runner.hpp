@@ -14,7 +14,7 @@
 // plus a margin, or after `max_sol_s`.
 //
 //   auto run = mer::sim::run_scenario(scenario, {});
-//   if (!run) { std::cerr << run.error().message; return run.error().bad_input ? 2 : 1; }
+//   if (!run) { std::cerr << run.error().text(); return run.error().bad_input() ? 2 : 1; }
 #pragma once
 
 #include <cstdint>
@@ -41,9 +41,30 @@ struct RunOptions {
   bool telemetry = true;                           // keep 8 Hz telemetry rows in the record
 };
 
+// Why a run could not start, as a value: what kind of problem, where (the scenario file and line
+// when the scenario holds it), and a one-line message.
+enum class RunErrorKind : std::uint8_t {
+  bad_parameter,    // a scenario `params:` entry or a --param refused by the registry
+  bad_fault_route,  // a message_loss / message_delay route that is not FROM->TO of bus objects
+  bad_terrain,      // the terrain cannot be generated from the spec
+  bad_time_step,    // sim.dt_s does not divide the 8 Hz cycle
+  bad_flight_software_config,  // the parameters do not make a valid flight software
+  simulator,        // the simulated hardware failed to start (an internal error)
+};
+
 struct RunError {
-  bool bad_input = true;  // true: the scenario/options are wrong (exit 2); false: internal (exit 1)
+  RunErrorKind kind = RunErrorKind::simulator;
+  std::string file;     // the scenario file, when the problem is in it ("" for --param)
+  int line = 0;         // 1-based line in `file`; 0 when not at a line
   std::string message;
+
+  // Bad input (exit 2) for everything but an internal simulator failure (exit 1).
+  [[nodiscard]] bool bad_input() const noexcept { return kind != RunErrorKind::simulator; }
+  // "file:line: message", "file: message" or the message alone.
+  [[nodiscard]] std::string text() const {
+    if (file.empty()) return message;
+    return line > 0 ? file + ":" + std::to_string(line) + ": " + message : file + ": " + message;
+  }
 };
 
 struct RunResult {
@@ -52,9 +73,11 @@ struct RunResult {
   std::vector<std::string> expectation_failures;  // empty when `expect:` is met or absent
 };
 
-tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const RunOptions& options);
+[[nodiscard]] tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario,
+                                                            const RunOptions& options);
 
 // The expectation check alone (exposed for tests): every way `record` misses `expect`.
-std::vector<std::string> check_expectation(const Expectation& expect, const RunRecord& record);
+[[nodiscard]] std::vector<std::string> check_expectation(const Expectation& expect,
+                                                         const RunRecord& record);
 
 }  // namespace mer::sim

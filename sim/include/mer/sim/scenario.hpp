@@ -2,7 +2,9 @@
 //
 // Loading is strict: unknown keys, wrong types, out-of-range values, NaN/inf, unknown commands,
 // modes, fault kinds or motor names, YAML syntax errors, empty or binary files are a
-// ScenarioError naming the file, the 1-based line and the problem. Nothing is ever clamped or
+// ScenarioError (an InputError: a kind to match on, the file, the 1-based line, the key path and
+// the problem). The reading is the generic strict YAML reader (sim/src/yaml/strict_yaml.hpp); this
+// header and scenario.cpp are the schema. Nothing is ever clamped or
 // defaulted silently: a value that is absent takes the documented default below; a value that is
 // present must be valid.
 //
@@ -11,6 +13,7 @@
 //
 //   auto s = mer::sim::load_scenario("scenarios/vl1.yaml");
 //   if (!s) { std::cerr << s.error().text() << "\n"; return 2; }
+//   if (s.error().kind == mer::sim::InputErrorKind::unknown_key) ...
 #pragma once
 
 #include <array>
@@ -24,8 +27,11 @@
 
 #include <tl/expected.hpp>
 
+#include "mer/kernel/faults.hpp"
 #include "mer/kernel/types.hpp"
+#include "mer/sim/input_error.hpp"
 #include "mer/sim/terrain.hpp"
+#include "mer/sim/types.hpp"
 
 namespace mer::sim {
 
@@ -76,11 +82,15 @@ using CommandSpec =
                  TurnToRockCommand, StopDrivingCommand, CalSteeringCommand, KeepoutCommand,
                  ClearMotionErrorCommand, SetParamCommand, WaitCommand>;
 
+static_assert(std::variant_size_v<CommandSpec> == kCommandKindCount,
+              "CommandSpec's alternatives are CommandKind's values, in order");
+
 struct SequencedCommand {
   CommandSpec body;
-  std::string cmd;            // the name as written (ARC, TURN_IN_PLACE, ...), for reports
   std::optional<double> timeout_s;  // > 0 when present
   int line = 0;               // where it is in the file
+
+  [[nodiscard]] CommandKind kind() const noexcept { return static_cast<CommandKind>(body.index()); }
 };
 
 struct RealtimeCommand {
@@ -90,23 +100,11 @@ struct RealtimeCommand {
 
 // ---- faults ---------------------------------------------------------------------------------
 
-enum class FaultKind : std::uint8_t {
-  motor_stall, motor_overheat, encoder_loss, pot_bad, imu_dropout, imu_bias, imu_spike,
-  camera_fail, image_corrupt, tables_corrupt, idd_unstow, contact_switch, arb_rescind,
-  acm_not_ok, sw_disable, message_loss, message_delay,
-};
-inline constexpr std::size_t kFaultKindCount = 17;
-std::string_view name(FaultKind kind) noexcept;            // "motor_stall", ...
-std::optional<FaultKind> parse_fault_kind(std::string_view text) noexcept;
-
-// The names a fault's `target` may take (scenario.cpp checks them per kind):
+// FaultKind, kMotorNames: types.hpp. The names a fault's `target` may take (the loader checks them
+// per kind):
 //   motor_stall, motor_overheat, encoder_loss: any motor; pot_bad: a steering motor only;
 //   camera_fail, image_corrupt: a camera; message_loss, message_delay: a route "FROM->TO";
-//   every other kind takes no target. Absent = the kind's default (the runner's, see above).
-// Motors in kernel::Motor order (SPEC.md's names).
-inline constexpr std::array<std::string_view, 10> kMotorNames = {
-    "wheel_lf", "wheel_lm", "wheel_lr", "wheel_rf", "wheel_rm",
-    "wheel_rr", "steer_lf", "steer_lr", "steer_rf", "steer_rr"};
+//   every other kind takes no target. Absent = the kind's default (fault_injector.hpp).
 inline constexpr std::array<std::string_view, 3> kCameraNames = {"navcam", "front_hazcam",
                                                                  "rear_hazcam"};
 // Message routes are "FROM->TO", each end an object of the flight software's message bus as
@@ -125,8 +123,6 @@ struct FaultSpec {
 };
 
 // ---- the scenario ---------------------------------------------------------------------------
-
-enum class ProfileName : std::uint8_t { spirit, opportunity };
 
 struct RoverStart {
   double x_m = 0.0;
@@ -158,10 +154,10 @@ struct FinalWithin {
 struct Expectation {
   // One per sequence command, in order (the loader checks the count): success | goal_error |
   // motion_error | vetoed | not_run, spelled as in report.json.
-  std::optional<std::vector<std::string>> outcomes;
-  // Table 1 names ("TILT", "MOT", ...) expected in report.json's kernel.faults, in that order
+  std::optional<std::vector<CommandOutcome>> outcomes;
+  // Table 1 types ("TILT", "MOT", ...) expected in report.json's kernel.faults, in that order
   // (the whole list: an empty list means "no fault at all").
-  std::optional<std::vector<std::string>> faults;
+  std::optional<std::vector<kernel::FaultType>> faults;
   std::optional<FinalWithin> final_within_m;
   std::optional<std::uint64_t> hazard_contacts_max;  // safety.hazard_contacts <= this
   std::optional<std::uint64_t> keepout_entries_max;  // safety.keepout_entries <= this
@@ -192,24 +188,39 @@ struct Scenario {
   Expectation expect;                  // `expect:`; empty() when absent
 };
 
-struct ScenarioError {
-  std::string file;
-  int line = 0;        // 1-based; 0 when the problem is the file as a whole
-  std::string message; // what is wrong, naming the key
-  // "file:line: message" (or "file: message" when line == 0)
-  std::string text() const;
-};
+// What is wrong with a scenario file: kind, file, line, key path, message (input_error.hpp).
+using ScenarioError = InputError;
 
-// Reads and validates a file. Errors: unreadable, empty, binary (a NUL byte or invalid UTF-8),
-// YAML syntax (with yaml-cpp's line), schema (unknown key, missing key, wrong type, out of range,
-// non-finite, unknown enum text).
-tl::expected<Scenario, ScenarioError> load_scenario(const std::string& path);
+// Reads and validates a file. Errors (InputErrorKind): unreadable, too large, not text (a NUL
+// byte, a control character or invalid UTF-8), empty, YAML syntax (with yaml-cpp's line), several
+// documents, and the schema's: unknown / duplicate / missing key, empty value, wrong type,
+// non-finite, out of range, unknown name, not allowed here, conflicting keys, inconsistent values.
+[[nodiscard]] tl::expected<Scenario, ScenarioError> load_scenario(const std::string& path);
 // The same from text; `file` is used in messages.
-tl::expected<Scenario, ScenarioError> parse_scenario(std::string_view text, const std::string& file);
+[[nodiscard]] tl::expected<Scenario, ScenarioError> parse_scenario(std::string_view text,
+                                                                   const std::string& file);
 
-// The built-in default (`rover drive` with no SCENARIO): a 100 m drive across VL-I-like terrain
-// (k = 0.07), 130 x 40 m field, GO_TO_WAYPOINT to (100, 0). Its YAML text, parsed by the same
-// loader.
-std::string_view default_scenario_yaml() noexcept;
+// The built-in default (`rover drive` with no SCENARIO): scenarios/default.yaml, embedded in the
+// binary at build time (a CMake-generated source), parsed by the same loader under the name
+// kDefaultScenarioFile. A 100 m drive across VL-I-like terrain (k = 0.07), 130 x 40 m field,
+// GO_TO_WAYPOINT to (100, 0).
+inline constexpr std::string_view kDefaultScenarioFile = "<built-in default>";
+[[nodiscard]] std::string_view default_scenario_yaml() noexcept;
+[[nodiscard]] tl::expected<Scenario, ScenarioError> default_scenario();
+
+// The ground's keep-out zones and when each is in force (the FCL oracle's only source of zones;
+// ground_truth.hpp). Facts of the scenario alone, never of the flight software:
+//   - a sequence KEEPOUT `add` is in force from the start of the sol (t = 0): the whole sequence
+//     is uplinked then, before any of it runs, so its zones are the ground's intent from then on;
+//   - a real-time KEEPOUT `add` is in force from its `at_s`;
+//   - a real-time `clear: true` at `at_s` lifts the real-time zones added before it (earlier
+//     `at_s`, or the same `at_s` earlier in the list);
+//   - a sequence `clear: true` lifts nothing, and a real-time clear lifts no sequence zone: when
+//     the sequence reaches a command depends on how the drive goes, which only the flight software
+//     knows. The oracle keeps those zones in force to the end of the sol (conservative: it may
+//     count an entry the ground meant to allow, it never misses one the ground forbade).
+// Zones equal in (x, y, radius) to one already in force at the same time are merged (one zone,
+// the earliest start). Order: sequence zones in sequence order, then real-time ones by at_s.
+[[nodiscard]] std::vector<KeepoutInForce> ground_keepouts(const Scenario& scenario);
 
 }  // namespace mer::sim

@@ -1,0 +1,250 @@
+// outputs/report_html.cpp — report.html (outputs/report_html.hpp): the page, its tables and its
+// four SVG plots (outputs/svg_plot.hpp draws the axes and lines).
+#include "mer/sim/outputs/report_html.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mer/platform/math.hpp"
+#include "mer/sim/outputs/text.hpp"
+#include "svg_plot.hpp"
+#include "vetoes.hpp"
+
+namespace mer::sim {
+
+namespace {
+
+using svg::Axes;
+using svg::LegendPlacement;
+using svg::Series;
+using svg::num;
+
+constexpr const char* kAutonavColour = "#2e9e44";
+constexpr const char* kBlindColour = "#c8372d";
+constexpr const char* kVetoColour = "#8a8a8a";
+
+// Figure 6/9 style: one bar per drive primitive, its true distance; green = chosen by path
+// selection, red = directed or blind; the black tick is the odometry distance; grey x = vetoed.
+std::string svg_step_bars(const RunRecord& run) {
+  const std::vector<Series> keys = {{{}, kAutonavColour, "autonav", false},
+                                    {{}, kBlindColour, "directed/blind", false},
+                                    {{}, "#000", "odometry", false},
+                                    {{}, kVetoColour, "x = vetoed", false}};
+  const LegendPlacement legend = svg::place_legend(keys);
+  Axes a = svg::axes_below_legend(legend);
+  const double n = static_cast<double>(std::max<std::size_t>(run.steps.size(), 1));
+  a.x = {0.5, n + 0.5};
+  double hi = 0.0;
+  for (const StepRecord& st : run.steps) {
+    if (std::isfinite(st.true_distance_m)) hi = std::max(hi, st.true_distance_m);
+    if (std::isfinite(st.odometry_distance_m)) hi = std::max(hi, st.odometry_distance_m);
+  }
+  a.y = svg::nice_range({0.0, hi > 0.0 ? hi : 1.0});
+  std::string s = svg::svg_open(svg::kPlotW, a.svg_height(), "Distance per step");
+  s += svg::svg_axes(a, "Distance per step", "step (drive primitive, in order)", "distance (m)", true,
+                1.0);
+  const double slot = a.width / n;
+  const double bar_w = std::max(1.0, slot * 0.8);
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    const StepRecord& st = run.steps[i];
+    const double xc = a.px(static_cast<double>(i + 1));
+    if (!st.admitted) {
+      s += "<text x=\"" + num(xc) + "\" y=\"" + num(a.py(0.0) - 2) +
+           "\" font-size=\"11\" text-anchor=\"middle\" fill=\"" + kVetoColour + "\">x<title>step " +
+           std::to_string(st.index) + " vetoed: " + html_escape(st.veto ? name(*st.veto) : "") + "</title></text>\n";
+      continue;
+    }
+    const double d = std::isfinite(st.true_distance_m) ? std::max(st.true_distance_m, 0.0) : 0.0;
+    const double top = a.py(d);
+    s += "<rect x=\"" + num(xc - bar_w / 2) + "\" y=\"" + num(top) + "\" width=\"" + num(bar_w) +
+         "\" height=\"" + num(a.py(0.0) - top) + "\" fill=\"" +
+         (st.autonav ? kAutonavColour : kBlindColour) + "\"><title>step " +
+         std::to_string(st.index) + ": " + num(st.true_distance_m, 3) + " m true, " +
+         num(st.odometry_distance_m, 3) + " m odometry</title></rect>";
+    if (std::isfinite(st.odometry_distance_m)) {
+      const std::string y = num(a.py(std::max(st.odometry_distance_m, 0.0)));
+      s += "<line x1=\"" + num(xc - bar_w / 2) + "\" x2=\"" + num(xc + bar_w / 2) + "\" y1=\"" + y +
+           "\" y2=\"" + y + "\" stroke=\"#000\" stroke-width=\"1.5\"/>";
+    }
+    s += "\n";
+  }
+  s += svg::svg_legend(legend, keys);
+  s += "</svg>\n";
+  return s;
+}
+
+constexpr std::array<const char*, kernel::kMotorCount> kMotorColours = {
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+
+std::string td(std::string_view text) { return "<td>" + html_escape(text) + "</td>"; }
+std::string tdn(std::string_view text) { return "<td class=\"n\">" + html_escape(text) + "</td>"; }
+
+
+}  // namespace
+
+std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_png_bytes) {
+  std::string h;
+  const std::string title = "rover drive: " + run.scenario + " (seed " + std::to_string(run.seed) +
+                            ", " + std::string(name(run.profile)) + ", " + run.version + ")";
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+       html_escape(title) + "</title>\n";
+  h += "<style>\nbody{font-family:sans-serif;margin:1.5em;color:#222;max-width:1100px}\n"
+       "table{border-collapse:collapse;margin:0.5em 0 1.2em}\n"
+       "td,th{border:1px solid #ccc;padding:2px 8px;font-size:13px}\n"
+       "th{background:#f0f0f0;text-align:left}\ntd.n{text-align:right;font-variant-numeric:tabular-"
+       "nums}\n"
+       "tr.veto td{color:#999}\nimg.map{max-width:100%;border:1px solid #888}\n"
+       "svg{display:block;margin:0.5em 0 1em;max-width:100%;height:auto}\n"
+       ".bad{color:#b00;font-weight:bold}\n</style>\n</head>\n<body>\n";
+  h += "<h1>" + html_escape(title) + "</h1>\n";
+  if (!run.scenario_file.empty()) {
+    h += "<p>Scenario file: <code>" + html_escape(run.scenario_file) + "</code></p>\n";
+  }
+
+  // Summary.
+  h += "<h2>Summary</h2>\n<table>\n<tr><th>command</th><th>outcome</th><th>fault</th>"
+       "<th>veto</th><th>start (s)</th><th>end (s)</th></tr>\n";
+  for (const CommandRecord& c : run.commands) {
+    const bool bad = c.outcome != CommandOutcome::success;
+    const std::string_view outcome = name(c.outcome);
+    h += "<tr>" +
+         td(std::to_string(c.index) + " " + std::string(name(c.cmd)) + (c.realtime ? " (realtime)" : "")) +
+         (bad ? "<td class=\"bad\">" + html_escape(outcome) + "</td>" : td(outcome)) +
+         td(c.fault ? kernel::name(*c.fault) : "") + td(c.veto ? kernel::name(*c.veto) : "") +
+         tdn(num(c.start_s, 2)) +
+         tdn(num(c.end_s, 2)) + "</tr>\n";
+  }
+  h += "</table>\n<table>\n";
+  const auto row = [&](std::string_view name, const std::string& value) {
+    h += "<tr><th>" + html_escape(name) + "</th>" + tdn(value) + "</tr>\n";
+  };
+  const DriveRecord& d = run.drive;
+  row("true distance (m)", fixed(d.true_distance_m, 3, "n/a"));
+  row("odometry distance (m)", fixed(d.odometry_distance_m, 3, "n/a"));
+  row("steps (autonav)", std::to_string(d.steps) + " (" + std::to_string(d.autonav_steps) + ")");
+  row("final position error (m)", fixed(d.position_error_m, 3, "n/a"));
+  row("final pose, true (x, y, heading)",
+      fixed(d.final_pose_true.x_m, 2, "n/a") + ", " + fixed(d.final_pose_true.y_m, 2, "n/a") +
+          ", " + fixed(math::rad_to_deg(d.final_pose_true.heading_rad), 1, "n/a") + "°");
+  row("final pose, estimated", fixed(d.final_pose_estimated.x_m, 2, "n/a") + ", " +
+                                   fixed(d.final_pose_estimated.y_m, 2, "n/a") + ", " +
+                                   fixed(math::rad_to_deg(d.final_pose_estimated.heading_rad), 1, "n/a") + "°");
+  row("hazard contacts", std::to_string(run.safety.hazard_contacts));
+  row("keep-out entries", std::to_string(run.safety.keepout_entries));
+  row("min clearance (m)", fixed(run.safety.min_clearance_m, 3, "n/a"));
+  row("max tilt (°)", fixed(run.safety.max_tilt_deg, 1, "n/a"));
+  row("faults", std::to_string(run.kernel.faults.size()));
+  row("kernel: admitted / vetoed", std::to_string(run.kernel.admitted) + " / " + std::to_string(total_vetoes(run.kernel)));
+  row("visodom: updates / failures / max slip", std::to_string(run.visodom.updates) + " / " +
+                                                    std::to_string(run.visodom.failures) + " / " +
+                                                    fixed(run.visodom.max_slip, 3, "n/a"));
+  row("terrain: area (m²) / rocks",
+      fixed(run.terrain.area_m2, 0, "n/a") + " / " + std::to_string(run.terrain.rocks_total));
+  row("sim time / wall time (s)",
+      fixed(run.timing.sim_time_s, 1, "n/a") + " / " + fixed(run.timing.wall_time_s, 2, "n/a"));
+  row("real-time factor", fixed(run.timing.real_time_factor, 1, "n/a"));
+  h += "</table>\n";
+
+  // Map.
+  h += "<h2>Map</h2>\n";
+  if (!map_png_bytes.empty()) {
+    h += "<img class=\"map\" alt=\"terrain, goodness map, rocks and path\" "
+         "src=\"data:image/png;base64," +
+         base64_encode(map_png_bytes) + "\">\n";
+  } else {
+    h += "<p>(no map)</p>\n";
+  }
+
+  // Plots.
+  h += "<h2>Plots</h2>\n";
+  Series tilt{{}, "#c8372d", "tilt", false};
+  Series true_xy{{}, "#0040ff", "true", false};
+  Series est_xy{{}, "#d000d0", "estimated", true};
+  std::vector<Series> currents;
+  for (std::size_t m = 0; m < kernel::kMotorCount; ++m) {
+    currents.push_back({{}, kMotorColours[m], std::string(kMotorNames[m]), m >= kernel::kDriveMotorCount});
+  }
+  for (const TelemetryRow& t : run.telemetry) {
+    tilt.points.push_back({t.t_s, t.tilt_deg});
+    true_xy.points.push_back({t.true_pose.x_m, t.true_pose.y_m});
+    est_xy.points.push_back({t.est_pose.x_m, t.est_pose.y_m});
+    for (std::size_t m = 0; m < kernel::kMotorCount; ++m) {
+      currents[m].points.push_back({t.t_s, t.current_a[m]});
+    }
+  }
+  h += svg::line_plot("Tilt", "time (s)", "tilt (°)", {tilt}, false);
+  h += svg_step_bars(run);
+  h += svg::line_plot("Path in the plane", "x (m)", "y (m)", {true_xy, est_xy}, true);
+  h += svg::line_plot("Motor currents", "time (s)", "current (A)", currents, false);
+
+  // Steps.
+  h += "<h2>Steps</h2>\n<table>\n<tr><th>#</th><th>t (s)</th><th>cmd</th><th>kind</th>"
+       "<th>curvature (1/m)</th><th>length (m)</th><th>turn (°)</th><th>kernel</th>"
+       "<th>true (m)</th><th>odometry (m)</th><th>max tilt (°)</th></tr>\n";
+  for (const StepRecord& st : run.steps) {
+    const bool turn = st.kind == kernel::PrimitiveKind::turn_in_place;
+    const bool arc = st.kind == kernel::PrimitiveKind::arc;
+    h += std::string(st.admitted ? "<tr>" : "<tr class=\"veto\">") + tdn(std::to_string(st.index)) +
+         tdn(num(st.t_s, 2)) + tdn(std::to_string(st.command_index)) +
+         td(std::string(name(st.kind)) + (st.autonav ? " (autonav)" : "")) +
+         tdn(arc ? num(st.curvature_per_m, 3) : "") + tdn(arc ? num(st.length_m, 3) : "") +
+         tdn(turn ? num(st.turn_deg, 1) : "") +
+         td(st.admitted ? "admitted" : "vetoed: " + std::string(st.veto ? name(*st.veto) : "")) +
+         tdn(st.admitted ? num(st.true_distance_m, 3) : "") +
+         tdn(st.admitted ? num(st.odometry_distance_m, 3) : "") +
+         tdn(st.admitted ? num(st.max_tilt_deg, 1) : "") + "</tr>\n";
+  }
+  h += "</table>\n";
+
+  // Faults and vetoes.
+  h += "<h2>Faults and vetoes</h2>\n";
+  if (run.kernel.faults.empty()) {
+    h += "<p>No faults.</p>\n";
+  } else {
+    h += "<table>\n<tr><th>t (s)</th><th>fault</th><th>class</th></tr>\n";
+    for (const FaultRecord& f : run.kernel.faults) {
+      h += "<tr>" + tdn(num(f.t_s, 2)) + td(kernel::name(f.type)) + td(kernel::name(f.cls)) + "</tr>\n";
+    }
+    h += "</table>\n";
+  }
+  if (run.kernel.vetoed.empty()) {
+    h += "<p>No vetoes.</p>\n";
+  } else {
+    h += "<table>\n<tr><th>veto reason</th><th>count</th></tr>\n";
+    for (const auto& [reason, count] : vetoes_by_name(run.kernel)) {
+      h += "<tr>" + td(reason) + tdn(std::to_string(count)) + "</tr>\n";
+    }
+    h += "</table>\n<table>\n<tr><th>t (s)</th><th>step</th><th>reason</th></tr>\n";
+    for (const StepRecord& st : run.steps) {
+      if (!st.admitted) {
+        h += "<tr>" + tdn(num(st.t_s, 2)) + tdn(std::to_string(st.index)) + td(st.veto ? name(*st.veto) : "") + "</tr>\n";
+      }
+    }
+    h += "</table>\n";
+  }
+  if (!run.safety.events.empty()) {
+    h += "<table>\n<tr><th>t (s)</th><th>hazard contact</th><th>with</th><th>x (m)</th>"
+         "<th>y (m)</th></tr>\n";
+    for (const HazardEvent& e : run.safety.events) {
+      h += "<tr>" + tdn(num(e.t_s, 2)) + td(name(e.part)) + td(name(e.what)) + tdn(num(e.x_m, 2)) +
+           tdn(num(e.y_m, 2)) + "</tr>\n";
+    }
+    h += "</table>\n";
+  }
+
+  // Messages.
+  h += "<h2>Messages</h2>\n";
+  if (run.messages.empty()) {
+    h += "<p>None.</p>\n";
+  } else {
+    h += "<ol>\n";
+    for (const std::string& m : run.messages) h += "<li>" + html_escape(m) + "</li>\n";
+    h += "</ol>\n";
+  }
+  h += "</body>\n</html>\n";
+  return h;
+}
+
+}  // namespace mer::sim
