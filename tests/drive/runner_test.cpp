@@ -117,5 +117,31 @@ TEST(DriveRunner, BlindGoToWaypointReachesA20mGoalOnRockFreeGround) {
   EXPECT_EQ(r.record.safety.hazard_contacts, 0U);
 }
 
+// The oracle reads the ground's zones, not the kernel's: a real-time KEEPOUT lost on its way to
+// the kernel (every CMD->MOBM message dropped) leaves the kernel blind, the rover drives through
+// the zone, and the ground truth still counts the entry. With the old oracle (zones copied from
+// the kernel's table each cycle) this run reported 0 entries.
+TEST(DriveRunner, GroundTruthCountsAnEntryIntoAZoneTheKernelNeverReceived) {
+  const std::string yaml = flat("  - {cmd: ARC, length_m: 3.0}\n") +
+                           "realtime:\n  - {at_s: 10, cmd: KEEPOUT, add: [{x: 2.8, y: 0.0, radius_m: 0.3}]}\n";
+  const std::string lost_fault = "faults:\n  - {at_s: 5, kind: message_loss, target: CMD->MOBM, duration_s: 20}\n";
+  const std::string faults_key = "faults: []\n";
+  std::string lost = yaml;
+  lost.replace(lost.find(faults_key), faults_key.size(), lost_fault);
+  const RunResult r = run_text(lost);
+  const RunRecord& rec = r.record;
+  ASSERT_EQ(rec.commands.size(), 2U);
+  EXPECT_EQ(rec.commands[0].outcome, CommandOutcome::success);
+  EXPECT_EQ(rec.commands[1].outcome, CommandOutcome::not_run);  // the kernel never had it
+  EXPECT_GT(rec.drive.final_pose_true.x_m, 2.8);                // and the rover drove through
+  EXPECT_EQ(rec.safety.keepout_entries, 1U);
+  ASSERT_EQ(rec.keepouts.size(), 1U);                           // map.png draws the ground's zone
+  EXPECT_EQ(rec.keepouts[0].x_m, 2.8);
+  // The same sol without the fault: the kernel receives the zone (what it then does about the
+  // running arc is the kernel's business; the oracle's count does not depend on it).
+  const RunResult kept = run_text(yaml);
+  EXPECT_EQ(kept.record.commands[1].outcome, CommandOutcome::success);
+}
+
 }  // namespace
 }  // namespace mer::sim

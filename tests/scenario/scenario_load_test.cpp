@@ -537,4 +537,47 @@ TEST(FaultKinds, NamesRoundTrip) {
   EXPECT_FALSE(mer::sim::parse_fault_kind("MOTOR_STALL").has_value());
 }
 
+// ---- the ground's keep-outs (the oracle's zone source) ------------------------------------
+
+TEST(GroundKeepouts, SequenceZonesFromTheStartRealtimeZonesFromTheirTime) {
+  const Scenario s = load_ok(kHead +
+                             "  - {cmd: ARC, length_m: 1}\n"                                        // 8
+                             "  - {cmd: KEEPOUT, add: [{x: 5, y: 0, radius_m: 1}, {x: 6, y: 1, radius_m: 0.5}]}\n"
+                             "  - {cmd: KEEPOUT, clear: true}\n"                                    // 10
+                             "  - {cmd: KEEPOUT, add: [{x: 5, y: 0, radius_m: 1}]}\n"               // 11
+                             "realtime:\n"
+                             "  - {at_s: 30, cmd: KEEPOUT, add: [{x: 1, y: 1, radius_m: 0.2}]}\n"
+                             "  - {at_s: 10, cmd: KEEPOUT, add: [{x: 2, y: 2, radius_m: 0.2}]}\n"
+                             "  - {at_s: 20, cmd: KEEPOUT, clear: true}\n"
+                             "  - {at_s: 20, cmd: KEEPOUT, add: [{x: 3, y: 3, radius_m: 0.2}]}\n"
+                             "  - {at_s: 40, cmd: KEEPOUT, add: [{x: 5, y: 0, radius_m: 1}]}\n");
+  const std::vector<mer::sim::KeepoutInForce> z = mer::sim::ground_keepouts(s);
+  ASSERT_EQ(z.size(), 5U);
+  // Sequence zones: in force from t = 0 to the end of the sol; the repeated zone is merged and the
+  // sequence clear lifts nothing (when the sequence reaches it is the flight software's to know).
+  EXPECT_EQ(z[0].zone.x_m, 5.0);
+  EXPECT_EQ(z[0].from_s, 0.0);
+  EXPECT_TRUE(std::isinf(z[0].until_s));
+  EXPECT_EQ(z[1].zone.x_m, 6.0);
+  EXPECT_TRUE(z[1].in_force_at(1e6));
+  // Real-time zones by at_s: (2, 2) from 10 until the clear at 20; (3, 3) from 20, after the
+  // clear in the list; (1, 1) from 30; the real-time re-add of (5, 0) at 40 is the zone already in
+  // force.
+  EXPECT_EQ(z[2].zone.x_m, 2.0);
+  EXPECT_EQ(z[2].from_s, 10.0);
+  EXPECT_EQ(z[2].until_s, 20.0);
+  EXPECT_FALSE(z[2].in_force_at(20.0));
+  EXPECT_TRUE(z[2].in_force_at(19.9));
+  EXPECT_EQ(z[3].zone.x_m, 3.0);
+  EXPECT_EQ(z[3].from_s, 20.0);
+  EXPECT_TRUE(std::isinf(z[3].until_s));
+  EXPECT_EQ(z[4].zone.x_m, 1.0);
+  EXPECT_EQ(z[4].from_s, 30.0);
+  EXPECT_FALSE(z[4].in_force_at(29.9));
+}
+
+TEST(GroundKeepouts, NoKeepoutCommandNoZone) {
+  EXPECT_TRUE(mer::sim::ground_keepouts(load_ok(kHead + "  - {cmd: ARC, length_m: 1}\n")).empty());
+}
+
 }  // namespace
