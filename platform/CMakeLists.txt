@@ -10,14 +10,24 @@ set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/hardware.hpp
   include/mer/platform/messages.hpp
   include/mer/platform/scheduler.hpp
+  include/mer/platform/telemetry.hpp
+  include/mer/platform/navigator.hpp
   include/mer/platform/flight_software.hpp)
 set(MER_PLATFORM_SOURCES
   src/ackermann.cpp
   src/drive_tables.cpp
   src/registry.cpp
   src/scheduler.cpp
-  src/objects_motion.cpp
-  src/objects_command.cpp
+  src/objects/mot.cpp
+  src/objects/imu.cpp
+  src/objects/sapp.cpp
+  src/objects/drive.cpp
+  src/objects/krn.cpp
+  src/objects/resources.cpp
+  src/objects/img.cpp
+  src/objects/nav.cpp
+  src/objects/mobm.cpp
+  src/objects/cmd.cpp
   src/flight_software.cpp)
 
 add_library(mer_platform STATIC ${MER_PLATFORM_SOURCES} ${MER_PLATFORM_PUBLIC_HEADERS})

@@ -1,7 +1,16 @@
 // FlightSoftware: the objects on one bus (flight_software.hpp).
 #include "mer/platform/flight_software.hpp"
 
-#include "objects.hpp"
+#include "objects/cmd.hpp"
+#include "objects/drive.hpp"
+#include "objects/img.hpp"
+#include "objects/imu.hpp"
+#include "objects/krn.hpp"
+#include "objects/mobm.hpp"
+#include "objects/mot.hpp"
+#include "objects/nav.hpp"
+#include "objects/resources.hpp"
+#include "objects/sapp.hpp"
 
 namespace mer::platform {
 

@@ -6,11 +6,12 @@
 // the autonav modes the navigator has no map to vote with and says NO_PATH rather than pretend.
 //
 //   mer::autonomy::WaypointNavigator nav(params);
-//   auto fsw = mer::platform::FlightSoftware::create(config, nav);
+//   auto fsw = mer::platform::FlightSoftware::create(config, nav);   // flight_software.hpp
 #pragma once
 
 #include "mer/autonomy/path_selection.hpp"
-#include "mer/platform/flight_software.hpp"
+#include "mer/platform/navigator.hpp"
+#include "mer/platform/registry.hpp"
 
 namespace mer::autonomy {
 

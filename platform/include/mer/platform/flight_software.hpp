@@ -37,60 +37,12 @@
 #include "mer/kernel/kernel.hpp"
 #include "mer/platform/geometry.hpp"
 #include "mer/platform/messages.hpp"
+#include "mer/platform/navigator.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/platform/scheduler.hpp"
+#include "mer/platform/telemetry.hpp"
 
 namespace mer::platform {
-
-inline constexpr double kCycle_s = 0.125;  // the 8 Hz monitoring period
-
-// Path selection, as the platform sees it (autonomy/ implements it; nothing here depends on how).
-class Navigator {
- public:
-  virtual ~Navigator() = default;
-  // A new goal command starts (resets the limit-cycle history).
-  virtual void begin(const kernel::GoToWaypointCmd& goal) = 0;
-  // The next step from `request.pose`: a primitive to propose, or a verdict. `blocked` lists
-  // candidates the kernel vetoed for this step; they must not be proposed again.
-  virtual PlanResult plan(const PlanRequest& request, std::span<const int> blocked) = 0;
-  // The goodness map that goes with a proposal (all unknown when there is no terrain assessment).
-  virtual kernel::GoodnessMap map() const = 0;
-};
-
-// Telemetry: what happened, in order (paper §4: state recorded for later transmission).
-struct ProposalLog {
-  kernel::Primitive primitive;
-  std::uint32_t index = 0;  // the uplink it belongs to
-  int candidate = -1;       // NAV's candidate; -1 for MOBM's own (stepped directed arcs)
-};
-struct CommandStarted {
-  std::uint32_t index = 0;
-  kernel::CommandId id = 0;
-  bool realtime = false;
-};
-struct PrimitiveEndLog {
-  std::uint32_t serial = 0;
-  bool nominal = false;
-  double odometry_m = 0.0;
-};
-struct NoteLog {
-  std::string text;
-};
-using LogBody = std::variant<kernel::Action, ProposalLog, CommandStarted, CommandDone,
-                             PrimitiveEndLog, NoteLog>;
-struct LogEntry {
-  double t_s = 0.0;
-  LogBody body;
-};
-
-class TelemetryLog {
- public:
-  void add(double t_s, LogBody body) { entries_.push_back(LogEntry{t_s, std::move(body)}); }
-  std::vector<LogEntry> drain() { return std::exchange(entries_, {}); }
-
- private:
-  std::vector<LogEntry> entries_;
-};
 
 struct FswConfig {
   ParamSet params = ParamSet::for_profile(Profile::spirit);

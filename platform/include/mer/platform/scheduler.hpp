@@ -23,6 +23,8 @@
 
 namespace mer::platform {
 
+inline constexpr double kCycle_s = 0.125;  // the 8 Hz monitoring period
+
 class Bus;
 
 class Object {

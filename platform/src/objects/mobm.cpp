@@ -1,0 +1,156 @@
+// MOBM: the mobility manager (mobm.hpp).
+#include "mobm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "commands.hpp"
+
+namespace mer::platform {
+
+namespace {
+double wrap_pi(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
+}  // namespace
+
+Mobm::Active* Mobm::find(kernel::CommandId id) noexcept {
+  for (Active& a : commands_) {
+    if (a.id == id) return &a;
+  }
+  return nullptr;
+}
+
+void Mobm::report(kernel::Report r, Bus& bus) {
+  bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::SubsystemReport{r}});
+}
+
+void Mobm::receive(const Envelope& e, Bus& bus) {
+  if (const auto* p = std::get_if<PoseEstimate>(&e.body)) {
+    pose_ = *p;
+  } else if (const auto* m = std::get_if<MobilityCommand>(&e.body)) {
+    on_command(*m, bus);
+  } else if (const auto* k = std::get_if<KernelOutput>(&e.body)) {
+    on_kernel(k->action, bus);
+  } else if (const auto* img = std::get_if<ImageReady>(&e.body)) {
+    if (img->serial != image_serial_) return;
+    if (!img->ok) return report(kernel::Report::img_error, bus);
+    Active* a = driving_ ? find(*driving_) : nullptr;
+    if (a != nullptr && kernel::traits(a->mode).visual_odometry && !visodom_noted_) {
+      log_.add(bus.now_s(), NoteLog{"MOBM: visual odometry is not built yet: images taken, no pose update"});
+      visodom_noted_ = true;
+    }
+    plan(bus);
+  } else if (const auto* r = std::get_if<PlanResult>(&e.body)) {
+    Active* a = driving_ ? find(*driving_) : nullptr;
+    if (a == nullptr) return;
+    switch (r->verdict) {
+      case PlanVerdict::propose:
+        a->proposed = r->primitive;
+        log_.add(bus.now_s(), ProposalLog{r->primitive, a->index, r->candidate});
+        bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::Proposal{r->primitive, r->map}});
+        return;
+      case PlanVerdict::goal_reached: return report(kernel::Report::goal_reached, bus);
+      case PlanVerdict::no_path: return report(kernel::Report::nav_no_path, bus);
+      case PlanVerdict::no_progress: return report(kernel::Report::no_progress, bus);
+    }
+  } else if (const auto* end = std::get_if<PrimitiveEnded>(&e.body)) {
+    Active* a = driving_ ? find(*driving_) : nullptr;
+    if (a != nullptr && a->stepped_arc && end->nominal) a->remaining_m -= a->proposed.length_m;
+  } else if (const auto* pc = std::get_if<ParamChanged>(&e.body)) {
+    (void)params_.set(pc->name.data(), pc->value);
+  }
+}
+
+void Mobm::on_command(const MobilityCommand& m, Bus& bus) {
+  kernel::GroundCommand g = m.command;
+  if (m.absolute_heading_rad) {
+    g.body = kernel::TurnInPlaceCmd{wrap_pi(*m.absolute_heading_rad - pose_.pose.heading_rad)};
+  }
+  Active a;
+  a.index = m.index;
+  a.id = g.id;
+  a.realtime = m.realtime;
+  if (const auto* w = std::get_if<kernel::GoToWaypointCmd>(&g.body)) {
+    a.goal = true;
+    a.waypoint = *w;
+    a.mode = w->mode;
+  } else if (const auto* arc = std::get_if<kernel::ArcCmd>(&g.body)) {
+    a.mode = arc->mode;
+    a.stepped_arc = kernel::steps_between_images(arc->mode);
+    a.curvature_per_m = arc->curvature_per_m;
+    a.remaining_m = arc->length_m;
+  } else if (std::holds_alternative<kernel::TurnToRockCmd>(g.body)) {
+    a.turn_to_rock = true;
+  }
+  if (is_motion(g.body)) driving_ = g.id;
+  commands_.push_back(a);
+  bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{g});
+}
+
+void Mobm::on_kernel(const kernel::Action& action, Bus& bus) {
+  if (const auto* c = std::get_if<kernel::Completion>(&action)) {
+    Active* a = find(c->command);
+    if (a == nullptr) return;
+    bus.post(ObjectId::mobm, ObjectId::cmd, CommandDone{a->index, a->id, a->realtime, c->outcome, c->fault, c->veto});
+    if (driving_ == c->command) driving_.reset();
+    commands_.erase(commands_.begin() + (a - commands_.data()));
+    return;
+  }
+  if (const auto* mc = std::get_if<kernel::ModeChanged>(&action)) {
+    if (mc->to == kernel::ModeId::stationary) next_step(bus);
+    return;
+  }
+  if (const auto* v = std::get_if<kernel::Veto>(&action)) {
+    Active* a = driving_ ? find(*driving_) : nullptr;
+    if (v->command || a == nullptr) return;
+    // A vetoed proposal: NAV blocks that candidate and tries another; a stepped directed arc has
+    // no other, so its step cannot be driven.
+    if (!a->goal || ++a->attempt > kMaxPlanAttempts) return report(kernel::Report::nav_no_path, bus);
+    plan(bus);
+  }
+}
+
+void Mobm::next_step(Bus& bus) {
+  Active* a = driving_ ? find(*driving_) : nullptr;
+  if (a == nullptr) return;
+  a->attempt = 0;
+  if (a->turn_to_rock) {
+    log_.add(bus.now_s(), NoteLog{"MOBM: TURN_TO_A_ROCK needs rock detection (perception), not built yet"});
+    return report(kernel::Report::nav_no_path, bus);
+  }
+  const kernel::ModeTraits t = kernel::traits(a->mode);
+  if (t.terrain_assessment || t.visual_odometry) {
+    bus.post(ObjectId::mobm, ObjectId::img, ImageRequest{++image_serial_});
+    return;
+  }
+  plan(bus);
+}
+
+void Mobm::plan(Bus& bus) {
+  Active* a = driving_ ? find(*driving_) : nullptr;
+  if (a == nullptr) return;
+  if (a->goal) {
+    PlanRequest req;
+    req.pose = pose_.pose;
+    req.goal_x_m = a->waypoint.x_m;
+    req.goal_y_m = a->waypoint.y_m;
+    req.tolerance_m = a->waypoint.tolerance_m;
+    req.mode = a->mode;
+    req.attempt = a->attempt;
+    req.new_command = a->first_step;
+    req.goal = a->waypoint;
+    a->first_step = false;
+    bus.post(ObjectId::mobm, ObjectId::nav, req);
+    return;
+  }
+  if (a->stepped_arc) {
+    // The next imaging step of a directed arc; terrain assessment (for the guarded modes) is not
+    // built yet, so the map that goes with it is all unknown and the kernel decides.
+    const double step = std::min(std::fabs(a->remaining_m), params_.get("max_image_step_m"));
+    a->proposed = kernel::Primitive::arc(a->curvature_per_m, std::copysign(step, a->remaining_m));
+    log_.add(bus.now_s(), ProposalLog{a->proposed, a->index, -1});
+    bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::Proposal{a->proposed, kernel::GoodnessMap{}}});
+  }
+}
+
+}  // namespace mer::platform

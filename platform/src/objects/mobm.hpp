@@ -1,0 +1,56 @@
+// MOBM — the mobility manager (paper §3): the command handlers of every mobility command, and the
+// step loop of goal commands (images when the mode needs them, NAV's plan, the proposal to the
+// kernel, a re-plan with the vetoed candidate blocked); directed arcs in imaging modes are
+// driven in steps of at most max_image_step_m.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "mer/platform/registry.hpp"
+#include "mer/platform/scheduler.hpp"
+#include "mer/platform/telemetry.hpp"
+
+namespace mer::platform {
+
+class Mobm final : public Object {
+ public:
+  Mobm(const ParamSet& params, TelemetryLog& log) : params_(params), log_(log) {}
+  void receive(const Envelope& e, Bus& bus) override;
+
+ private:
+  struct Active {
+    std::uint32_t index = 0;
+    kernel::CommandId id = 0;
+    bool realtime = false;
+    bool goal = false;             // GO_TO_WAYPOINT
+    bool turn_to_rock = false;
+    bool stepped_arc = false;      // a directed arc driven in imaging steps
+    kernel::DrivingMode mode = kernel::DrivingMode::directed;
+    kernel::GoToWaypointCmd waypoint;
+    double curvature_per_m = 0.0;
+    double remaining_m = 0.0;
+    bool first_step = true;
+    std::uint32_t attempt = 0;
+    kernel::Primitive proposed;
+    bool awaiting_kernel = false;
+  };
+  static constexpr std::uint32_t kMaxPlanAttempts = 32;
+  void on_command(const MobilityCommand& m, Bus& bus);
+  void on_kernel(const kernel::Action& a, Bus& bus);
+  void next_step(Bus& bus);
+  void plan(Bus& bus);
+  void report(kernel::Report r, Bus& bus);
+  Active* find(kernel::CommandId id) noexcept;
+
+  ParamSet params_;
+  TelemetryLog& log_;
+  PoseEstimate pose_;
+  std::vector<Active> commands_;   // every command the kernel has not completed yet
+  std::optional<kernel::CommandId> driving_;  // the mobility command that holds the kernel
+  std::uint32_t image_serial_ = 0;
+  bool visodom_noted_ = false;
+};
+
+}  // namespace mer::platform

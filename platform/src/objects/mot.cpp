@@ -1,0 +1,107 @@
+// MOT: motor groups (mot.hpp).
+#include "mot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mer/platform/flight_software.hpp"
+
+namespace mer::platform {
+
+void Mot::receive(const Envelope& e, Bus& bus) {
+  if (const auto* hw = std::get_if<HwReadings>(&e.body)) {
+    on_readings(hw->frame, bus);
+  } else if (const auto* g = std::get_if<MotorGroupCommand>(&e.body)) {
+    on_group(*g);
+  }
+}
+
+void Mot::hold_all() noexcept {
+  for (std::size_t i = 0; i < kernel::kMotorCount; ++i) hold_[i] = status_.position_rad[i];
+  active_ = false;
+  group_ = 0;
+}
+
+void Mot::on_group(const MotorGroupCommand& g) {
+  if (g.stop) {
+    hold_all();
+    return;
+  }
+  free_ = g.free_mask;
+  if ((g.mask & status_.fault_bits) != 0) {  // a faulted motor cannot join a group
+    hold_all();
+    log_.add(now_, NoteLog{"MOT: group refused, a motor in it has a fault"});
+    return;
+  }
+  // Motors of a group still finishing keep their goal as the position they hold.
+  for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
+    if (active_ && ((group_ >> i) & 1U) && !((g.mask >> i) & 1U)) hold_[i] = goal_[i];
+  }
+  group_ = g.mask;
+  active_ = group_ != 0;
+  const double duration = std::max(g.duration_s, kCycle_s);
+  for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
+    if ((group_ >> i) & 1U) {
+      goal_[i] = g.goal_rad[i];
+      // Paper §4: maximum velocities scaled so that all motors complete simultaneously.
+      rate_[i] = std::max(std::fabs(goal_[i] - status_.position_rad[i]) / duration, 1e-3);
+    }
+  }
+}
+
+void Mot::on_readings(const HardwareFrame& f, Bus& bus) {
+  now_ = f.t_s;
+  std::uint16_t faults = 0;
+  bool group_done = true;
+  for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
+    const MotorReading& m = f.motors[i];
+    status_.position_rad[i] = m.position_rad;
+    status_.current_a[i] = m.current_a;
+    status_.at_goal[i] = m.at_goal;
+    if (m.stalled || m.overheated || m.encoder_fault) faults = static_cast<std::uint16_t>(faults | (1U << i));
+    if (((group_ >> i) & 1U) && !m.at_goal) group_done = false;
+  }
+  status_.fault_bits = faults;
+  // Paper §4: should any motor of the group fault, all motors of the group are shut down.
+  if (active_ && (faults & group_) != 0) {
+    log_.add(now_, NoteLog{"MOT: motor fault in the running group; group stopped"});
+    hold_all();
+  } else if (active_ && group_done) {
+    active_ = false;
+    for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
+      if ((group_ >> i) & 1U) hold_[i] = goal_[i];
+    }
+    group_ = 0;
+  }
+  status_.group_active = active_;
+  status_.steer_pot_rad = f.steer_pot_rad;
+  status_.steer_pot_valid = f.steer_pot_valid;
+  status_.rocker_left_rad = f.rocker_left_rad;
+  status_.rocker_right_rad = f.rocker_right_rad;
+  status_.bogie_left_rad = f.bogie_left_rad;
+  status_.bogie_right_rad = f.bogie_right_rad;
+  status_.contact_switch = f.contact_switch;
+  status_.idd_stowed = f.idd_stowed;
+  if (!initialised_) {
+    for (std::size_t i = 0; i < kernel::kMotorCount; ++i) hold_[i] = status_.position_rad[i];
+    initialised_ = true;
+  }
+  for (const ObjectId to : {ObjectId::drive, ObjectId::sapp, ObjectId::acm}) bus.post(ObjectId::mot, to, status_);
+}
+
+ActuatorFrame Mot::actuators() const noexcept {
+  ActuatorFrame out;
+  for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
+    MotorCommand& c = out.motors[i];
+    if (active_ && ((group_ >> i) & 1U)) {
+      c = {true, goal_[i], rate_[i]};
+    } else if ((free_ >> i) & 1U) {
+      c = {false, hold_[i], 0.0};  // unpowered: the wheel is dragged
+    } else {
+      c = {true, hold_[i], 0.5};   // hold position (brake)
+    }
+  }
+  return out;
+}
+
+}  // namespace mer::platform
