@@ -17,6 +17,7 @@ set(MER_PLATFORM_SOURCES
   src/ackermann.cpp
   src/drive_tables.cpp
   src/registry.cpp
+  src/platform_params.cpp
   src/scheduler.cpp
   src/objects/mot.cpp
   src/objects/imu.cpp

@@ -26,13 +26,22 @@ target_link_libraries(mer_sim_physics PUBLIC mer_sim_terrain mer_platform mer::b
 target_compile_features(mer_sim_physics PUBLIC cxx_std_20)
 mer_strict_flags(mer_sim_physics)
 
+# The simulator layer's parameters (sim.*) and the whole registry: flight tables + these.
+add_library(mer_sim_params
+  src/sim_params.cpp)
+target_sources(mer_sim_params PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
+  include/mer/sim/sim_params.hpp)
+target_link_libraries(mer_sim_params PUBLIC mer_platform)
+target_compile_features(mer_sim_params PUBLIC cxx_std_20)
+mer_strict_flags(mer_sim_params)
+
 # Scenario files (SPEC.md "Scenario files"): strict YAML loading into mer::sim::Scenario.
 # yaml-cpp stays inside src/scenario.cpp (the adapter); the header speaks only our types.
 add_library(mer_sim_scenario
   src/scenario.cpp)
 target_sources(mer_sim_scenario PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/mer/sim/scenario.hpp)
-target_link_libraries(mer_sim_scenario PUBLIC mer_sim_terrain mer_platform mer_kernel tl::expected
+target_link_libraries(mer_sim_scenario PUBLIC mer_sim_terrain mer_sim_params mer_platform mer_kernel tl::expected
                                        PRIVATE yaml-cpp)
 target_compile_features(mer_sim_scenario PUBLIC cxx_std_20)
 mer_strict_flags(mer_sim_scenario)
@@ -65,7 +74,7 @@ add_library(mer_sim_runner
 target_sources(mer_sim_runner PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/mer/sim/runner.hpp
   include/mer/sim/run_record.hpp)
-target_link_libraries(mer_sim_runner PUBLIC mer_sim_scenario mer_sim_physics mer_sim_truth mer_autonomy
+target_link_libraries(mer_sim_runner PUBLIC mer_sim_params mer_sim_scenario mer_sim_physics mer_sim_truth mer_autonomy
                                             mer_platform mer_version tl::expected)
 target_compile_features(mer_sim_runner PUBLIC cxx_std_20)
 mer_strict_flags(mer_sim_runner)

@@ -3,6 +3,7 @@
 // profile's value, doc. Under --profile the range shown is the profile's (Table 3 narrows two) and
 // values or ranges that differ from the default are marked with '*'.
 #include "mer/platform/registry.hpp"
+#include "mer/sim/sim_params.hpp"
 
 #include <algorithm>
 #include <array>
@@ -33,7 +34,7 @@ constexpr std::size_t kColumns = 9;
 using Row = std::array<std::string, kColumns>;
 
 void print_table(const std::optional<platform::Profile> profile) {
-  const std::span<const platform::ParamInfo> all = platform::registry();
+  const std::span<const platform::ParamInfo> all = sim::param_registry().params();
   std::vector<Row> rows;
   rows.push_back({"name", "group", "type", "unit", "min", "max", "default",
                   profile ? std::string(platform::name(*profile)) : std::string(), "doc"});
@@ -56,8 +57,9 @@ void print_table(const std::optional<platform::Profile> profile) {
   for (const Row& row : rows) {
     for (std::size_t c = 0; c < kColumns; ++c) width[c] = std::max(width[c], row[c].size());
   }
-  std::printf("# %zu parameters (kernel, drive, sapp, nav, sim); 'rover drive --param NAME=VALUE' "
-              "or a scenario's params: sets one, checked against its range.\n",
+  std::printf("# %zu parameters (kernel, drive, sapp, nav, img, sim); 'rover drive --param NAME=VALUE' "
+              "or a scenario's params: sets one, checked against its range; SET_PARAM changes one "
+              "during the sol, except the sim.* and img.* ones (fixed for the sol).\n",
               all.size());
   if (profile) {
     std::printf("# profile %s: %zu parameters differ from the default in value or range (marked *; "
@@ -112,7 +114,7 @@ const Subcommand kParamsCommand{
     "usage: rover params [--profile spirit|opportunity]\n"
     "\n"
     "Prints every parameter of the parameter registry as an aligned table: name, group (kernel,\n"
-    "drive, sapp, nav, sim), type (real, count, flag), unit, min, max, default, the value under\n"
+    "drive, sapp, nav, img, sim), type (real, count, flag), unit, min, max, default, the value under\n"
     "--profile when one is given, and one line of doc. The Spirit and Opportunity profiles follow\n"
     "the paper's Table 3: grid size, stereo range and autonav camera differ in value; the max\n"
     "distance between image acquisitions and the max Visodom failures differ in range.\n"

@@ -1,8 +1,5 @@
-// The parameter registry: the kernel's table (kernel::kParamTable) plus DRIVE, SAPP, NAV and the
-// simulator's tunables, with the Spirit and Opportunity profiles after the paper's Table 3.
-// Where Table 3 gives a range "as needed for daily operations" the profile narrows the range; where
-// it gives a fixed difference (grid size, stereo search range, autonav camera) the profile values
-// differ. Everything else is equal in both profiles, and says so in `rover params --profile`.
+// The parameter registry (registry.hpp): the kernel's table adapted from kernel::kParamTable, the
+// assembly of layers' tables into one registry, and ParamSet.
 #include "mer/platform/registry.hpp"
 
 #include <array>
@@ -10,91 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "platform_params.hpp"
+
 namespace mer::platform {
 
 namespace {
 
 using kernel::ParamType;
-
-struct Row {
-  std::string_view name;
-  ParamGroup group;
-  ParamType type;
-  std::string_view unit;
-  double min, max, def;
-  double spirit, opportunity;
-  std::string_view doc;
-};
-
-// clang-format off
-constexpr std::array kOtherRows = {
-  // DRIVE — the only code that knows the mobility geometry (paper §4).
-  Row{"drive.steer_rate_dps", ParamGroup::drive, ParamType::real, "deg/s", 0.5, 60.0, 8.0, 8.0, 8.0,
-      "corner steering actuator speed the steering phase is planned with"},
-  Row{"drive.steer_tolerance_deg", ParamGroup::drive, ParamType::real, "deg", 0.05, 5.0, 0.5, 0.5, 0.5,
-      "steering is 'at the prescribed angle' within this (termination of the steering phase)"},
-  Row{"drive.turn_tolerance_deg", ParamGroup::drive,
-      ParamType::real, "deg", 0.05, 10.0, 0.5, 0.5, 0.5,
-      "a turn in place ends when the gyro heading change is within this of the command"},
-  Row{"drive.wheel_dragging", ParamGroup::drive, ParamType::flag, "-", 0.0, 1.0, 1.0, 1.0, 1.0,
-      "drive on with a disabled drive motor, dragging that wheel (paper §6, Feb 2005 upgrade)"},
-  Row{"drive.disabled_wheel", ParamGroup::drive, ParamType::count, "-", 0.0, 6.0, 0.0, 0.0, 0.0,
-      "1..6 = wheel lf lm lr rf rm rr is disabled and dragged; 0 = none"},
-  // SAPP — pose at 8 Hz from wheel odometry and the IMU gyro heading.
-  Row{"sapp.gyro_heading", ParamGroup::sapp, ParamType::flag, "-", 0.0, 1.0, 1.0, 1.0, 1.0,
-      "heading from the integrated IMU gyro (1) or from wheel odometry alone (0)"},
-  Row{"sapp.imu_timeout_s", ParamGroup::sapp, ParamType::real, "s", 0.1, 10.0, 0.5, 0.5, 0.5,
-      "no valid IMU sample for this long is an IMU loss: SAPP reports an error (SAPP)"},
-  // NAV — path selection (paper §5).
-  Row{"nav.arc_vote_sigma", ParamGroup::nav, ParamType::real, "curv-unit", 0.1, 50.0, 3.2, 3.2, 3.2,
-      "spread of the Gaussian waypoint vote over arcs (paper: nominally 3.2 curvature units)"},
-  Row{"nav.point_turn_sigma_deg", ParamGroup::nav, ParamType::real, "deg", 1.0, 360.0, 97.0, 97.0, 97.0,
-      "spread of the Gaussian waypoint vote over point turns (paper: nominally 97 degrees)"},
-  Row{"nav.arc_count", ParamGroup::nav, ParamType::count, "-", 3.0, 61.0, 25.0, 25.0, 25.0,
-      "candidate arcs, curvatures evenly spaced over [-1/r_min, 1/r_min] (odd: includes straight)"},
-  Row{"nav.point_turns", ParamGroup::nav, ParamType::count, "-", 0.0, 46.0, 16.0, 16.0, 16.0,
-      "candidate point turns enabled (Table 3: 0-46 on both rovers)"},
-  Row{"nav.step_m", ParamGroup::nav, ParamType::real, "m", 0.1, 20.0, 1.0, 1.0, 1.0,
-      "arc length of one path-selection step in a mode that does not image between steps"},
-  Row{"nav.limit_cycle_steps", ParamGroup::nav, ParamType::count, "-", 2.0, 100.0, 8.0, 8.0, 8.0,
-      "steps over which the limit-cycle check measures progress toward the goal"},
-  Row{"nav.limit_cycle_min_progress_m", ParamGroup::nav, ParamType::real, "m", 0.0, 50.0, 0.5, 0.5, 0.5,
-      "less progress than this over the window ends the command with NO_PROGRESS"},
-  Row{"nav.backup_m", ParamGroup::nav, ParamType::real, "m", 0.1, 5.0, 1.0, 1.0, 1.0,
-      "length of the K-turn back-up arc offered for goals inside the tightest turning circle"},
-  Row{"nav.grid_size_m", ParamGroup::nav, ParamType::real, "m", 4.0, 20.0, 10.0, 10.0, 12.0,
-      "goodness-map extent (Table 3: 10x10 m Spirit, 12x12 m Opportunity)"},
-  Row{"nav.grid_cell_m", ParamGroup::nav, ParamType::real, "m", 0.05, 1.0, 0.2, 0.2, 0.2,
-      "goodness-map cell size (Table 3: 0.2x0.2 m on both rovers)"},
-  Row{"nav.stereo_min_range_m", ParamGroup::nav, ParamType::real, "m", 0.1, 20.0, 0.3, 0.3, 1.2,
-      "near end of the stereo search range (Table 3: 0.3 m Spirit, 1.2 m Opportunity)"},
-  Row{"nav.stereo_max_range_m", ParamGroup::nav, ParamType::real, "m", 1.0, 50.0, 5.0, 5.0, 10.0,
-      "far end of the stereo search range (Table 3: 5 m Spirit, 10 m Opportunity)"},
-  Row{"nav.autonav_camera", ParamGroup::nav, ParamType::count, "-", 0.0, 1.0, 0.0, 0.0, 1.0,
-      "autonav camera pair: 0 = HAZCAM (Spirit), 1 = NAVCAM (Opportunity) (Table 3)"},
-  // The simulator — never visible to the flight software.
-  Row{"sim.dt_s", ParamGroup::sim, ParamType::real, "s", 0.001, 0.0625, 0.0125, 0.0125, 0.0125,
-      "physics time step (fixed, stepSimulation(dt, 0)); must divide the 0.125 s cycle"},
-  Row{"sim.heightfield_m", ParamGroup::sim, ParamType::real, "m", 0.02, 0.5, 0.1, 0.1, 0.1,
-      "terrain height-field grid spacing"},
-  Row{"sim.solver_iterations", ParamGroup::sim, ParamType::count, "-", 1.0, 200.0, 10.0, 10.0, 10.0,
-      "Bullet constraint-solver iterations per step"},
-  Row{"sim.friction", ParamGroup::sim, ParamType::real, "-", 0.05, 2.0, 0.8, 0.8, 0.8,
-      "wheel-ground Coulomb friction coefficient on firm ground"},
-  Row{"sim.gyro_noise_dps", ParamGroup::sim, ParamType::real, "deg/s", 0.0, 1.0, 0.002, 0.002, 0.002,
-      "white noise (1 sigma) on each IMU rate axis per sample"},
-  Row{"sim.accel_noise_mps2", ParamGroup::sim, ParamType::real, "m/s2", 0.0, 1.0, 0.002, 0.002, 0.002,
-      "white noise (1 sigma) on each IMU accelerometer axis per sample"},
-  Row{"sim.pot_noise_deg", ParamGroup::sim, ParamType::real, "deg", 0.0, 5.0, 0.05, 0.05, 0.05,
-      "white noise (1 sigma) on suspension and steering potentiometers"},
-  Row{"sim.current_noise_a", ParamGroup::sim, ParamType::real, "A", 0.0, 1.0, 0.01, 0.01, 0.01,
-      "white noise (1 sigma) on motor currents"},
-  Row{"sim.fcl_margin_m", ParamGroup::sim, ParamType::real, "m", 0.001, 0.1, 0.01, 0.01, 0.01,
-      "ground truth: hull inflation m; poses sampled so no body point moves more than 2m"},
-};
-// clang-format on
-
-constexpr std::size_t kRegistrySize = kernel::kParamCount + kOtherRows.size();
 
 // Table 3 narrows two kernel parameters per rover ("as needed for daily operations").
 Range narrowed(std::string_view n, Profile p, Range wide) noexcept {
@@ -103,12 +22,14 @@ Range narrowed(std::string_view n, Profile p, Range wide) noexcept {
   return wide;
 }
 
-std::array<ParamInfo, kRegistrySize> build() noexcept {
-  std::array<ParamInfo, kRegistrySize> out{};
+// The kernel layer's table: kernel::kParamTable, the same order, with Table 3's narrowing.
+std::array<ParamInfo, kernel::kParamCount> build_kernel_rows() noexcept {
+  std::array<ParamInfo, kernel::kParamCount> out{};
   std::size_t i = 0;
   for (const kernel::ParamDesc& d : kernel::kParamTable) {
     ParamInfo& p = out[i++];
     p.name = d.name;
+    p.layer = ParamLayer::kernel;
     p.group = ParamGroup::kernel;
     p.type = d.type;
     p.unit = d.unit;
@@ -118,31 +39,32 @@ std::array<ParamInfo, kRegistrySize> build() noexcept {
     p.opportunity_range = narrowed(d.name, Profile::opportunity, p.range);
     p.doc = d.doc;
   }
-  for (const Row& r : kOtherRows) {
-    ParamInfo& p = out[i++];
-    p.name = r.name;
-    p.group = r.group;
-    p.type = r.type;
-    p.unit = r.unit;
-    p.range = {r.min, r.max};
-    p.default_value = r.def;
-    p.spirit = r.spirit;
-    p.opportunity = r.opportunity;
-    p.spirit_range = p.opportunity_range = p.range;
-    p.doc = r.doc;
-  }
   return out;
 }
 
-const std::array<ParamInfo, kRegistrySize>& table() noexcept {
-  static const std::array<ParamInfo, kRegistrySize> t = build();
-  return t;
+std::span<const ParamInfo> kernel_rows() noexcept {
+  static const std::array<ParamInfo, kernel::kParamCount> rows = build_kernel_rows();
+  return rows;
 }
 
 std::string format(double v) {
   std::array<char, 32> b{};
   std::snprintf(b.data(), b.size(), "%.10g", v);
   return b.data();
+}
+
+std::string quoted(std::string_view n) {
+  std::string q;  // built by appends: GCC 12's -Wrestrict misfires on "'" + std::string + "'"
+  q.reserve(n.size() + 2);
+  q.push_back('\'');
+  q.append(n);
+  q.push_back('\'');
+  return q;
+}
+
+[[noreturn]] void die(const std::string& why) {
+  std::fprintf(stderr, "internal error: %s\n", why.c_str());
+  std::abort();
 }
 
 }  // namespace
@@ -156,13 +78,35 @@ std::optional<Profile> parse_profile(std::string_view text) noexcept {
   return std::nullopt;
 }
 
+std::string_view name(ParamLayer l) noexcept {
+  switch (l) {
+    case ParamLayer::kernel: return "kernel";
+    case ParamLayer::platform: return "platform";
+    case ParamLayer::sim: return "sim";
+  }
+  return "?";
+}
+
 std::string_view name(ParamGroup g) noexcept {
   switch (g) {
     case ParamGroup::kernel: return "kernel";
     case ParamGroup::drive: return "drive";
     case ParamGroup::sapp: return "sapp";
     case ParamGroup::nav: return "nav";
+    case ParamGroup::img: return "img";
     case ParamGroup::sim: return "sim";
+  }
+  return "?";
+}
+
+std::string_view name(ParamErrorKind k) noexcept {
+  switch (k) {
+    case ParamErrorKind::unknown_name: return "unknown_name";
+    case ParamErrorKind::not_finite: return "not_finite";
+    case ParamErrorKind::out_of_range: return "out_of_range";
+    case ParamErrorKind::not_integral: return "not_integral";
+    case ParamErrorKind::not_a_flag: return "not_a_flag";
+    case ParamErrorKind::fixed_for_the_sol: return "fixed_for_the_sol";
   }
   return "?";
 }
@@ -175,54 +119,143 @@ bool ParamInfo::accepts(double v, Profile p) const noexcept {
   return true;
 }
 
-std::span<const ParamInfo> registry() noexcept { return table(); }
+// ---- Registry -------------------------------------------------------------------------------
 
-const ParamInfo* find_param(std::string_view n) noexcept {
-  for (const ParamInfo& p : table()) {
-    if (p.name == n) return &p;
-  }
-  return nullptr;
-}
-
-ParamSet ParamSet::for_profile(Profile p) {
-  ParamSet s;
-  s.profile_ = p;
-  s.values_.reserve(kRegistrySize);
-  for (const ParamInfo& info : table()) s.values_.push_back(info.value(p));
-  return s;
-}
-
-std::optional<std::string> ParamSet::set(std::string_view n, double value) {
-  const ParamInfo* info = find_param(n);
-  if (info == nullptr) return "unknown parameter '" + std::string(n) + "' (see `rover params`)";
-  if (!info->accepts(value, profile_)) {
-    const Range r = info->range_for(profile_);
-    std::string why = "parameter '" + std::string(n) + "' = " + format(value) + " is outside [" +
-                      format(r.min) + ", " + format(r.max) + "]";
-    if (std::isfinite(value) && value >= r.min && value <= r.max) {
-      why = "parameter '" + std::string(n) + "' = " + format(value) + " must be " +
-            (info->type == ParamType::flag ? "0 or 1" : "an integer");
-    } else if (!std::isfinite(value)) {
-      why = "parameter '" + std::string(n) + "' must be a finite number";
+tl::expected<Registry, std::string> Registry::assemble(std::span<const ParamTable> tables) {
+  Registry r;
+  for (std::size_t t = 0; t < tables.size(); ++t) {
+    const ParamTable& table = tables[t];
+    const bool kernel_table = table.layer == ParamLayer::kernel;
+    if (kernel_table != (t == 0)) {
+      return tl::unexpected(std::string("the kernel's parameter table must be the first, and only it"));
     }
-    if (r.min != info->range.min || r.max != info->range.max) why += " for " + std::string(name(profile_));
-    return why;
+    if (kernel_table) {
+      bool same = table.rows.size() == kernel::kParamCount;
+      for (std::size_t i = 0; same && i < kernel::kParamCount; ++i) {
+        same = table.rows[i].name == kernel::kParamTable[i].name;
+      }
+      if (!same) {
+        return tl::unexpected(std::string("the kernel's parameter table is not kernel::kParamTable"));
+      }
+    }
+    for (const ParamInfo& p : table.rows) {
+      if (p.layer != table.layer) {
+        return tl::unexpected("parameter " + quoted(p.name) + " is in the " +
+                              std::string(name(table.layer)) + " table but says layer " +
+                              std::string(name(p.layer)));
+      }
+      if (r.find(p.name) != nullptr) {
+        return tl::unexpected("parameter " + quoted(p.name) + " is registered twice");
+      }
+      for (const Profile profile : kProfiles) {
+        if (!p.accepts(p.value(profile), profile) || !p.accepts(p.default_value, Profile::spirit)) {
+          return tl::unexpected("parameter " + quoted(p.name) + ": a default or " +
+                                std::string(name(profile)) + " value outside its own range");
+        }
+      }
+      r.rows_.push_back(p);
+    }
   }
-  values_[static_cast<std::size_t>(info - table().data())] = value;
+  if (tables.empty()) return tl::unexpected(std::string("no parameter tables"));
+  return r;
+}
+
+const ParamInfo* Registry::find(std::string_view n) const noexcept {
+  const auto i = index_of(n);
+  return i ? &rows_[*i] : nullptr;
+}
+
+std::optional<std::size_t> Registry::index_of(std::string_view n) const noexcept {
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    if (rows_[i].name == n) return i;
+  }
   return std::nullopt;
 }
 
-double ParamSet::get(std::string_view n) const {
-  const ParamInfo* info = find_param(n);
-  if (info == nullptr) {
-    std::fprintf(stderr, "internal error: unregistered parameter '%.*s'\n", static_cast<int>(n.size()),
-                 n.data());
-    std::abort();
+std::span<const ParamTable> flight_param_tables() noexcept {
+  static const std::array<ParamTable, 5> tables = {{
+      {ParamLayer::kernel, kernel_rows()},
+      {ParamLayer::platform, drive_params()},
+      {ParamLayer::platform, sapp_params()},
+      {ParamLayer::platform, nav_params()},
+      {ParamLayer::platform, img_params()},
+  }};
+  return tables;
+}
+
+const Registry& flight_registry() noexcept {
+  static const Registry registry = [] {
+    auto r = Registry::assemble(flight_param_tables());
+    if (!r) die("the flight parameter tables do not assemble: " + r.error());
+    return std::move(*r);
+  }();
+  return registry;
+}
+
+// ---- ParamSet -------------------------------------------------------------------------------
+
+ParamSet ParamSet::for_profile(Profile p) { return for_profile(flight_registry(), p); }
+
+ParamSet ParamSet::for_profile(const Registry& registry, Profile p) {
+  ParamSet s;
+  s.registry_ = &registry;
+  s.profile_ = p;
+  s.values_.reserve(registry.params().size());
+  for (const ParamInfo& info : registry.params()) s.values_.push_back(info.value(p));
+  return s;
+}
+
+std::optional<ParamError> ParamSet::set(std::string_view n, double value) {
+  const auto i = registry_->index_of(n);
+  if (!i) {
+    return ParamError{ParamErrorKind::unknown_name,
+                      "unknown parameter " + quoted(n) + " (see `rover params`)"};
   }
-  return values_[static_cast<std::size_t>(info - table().data())];
+  const ParamInfo& info = registry_->params()[*i];
+  if (!info.accepts(value, profile_)) {
+    const Range r = info.range_for(profile_);
+    ParamError e{ParamErrorKind::out_of_range, "parameter " + quoted(n) + " = " + format(value) +
+                                                   " is outside [" + format(r.min) + ", " +
+                                                   format(r.max) + "]"};
+    if (std::isfinite(value) && value >= r.min && value <= r.max) {
+      const bool flag = info.type == ParamType::flag;
+      e = {flag ? ParamErrorKind::not_a_flag : ParamErrorKind::not_integral,
+           "parameter " + quoted(n) + " = " + format(value) + " must be " +
+               (flag ? "0 or 1" : "an integer")};
+    } else if (!std::isfinite(value)) {
+      e = {ParamErrorKind::not_finite, "parameter " + quoted(n) + " must be a finite number"};
+    }
+    if (r.min != info.range.min || r.max != info.range.max) {
+      e.message += " for " + std::string(name(profile_));
+    }
+    return e;
+  }
+  values_[*i] = value;
+  return std::nullopt;
+}
+
+std::optional<ParamError> ParamSet::set_at_run_time(std::string_view n, double value) {
+  const ParamInfo* info = registry_->find(n);
+  if (info != nullptr && !info->settable_at_run_time()) {
+    const std::string why = info->layer == ParamLayer::sim
+                                ? "a simulator parameter (the world), fixed for the sol: set it in "
+                                  "the scenario's params: or with --param"
+                                : "read once at start-up, fixed for the sol: set it in the "
+                                  "scenario's params: or with --param";
+    return ParamError{ParamErrorKind::fixed_for_the_sol,
+                      "parameter " + quoted(n) + " cannot change during the sol: " + why};
+  }
+  return set(n, value);
+}
+
+double ParamSet::get(std::string_view n) const {
+  const auto i = registry_->index_of(n);
+  if (!i) die("unregistered parameter '" + std::string(n) + "'");
+  return values_[*i];
 }
 
 kernel::KernelParams ParamSet::kernel() const {
+  // assemble() guarantees the kernel's table comes first, in kParamTable order.
   kernel::KernelParams k = kernel::KernelParams::defaults();
   for (std::size_t i = 0; i < kernel::kParamCount; ++i) {
     k.*(kernel::kParamTable[i].field) = values_[i];

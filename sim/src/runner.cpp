@@ -13,6 +13,7 @@
 #include "mer/platform/flight_software.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/sim/ground_truth.hpp"
+#include "mer/sim/sim_params.hpp"
 #include "mer/sim/sim_hardware.hpp"
 #include "mer/version.hpp"
 
@@ -319,14 +320,14 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   const ProfileName profile = options.profile.value_or(scenario.profile);
 
   // Parameters: the profile, then the scenario's overrides, then --param.
-  platform::ParamSet params = platform::ParamSet::for_profile(to_platform(profile));
+  platform::ParamSet params = params_for(to_platform(profile));
   for (const ParamOverride& p : scenario.params) {
     if (auto err = params.set(p.name, p.value)) {
-      return tl::unexpected(RunError{true, scenario.file + ":" + std::to_string(p.line) + ": " + *err});
+      return tl::unexpected(RunError{true, scenario.file + ":" + std::to_string(p.line) + ": " + err->message});
     }
   }
   for (const auto& [n, v] : options.params) {
-    if (auto err = params.set(n, v)) return tl::unexpected(RunError{true, "--param: " + *err});
+    if (auto err = params.set(n, v)) return tl::unexpected(RunError{true, "--param: " + err->message});
   }
   for (const FaultSpec& f : scenario.faults) {
     if (f.kind == FaultKind::message_loss || f.kind == FaultKind::message_delay) {

@@ -33,6 +33,7 @@
 #include "mer/kernel/faults.hpp"
 #include "mer/platform/messages.hpp"
 #include "mer/platform/registry.hpp"
+#include "mer/sim/sim_params.hpp"
 
 namespace mer::sim {
 
@@ -438,7 +439,7 @@ platform::Profile to_platform(ProfileName p) {
 double param_value(const YAML::Node& value_node, const std::string& path, const std::string& name,
                    const YAML::Node& name_node, const std::string& name_path,
                    platform::ParamSet& params) {
-  if (platform::find_param(name) == nullptr) {
+  if (param_registry().find(name) == nullptr) {
     fail(name_node, name_path,
          "unknown parameter " + excerpt(name) + " (see `rover params` for the list)");
   }
@@ -449,14 +450,14 @@ double param_value(const YAML::Node& value_node, const std::string& path, const 
   } else {
     value = finite_number(value_node, path);
   }
-  if (auto err = params.set(name, value)) fail(value_node, path, *err);
+  if (auto err = params.set(name, value)) fail(value_node, path, err->message);
   return value;
 }
 
 // ---- the descent ----------------------------------------------------------------------------
 
 struct Loader {
-  platform::ParamSet params = platform::ParamSet::for_profile(platform::Profile::spirit);
+  platform::ParamSet params = params_for(platform::Profile::spirit);
   ProfileName profile = ProfileName::spirit;
   Scenario out;
 
@@ -470,7 +471,7 @@ struct Loader {
     if (const YAML::Node* n = top.get("seed")) out.seed = unsigned_integer(*n, "seed");
     if (const YAML::Node* n = top.get("profile")) profile = profile_value(*n, "profile");
     out.profile = profile;
-    params = platform::ParamSet::for_profile(to_platform(profile));
+    params = params_for(to_platform(profile));
     if (const YAML::Node* n = top.get("params")) load_params(*n);
     if (const YAML::Node* n = top.get("rover")) load_rover(*n);
     load_terrain(top.require("terrain"), top.key_line("rover"));
@@ -784,7 +785,7 @@ struct Loader {
       const YAML::Node& name_node = f.require("name");
       s.name = string_value(name_node, f.path("name"));
       // Checked against the profile's ranges, independently of earlier overrides.
-      platform::ParamSet scratch = platform::ParamSet::for_profile(to_platform(profile));
+      platform::ParamSet scratch = params_for(to_platform(profile));
       s.value = param_value(f.require("value"), f.path("value"), s.name, name_node, f.path("name"),
                             scratch);
       c.body = s;

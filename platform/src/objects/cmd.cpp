@@ -30,8 +30,8 @@ void Cmd::dispatch(const Uplink& u, Bus& bus) {
   }
   if (const auto* sp = std::get_if<SetParam>(&u.body)) {
     const std::string_view param(sp->name.data());
-    if (auto err = params_.set(param, sp->value)) {
-      log_.add(bus.now_s(), NoteLog{"CMD: SET_PARAM refused: " + *err});
+    if (auto err = params_.set_at_run_time(param, sp->value)) {
+      log_.add(bus.now_s(), NoteLog{"CMD: SET_PARAM refused: " + err->message});
       return complete_local(u, kernel::Outcome::vetoed, bus);
     }
     for (const ObjectId to : {ObjectId::drive, ObjectId::sapp, ObjectId::mobm}) {

@@ -1,0 +1,93 @@
+// The platform layer's parameters (registry.hpp): DRIVE, SAPP, NAV path selection and IMG,
+// with the Spirit and Opportunity profiles after the paper's Table 3. Where Table 3 gives a fixed
+// difference (grid size, stereo search range, autonav camera) the profile values differ;
+// everything else is equal in both profiles, and says so in `rover params --profile`.
+#include "platform_params.hpp"
+
+namespace mer::platform {
+
+namespace {
+
+using kernel::ParamType;
+
+constexpr ParamInfo row(ParamGroup group, std::string_view name, ParamType type,
+                        std::string_view unit, Range range, double def, double spirit,
+                        double opportunity, std::string_view doc) noexcept {
+  return make_param(name, ParamLayer::platform, group, type, unit, range, def, spirit, opportunity,
+                    doc);
+}
+
+// clang-format off
+// DRIVE — the only code that knows the mobility geometry (paper §4).
+constexpr std::array kDriveParams = {
+  row(ParamGroup::drive, "drive.steer_rate_dps", ParamType::real, "deg/s", {0.5, 60.0}, 8.0, 8.0, 8.0,
+      "corner steering actuator speed the steering phase is planned with"),
+  row(ParamGroup::drive, "drive.steer_tolerance_deg", ParamType::real, "deg", {0.05, 5.0}, 0.5, 0.5, 0.5,
+      "steering is 'at the prescribed angle' within this (termination of the steering phase)"),
+  row(ParamGroup::drive, "drive.turn_tolerance_deg", ParamType::real, "deg", {0.05, 10.0}, 0.5, 0.5, 0.5,
+      "a turn in place ends when the gyro heading change is within this of the command"),
+  row(ParamGroup::drive, "drive.wheel_dragging", ParamType::flag, "-", {0.0, 1.0}, 1.0, 1.0, 1.0,
+      "drive on with a disabled drive motor, dragging that wheel (paper §6, Feb 2005 upgrade)"),
+  row(ParamGroup::drive, "drive.disabled_wheel", ParamType::count, "-", {0.0, 6.0}, 0.0, 0.0, 0.0,
+      "1..6 = wheel lf lm lr rf rm rr is disabled and dragged; 0 = none"),
+};
+
+// SAPP — pose at 8 Hz from wheel odometry and the IMU gyro heading.
+constexpr std::array kSappParams = {
+  row(ParamGroup::sapp, "sapp.gyro_heading", ParamType::flag, "-", {0.0, 1.0}, 1.0, 1.0, 1.0,
+      "heading from the integrated IMU gyro (1) or from wheel odometry alone (0)"),
+  row(ParamGroup::sapp, "sapp.imu_timeout_s", ParamType::real, "s", {0.1, 10.0}, 0.5, 0.5, 0.5,
+      "no valid IMU sample for this long is an IMU loss: SAPP reports an error (SAPP)"),
+};
+
+// NAV — path selection (paper §5) and the terrain-assessment settings of Table 3.
+constexpr std::array kNavParams = {
+  row(ParamGroup::nav, "nav.arc_vote_sigma", ParamType::real, "curv-unit", {0.1, 50.0}, 3.2, 3.2, 3.2,
+      "spread of the Gaussian waypoint vote over arcs (paper: nominally 3.2 curvature units)"),
+  row(ParamGroup::nav, "nav.point_turn_sigma_deg", ParamType::real, "deg", {1.0, 360.0}, 97.0, 97.0, 97.0,
+      "spread of the Gaussian waypoint vote over point turns (paper: nominally 97 degrees)"),
+  row(ParamGroup::nav, "nav.arc_count", ParamType::count, "-", {3.0, 61.0}, 25.0, 25.0, 25.0,
+      "candidate arcs, curvatures evenly spaced over [-1/r_min, 1/r_min] (odd: includes straight)"),
+  row(ParamGroup::nav, "nav.point_turns", ParamType::count, "-", {0.0, 46.0}, 16.0, 16.0, 16.0,
+      "candidate point turns enabled (Table 3: 0-46 on both rovers)"),
+  row(ParamGroup::nav, "nav.step_m", ParamType::real, "m", {0.1, 20.0}, 1.0, 1.0, 1.0,
+      "arc length of one path-selection step in a mode that does not image between steps"),
+  row(ParamGroup::nav, "nav.limit_cycle_steps", ParamType::count, "-", {2.0, 100.0}, 8.0, 8.0, 8.0,
+      "steps over which the limit-cycle check measures progress toward the goal"),
+  row(ParamGroup::nav, "nav.limit_cycle_min_progress_m", ParamType::real, "m", {0.0, 50.0}, 0.5, 0.5, 0.5,
+      "less progress than this over the window ends the command with NO_PROGRESS"),
+  row(ParamGroup::nav, "nav.backup_m", ParamType::real, "m", {0.1, 5.0}, 1.0, 1.0, 1.0,
+      "length of the K-turn back-up arc offered for goals inside the tightest turning circle"),
+  row(ParamGroup::nav, "nav.grid_size_m", ParamType::real, "m", {4.0, 20.0}, 10.0, 10.0, 12.0,
+      "goodness-map extent (Table 3: 10x10 m Spirit, 12x12 m Opportunity)"),
+  row(ParamGroup::nav, "nav.grid_cell_m", ParamType::real, "m", {0.05, 1.0}, 0.2, 0.2, 0.2,
+      "goodness-map cell size (Table 3: 0.2x0.2 m on both rovers)"),
+  row(ParamGroup::nav, "nav.stereo_min_range_m", ParamType::real, "m", {0.1, 20.0}, 0.3, 0.3, 1.2,
+      "near end of the stereo search range (Table 3: 0.3 m Spirit, 1.2 m Opportunity)"),
+  row(ParamGroup::nav, "nav.stereo_max_range_m", ParamType::real, "m", {1.0, 50.0}, 5.0, 5.0, 10.0,
+      "far end of the stereo search range (Table 3: 5 m Spirit, 10 m Opportunity)"),
+  row(ParamGroup::nav, "nav.autonav_camera", ParamType::count, "-", {0.0, 1.0}, 0.0, 0.0, 1.0,
+      "autonav camera pair: 0 = HAZCAM (Spirit), 1 = NAVCAM (Opportunity) (Table 3)"),
+};
+
+// IMG — image acquisition: the processing resolution (Table 3: 256×256 on both rovers) and the
+// buffer pool the images live in (paper §2: buffers are reserved and released, not copied).
+// IMG sizes its pool once at start-up, so these are fixed for the sol.
+constexpr std::array kImgParams = {
+  fixed_for_sol(row(ParamGroup::img, "img.width_px", ParamType::count, "px", {16.0, 1024.0}, 256.0, 256.0, 256.0,
+      "width of each acquired image (Table 3: stereo processed at 256x256)")),
+  fixed_for_sol(row(ParamGroup::img, "img.height_px", ParamType::count, "px", {16.0, 1024.0}, 256.0, 256.0, 256.0,
+      "height of each acquired image (Table 3: stereo processed at 256x256)")),
+  fixed_for_sol(row(ParamGroup::img, "img.pool_buffers", ParamType::count, "-", {2.0, 32.0}, 8.0, 8.0, 8.0,
+      "image buffers IMG reserves at start-up (two per stereo pair)")),
+};
+// clang-format on
+
+}  // namespace
+
+std::span<const ParamInfo> drive_params() noexcept { return kDriveParams; }
+std::span<const ParamInfo> sapp_params() noexcept { return kSappParams; }
+std::span<const ParamInfo> nav_params() noexcept { return kNavParams; }
+std::span<const ParamInfo> img_params() noexcept { return kImgParams; }
+
+}  // namespace mer::platform
