@@ -36,8 +36,8 @@ void BM_Exchange(benchmark::State& state) {
     return;
   }
   mer::platform::ActuatorFrame cmd;
-  for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {.enabled = true, .goal_rad = 1e4, .max_rate_rps = 0.3};
-  for (std::size_t k = 6; k < 10; ++k) cmd.motors[k] = {.enabled = true, .goal_rad = 0.0, .max_rate_rps = 0.2};
+  for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {.enabled = true, .goal_rad = 1e4, .max_rate_rad_per_s = 0.3};
+  for (std::size_t k = 6; k < 10; ++k) cmd.motors[k] = {.enabled = true, .goal_rad = 0.0, .max_rate_rad_per_s = 0.2};
   for (auto _ : state) {
     benchmark::DoNotOptimize((*hw)->exchange(cmd));
   }

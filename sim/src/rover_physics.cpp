@@ -392,11 +392,11 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   return {};
 }
 
-void RoverPhysics::set_motor(std::size_t motor, double velocity_rps, double max_torque_nm) {
+void RoverPhysics::set_motor(std::size_t motor, double velocity_rad_per_s, double max_torque_nm) {
   btMultiBodyJointMotor& mot = *motors_.at(motor);
   // A wheel in loose soil of slip s rolls (1 − s) of what its motor turns.
   const double roll = motor < 6 ? 1.0 - slip_[motor] : 1.0;
-  mot.setVelocityTarget(velocity_rps * roll, 1.0);
+  mot.setVelocityTarget(velocity_rad_per_s * roll, 1.0);
   const double tau = std::fmax(0.0, max_torque_nm);
   motor_max_torque_nm_[motor] = tau;
   mot.setMaxAppliedImpulse(tau * config_.dt_s);
@@ -442,7 +442,7 @@ double RoverPhysics::joint_position_rad(std::size_t motor) const {
   const double q = rover_->getJointPos(kMotorLink.at(motor));
   return motor < 6 ? q + slip_angle_rad_[motor] : q;
 }
-double RoverPhysics::joint_velocity_rps(std::size_t motor) const {
+double RoverPhysics::joint_velocity_rad_per_s(std::size_t motor) const {
   const double v = rover_->getJointVel(kMotorLink.at(motor));
   return motor < 6 ? v / (1.0 - slip_[motor]) : v;
 }

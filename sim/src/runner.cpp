@@ -171,10 +171,10 @@ class FaultInjector {
       case FaultKind::pot_bad: d.pot_bad = on; break;
       case FaultKind::imu_dropout: d.imu_dropout = on; break;
       case FaultKind::imu_bias:  // magnitude: deg/s on the yaw axis (default 0.5)
-        d.gyro_bias_rps[2] = on ? f.magnitude.value_or(0.5) * kDegToRad : 0.0;
+        d.gyro_bias_rad_per_s[2] = on ? f.magnitude.value_or(0.5) * kDegToRad : 0.0;
         break;
       case FaultKind::imu_spike:  // magnitude: deg of roll rate integrated over one cycle (45)
-        if (on) d.gyro_bias_rps[0] = f.magnitude.value_or(45.0) * kDegToRad / platform::kCycle_s;
+        if (on) d.gyro_bias_rad_per_s[0] = f.magnitude.value_or(45.0) * kDegToRad / platform::kCycle_s;
         break;
       case FaultKind::camera_fail:
       case FaultKind::image_corrupt: break;  // applied to each frame while active
@@ -207,7 +207,7 @@ class FaultInjector {
   void after_cycle(SimHardware& hw) {
     for (ActiveFault& a : faults_) {
       if (a.spec.kind == FaultKind::imu_spike && a.started && !a.ended) {
-        hw.faults().gyro_bias_rps[0] = 0.0;
+        hw.faults().gyro_bias_rad_per_s[0] = 0.0;
         a.ended = true;
       }
     }

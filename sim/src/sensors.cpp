@@ -63,16 +63,16 @@ platform::ImuReading synthesize_imu(const BodyKinematics& start, const BodyKinem
   const Vec3 f_B = transpose_times(R, a_W);
   const double gyro_sigma = noise.gyro_dps * std::numbers::pi / 180.0;
   for (std::size_t i = 0; i < 3; ++i) {
-    imu.rate_rps[i] = dtheta[i] / period_s + faults.gyro_bias_rps[i] + gyro_sigma * draw_gaussian(engine);
+    imu.rate_rad_per_s[i] = dtheta[i] / period_s + faults.gyro_bias_rad_per_s[i] + gyro_sigma * draw_gaussian(engine);
   }
   for (std::size_t i = 0; i < 3; ++i) imu.accel_mps2[i] = f_B[i] + noise.accel_mps2 * draw_gaussian(engine);
   if (faults.imu_spike_rad != 0.0) {
-    imu.rate_rps[2] += faults.imu_spike_rad / period_s;
+    imu.rate_rad_per_s[2] += faults.imu_spike_rad / period_s;
     faults.imu_spike_rad = 0.0;
   }
   imu.valid = !faults.imu_dropout;
   if (!imu.valid) {
-    imu.rate_rps = {};
+    imu.rate_rad_per_s = {};
     imu.accel_mps2 = {};
   }
   return imu;

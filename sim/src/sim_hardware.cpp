@@ -51,15 +51,15 @@ platform::HardwareFrame SimHardware::exchange(const platform::ActuatorFrame& cmd
       const double q = p.joint_position_rad(i) - encoder_zero_rad_[i];
       const bool allowed = !faults_.overheat[i] && !faults_.encoder_loss[i];
       const MotorStepCommand out =
-          controllers_[i].plan_step(cmd.motors[i], q, p.joint_velocity_rps(i), tick_end - tick_begin, tick_s, allowed);
+          controllers_[i].plan_step(cmd.motors[i], q, p.joint_velocity_rad_per_s(i), tick_end - tick_begin, tick_s, allowed);
       // A stall fault jams the joint; an idle motor's gear train is not back-drivable.
       p.set_locked(i, faults_.stall[i] || !controllers_[i].driving(), /*rigid=*/faults_.stall[i]);
-      p.set_motor(i, out.velocity_rps, out.max_torque_nm);
+      p.set_motor(i, out.velocity_rad_per_s, out.max_torque_nm);
     }
     p.step();
     for (std::size_t i = 0; i < 10; ++i) {
       controllers_[i].finish_step(p.applied_torque_nm(i), p.joint_position_rad(i) - encoder_zero_rad_[i],
-                                  p.joint_velocity_rps(i), dt, faults_.stall[i]);
+                                  p.joint_velocity_rad_per_s(i), dt, faults_.stall[i]);
     }
   }
   ++cycles_;
@@ -89,10 +89,10 @@ platform::HardwareFrame SimHardware::exchange(const platform::ActuatorFrame& cmd
     r.encoder_fault = faults_.encoder_loss[i];
     if (faults_.encoder_loss[i]) {
       r.position_rad = encoder_frozen_rad_[i];
-      r.rate_rps = 0.0;
+      r.rate_rad_per_s = 0.0;
     } else {
       r.position_rad = p.joint_position_rad(i) - encoder_zero_rad_[i];
-      r.rate_rps = p.joint_velocity_rps(i);
+      r.rate_rad_per_s = p.joint_velocity_rad_per_s(i);
     }
     r.at_goal = std::fabs(cmd.motors[i].goal_rad - r.position_rad) <= c.params().dead_band_rad;
   }

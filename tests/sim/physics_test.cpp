@@ -64,9 +64,9 @@ struct DriveResult {
 };
 
 // Steers the corners to `steer` (wheels held), then rolls each wheel by `travel_rad` at
-// `rate_rps`, until every wheel reports at_goal (or max_cycles).
+// `rate_rad_per_s`, until every wheel reports at_goal (or max_cycles).
 DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>& steer, const std::array<double, 6>& travel_rad,
-                            const std::array<double, 6>& rate_rps, int max_cycles) {
+                            const std::array<double, 6>& rate_rad_per_s, int max_cycles) {
   DriveResult out;
   ActuatorFrame cmd;
   HardwareFrame in = hw.exchange(cmd);  // read the encoders
@@ -81,7 +81,7 @@ DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>& steer,
   const double z0[6] = {hw.truth().wheel_centre_W[0][2], hw.truth().wheel_centre_W[1][2], hw.truth().wheel_centre_W[2][2],
                         hw.truth().wheel_centre_W[3][2], hw.truth().wheel_centre_W[4][2], hw.truth().wheel_centre_W[5][2]};
   for (std::size_t k = 0; k < 6; ++k) {
-    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rps[k]};
+    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rad_per_s[k]};
   }
   for (out.cycles = 0; out.cycles < max_cycles; ++out.cycles) {
     in = hw.exchange(cmd);
@@ -137,7 +137,7 @@ TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
   ASSERT_TRUE(in.imu.valid);
   EXPECT_NEAR(in.imu.accel_mps2[2], 3.71, 0.02);
   EXPECT_NEAR(in.imu.accel_mps2[0], 0.0, 0.02);
-  EXPECT_NEAR(in.imu.rate_rps[2], 0.0, 1e-3);
+  EXPECT_NEAR(in.imu.rate_rad_per_s[2], 0.0, 1e-3);
   EXPECT_TRUE(in.idd_stowed);
   EXPECT_FALSE(in.contact_switch);
   hw->faults().imu_dropout = true;

@@ -65,7 +65,7 @@ void Imu::receive(const Envelope& e, Bus& bus) {
   } else {
     const double dt = std::max(t - last_t_, 0.0);
     // Propagate with the gyro (mean rate over the cycle) ...
-    const double wx = r.rate_rps[0], wy = r.rate_rps[1], wz = r.rate_rps[2];
+    const double wx = r.rate_rad_per_s[0], wy = r.rate_rad_per_s[1], wz = r.rate_rad_per_s[2];
     const double w = std::sqrt(wx * wx + wy * wy + wz * wz);
     if (w * dt > 0.0) q_ = normalized(multiply(q_, axis_angle(wx / w, wy / w, wz / w, w * dt)));
     // ... and pull roll and pitch toward the accelerometers' gravity (complementary filter, time

@@ -10,7 +10,7 @@
 // MOT starts and stops motor *groups* by writing these commands.
 //
 //   ActuatorFrame out;
-//   out.motors[index(Motor::wheel_lf)] = {.enabled = true, .goal_rad = 12.0, .max_rate_rps = 0.3};
+//   out.motors[index(Motor::wheel_lf)] = {.enabled = true, .goal_rad = 12.0, .max_rate_rad_per_s = 0.3};
 //   HardwareFrame in = hardware.exchange(out);   // one 8 Hz cycle later
 #pragma once
 
@@ -32,7 +32,7 @@ constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_
 struct MotorCommand {
   bool enabled = false;      // false: the controller holds no torque (brake off, motor idle)
   double goal_rad = 0.0;     // absolute goal position of the joint
-  double max_rate_rps = 0.0; // the controller's velocity limit on the way to the goal (> 0)
+  double max_rate_rad_per_s = 0.0; // the controller's velocity limit on the way to the goal (> 0)
 };
 
 struct ActuatorFrame {
@@ -41,7 +41,7 @@ struct ActuatorFrame {
 
 struct MotorReading {
   double position_rad = 0.0;   // quadrature encoder (relative, zeroed at power-on)
-  double rate_rps = 0.0;
+  double rate_rad_per_s = 0.0;
   double current_a = 0.0;      // winding current (magnitude)
   bool stalled = false;        // controller: commanded motion, no movement, current at limit
   bool overheated = false;     // winding temperature limit
@@ -51,7 +51,7 @@ struct MotorReading {
 
 struct ImuReading {
   bool valid = false;                  // false: no sample this cycle (dropout)
-  std::array<double, 3> rate_rps{};    // body-frame angular rate (x fwd, y left, z up), mean over
+  std::array<double, 3> rate_rad_per_s{};    // body-frame angular rate (x fwd, y left, z up), mean over
                                        // the cycle (a delta-angle IMU), so integrating it at 8 Hz
                                        // loses nothing
   std::array<double, 3> accel_mps2{};  // body-frame specific force (reads +g on z when level)

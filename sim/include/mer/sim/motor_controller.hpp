@@ -1,7 +1,7 @@
 // motor_controller.hpp — the simulated motor-control FPGA: one position controller per motor.
 //
 // Each controller follows its platform::MotorCommand: a setpoint moves toward goal_rad at no more
-// than max_rate_rps (the rate limit), and a PID loop at 1 kHz turns setpoint − position into a
+// than max_rate_rad_per_s (the rate limit), and a PID loop at 1 kHz turns setpoint − position into a
 // joint velocity command (setpoint rate feed-forward + Kp·e + Ki·∫e + Kd·ė). The Bullet joint is
 // a velocity servo (btMultiBodyJointMotor) limited to the motor's torque, so the physics step
 // receives the mean of the 1 kHz velocity commands over the step, with max torque = torque_max.
@@ -23,11 +23,11 @@
 // (the lock holds the angle with a position servo at hold_torque_nm).
 //
 // Status: at_goal = |goal − position| ≤ dead band; stalled = driving, |goal − position| > dead
-// band, |rate| < stall_rate_rps and torque at ≥ 95 % of τ_max continuously for > stall_time_s.
+// band, |rate| < stall_rate_rad_per_s and torque at ≥ 95 % of τ_max continuously for > stall_time_s.
 //
 //   mer::sim::MotorController wheel(mer::sim::wheel_motor_params());
 //   auto out = wheel.plan_step(cmd, q_enc, qdot, /*ticks=*/12, /*dt_s=*/0.0125, /*drive=*/true);
-//   physics.set_motor(0, out.velocity_rps, out.max_torque_nm);  physics.step();
+//   physics.set_motor(0, out.velocity_rad_per_s, out.max_torque_nm);  physics.step();
 //   wheel.finish_step(physics.applied_torque_nm(0), q_enc_after, qdot_after, 0.0125, /*blocked=*/false);
 #pragma once
 
@@ -42,7 +42,7 @@ struct MotorParams {
   double no_load_current_a = 0.15;
   double torque_max_nm = 40.0;    // at the joint (current limit)
   double hold_torque_nm = 40.0;   // non-back-drivable gear train when not driven
-  double max_speed_rps = 1.5;     // joint velocity command limit
+  double max_speed_rad_per_s = 1.5;     // joint velocity command limit
   double kp_per_s = 3.0;          // velocity command per rad of error (8 made the six wheel loops,
                                   // coupled through the ground, fight hard enough to fold a bogie)
   double ki_per_s2 = 2.0;
@@ -52,9 +52,9 @@ struct MotorParams {
   // are coupled through the ground and Bullet's PGS solver does not let one slip to its own
   // setpoint, so position errors left by steering or an arc persist; unbounded feedback made
   // the loops fight (≈1 A a wheel) until a bogie folded when backing up (flat-arcs.yaml).
-  double max_correction_rps = 0.15;
+  double max_correction_rad_per_s = 0.15;
   double dead_band_rad = 0.01;
-  double stall_rate_rps = 0.01;
+  double stall_rate_rad_per_s = 0.01;
   double stall_time_s = 1.0;
 };
 
@@ -62,7 +62,7 @@ struct MotorParams {
 [[nodiscard]] MotorParams steer_motor_params();
 
 struct MotorStepCommand {
-  double velocity_rps = 0.0;   // joint velocity target for the step
+  double velocity_rad_per_s = 0.0;   // joint velocity target for the step
   double max_torque_nm = 0.0;  // torque limit for the step
 };
 
@@ -71,13 +71,13 @@ class MotorController {
   explicit MotorController(const MotorParams& params) : params_(params) {}
 
   // Runs `ticks` 1 kHz ticks of the loop (tick length tick_s) from the joint state (q_rad,
-  // qdot_rps, encoder frame) at the start of a physics step; returns the step's command.
+  // qdot_rad_per_s, encoder frame) at the start of a physics step; returns the step's command.
   // drive_allowed = false (overheat, encoder loss): the controller stops driving the motor.
-  MotorStepCommand plan_step(const platform::MotorCommand& cmd, double q_rad, double qdot_rps, int ticks,
+  MotorStepCommand plan_step(const platform::MotorCommand& cmd, double q_rad, double qdot_rad_per_s, int ticks,
                              double tick_s, bool drive_allowed);
   // After the step: the torque the joint motor applied, the new joint state, the step length, and
   // whether the joint is physically blocked (a stall fault: the motor then pushes at its limit).
-  void finish_step(double applied_torque_nm, double q_rad, double qdot_rps, double dt_s, bool blocked);
+  void finish_step(double applied_torque_nm, double q_rad, double qdot_rad_per_s, double dt_s, bool blocked);
 
   [[nodiscard]] double torque_nm() const { return torque_nm_; }
   [[nodiscard]] double current_a() const { return current_a_; }
@@ -96,7 +96,7 @@ class MotorController {
   double setpoint_rad_ = 0.0;
   double integral_ = 0.0;
   double last_error_ = 0.0;
-  double last_command_rps_ = 0.0;
+  double last_command_rad_per_s_ = 0.0;
   double torque_nm_ = 0.0;
   double current_a_ = 0.0;
   double stall_timer_s_ = 0.0;

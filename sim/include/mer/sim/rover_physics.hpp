@@ -17,7 +17,7 @@
 //
 // Loose soil: a wheel whose centre lies in a soil patch of slip s (Terrain::slip_at, capped at
 // 0.95) rolls (1 − s) of what its motor turns: the joint motor's velocity target is scaled by
-// (1 − s) and the motor side (joint_position_rad / joint_velocity_rps, hence the encoder)
+// (1 − s) and the motor side (joint_position_rad / joint_velocity_rad_per_s, hence the encoder)
 // accumulates the difference, so the rover advances (1 − s) of the commanded wheel travel. (The
 // "conveyor" route — m_contactMotion1 on the wheel contacts — does not work: Bullet 3.24's
 // multibody solver ignores the contact motion and always targets zero relative velocity.) A
@@ -108,9 +108,9 @@ class RoverPhysics {
   RoverPhysics(const RoverPhysics&) = delete;
   RoverPhysics& operator=(const RoverPhysics&) = delete;
 
-  // Motor `motor` (kernel::Motor index) drives its joint at velocity_rps with at most
+  // Motor `motor` (kernel::Motor index) drives its joint at velocity_rad_per_s with at most
   // max_torque_nm (≥ 0; 0 = free joint) during the following steps.
-  void set_motor(std::size_t motor, double velocity_rps, double max_torque_nm);
+  void set_motor(std::size_t motor, double velocity_rad_per_s, double max_torque_nm);
   // Advances exactly one dt (stepSimulation(dt, 0)).
   void step();
   // A locked joint is held at the angle it had when it was locked. Not rigid (an idle,
@@ -127,7 +127,7 @@ class RoverPhysics {
   [[nodiscard]] const PhysicsConfig& config() const { return config_; }
 
   [[nodiscard]] double joint_position_rad(std::size_t motor) const;
-  [[nodiscard]] double joint_velocity_rps(std::size_t motor) const;
+  [[nodiscard]] double joint_velocity_rad_per_s(std::size_t motor) const;
   // Torque the motor applied during the last step (its impulse / dt), signed along the joint axis.
   [[nodiscard]] double applied_torque_nm(std::size_t motor) const;
   [[nodiscard]] double suspension_rad(Suspension joint) const;

@@ -37,7 +37,7 @@ struct DeviceFaults {
   std::array<bool, 10> overheat{};      // status bit; the controller stops driving the motor
   std::array<bool, 10> encoder_loss{};  // status bit; position frozen; the controller stops driving
   bool imu_dropout = false;             // imu.valid = false
-  std::array<double, 3> gyro_bias_rps{};
+  std::array<double, 3> gyro_bias_rad_per_s{};
   double imu_spike_rad = 0.0;  // one-shot: adds imu_spike_rad / T to the z (yaw) rate, then clears
   bool pot_bad = false;        // the lf steering pot reads out of range, steer_pot_valid = false
   bool contact_switch = false; // the body contact switch reads pressed

@@ -21,7 +21,7 @@
 //
 //   auto hw = mer::sim::SimHardware::create(terrain, 5.0, 2.0, 0.0, {}, /*seed=*/7);
 //   mer::platform::ActuatorFrame cmd;
-//   cmd.motors[0] = {.enabled = true, .goal_rad = 16.0, .max_rate_rps = 0.3};
+//   cmd.motors[0] = {.enabled = true, .goal_rad = 16.0, .max_rate_rad_per_s = 0.3};
 //   mer::platform::HardwareFrame in = (*hw)->exchange(cmd);
 #pragma once
 
