@@ -8,6 +8,10 @@ set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/drive_tables.hpp
   include/mer/platform/registry.hpp
   include/mer/platform/hardware.hpp
+  include/mer/platform/camera.hpp
+  include/mer/platform/image.hpp
+  include/mer/platform/image_pool.hpp
+  include/mer/platform/checksum.hpp
   include/mer/platform/messages.hpp
   include/mer/platform/scheduler.hpp
   include/mer/platform/telemetry.hpp
@@ -17,6 +21,9 @@ set(MER_PLATFORM_SOURCES
   src/ackermann.cpp
   src/drive_tables.cpp
   src/registry.cpp
+  src/checksum.cpp
+  src/camera.cpp
+  src/image_pool.cpp
   src/platform_params.cpp
   src/scheduler.cpp
   src/objects/mot.cpp

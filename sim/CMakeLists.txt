@@ -35,6 +35,15 @@ target_link_libraries(mer_sim_params PUBLIC mer_platform)
 target_compile_features(mer_sim_params PUBLIC cxx_std_20)
 mer_strict_flags(mer_sim_params)
 
+# The simulated camera device below platform/camera.hpp (uniform frames until issue 9's renderer).
+add_library(mer_sim_camera
+  src/sim_camera.cpp)
+target_sources(mer_sim_camera PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
+  include/mer/sim/sim_camera.hpp)
+target_link_libraries(mer_sim_camera PUBLIC mer_platform tl::expected)
+target_compile_features(mer_sim_camera PUBLIC cxx_std_20)
+mer_strict_flags(mer_sim_camera)
+
 # Scenario files (SPEC.md "Scenario files"): strict YAML loading into mer::sim::Scenario.
 # yaml-cpp stays inside src/scenario.cpp (the adapter); the header speaks only our types.
 add_library(mer_sim_scenario
@@ -70,11 +79,13 @@ mer_strict_flags(mer_sim_outputs)
 # The scenario runner (runner.hpp): terrain + SimHardware + FlightSoftware (platform objects, the
 # kernel, autonomy's navigator) + the fault injector + GroundTruth, stepped at 8 Hz into a RunRecord.
 add_library(mer_sim_runner
-  src/runner.cpp)
+  src/runner.cpp
+  src/perception_record.cpp)
 target_sources(mer_sim_runner PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/mer/sim/runner.hpp
-  include/mer/sim/run_record.hpp)
-target_link_libraries(mer_sim_runner PUBLIC mer_sim_params mer_sim_scenario mer_sim_physics mer_sim_truth mer_autonomy
+  include/mer/sim/run_record.hpp
+  include/mer/sim/perception_record.hpp)
+target_link_libraries(mer_sim_runner PUBLIC mer_sim_params mer_sim_camera mer_sim_scenario mer_sim_physics mer_sim_truth mer_autonomy
                                             mer_platform mer_version tl::expected)
 target_compile_features(mer_sim_runner PUBLIC cxx_std_20)
 mer_strict_flags(mer_sim_runner)

@@ -9,9 +9,18 @@ namespace mer::autonomy {
 WaypointNavigator::WaypointNavigator(const platform::ParamSet& params)
     : params_(NavParams::from(params)), limit_(LimitCycleCheck::from(params)) {}
 
+void WaypointNavigator::configure(const platform::ParamSet& params) {
+  params_ = NavParams::from(params);
+  const LimitCycleCheck limit = LimitCycleCheck::from(params);
+  if (limit.steps() != limit_.steps() || limit.min_progress_m() != limit_.min_progress_m()) {
+    limit_ = limit;
+  }
+}
+
 void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) { limit_.reset(); }
 
 platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& request,
+                                             std::span<const platform::StereoPairView> /*images*/,
                                              std::span<const int> blocked) {
   using platform::PlanVerdict;
   platform::PlanResult out;

@@ -28,19 +28,6 @@ void put_table(std::array<std::uint8_t, kDriveTablesImageBytes>& image, std::siz
 
 }  // namespace
 
-std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept {
-  // Bitwise, reflected CRC-32 (IEEE 802.3): small and obviously bounded; tables are tiny.
-  std::uint32_t crc = 0xFFFFFFFFU;
-  for (const std::uint8_t byte : bytes) {
-    crc ^= byte;
-    for (int bit = 0; bit < 8; ++bit) {
-      const std::uint32_t mask = 0U - (crc & 1U);
-      crc = (crc >> 1) ^ (0xEDB88320U & mask);
-    }
-  }
-  return ~crc;
-}
-
 std::array<std::uint8_t, kDriveTablesImageBytes> table_image(const DriveTables& tables) noexcept {
   std::array<std::uint8_t, kDriveTablesImageBytes> image{};
   std::size_t at = 0;

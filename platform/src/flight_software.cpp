@@ -15,10 +15,10 @@
 namespace mer::platform {
 
 struct FlightSoftware::Objects {
-  Objects(const FswConfig& c, kernel::KernelState k, Navigator& navigator)
+  Objects(const FswConfig& c, kernel::KernelState k, Navigator& navigator, CameraDevice& camera)
       : mot(log),
         imu(c.start_pose.heading_rad),
-        sapp(c.params, c.geometry, c.start_pose),
+        sapp(c.params, c.geometry, c.start_pose, log),
         drive(c.params, c.geometry, log),
         krn(k, c.sol_start_ms, log),
         arb(ObjectId::arb, {kernel::Resource::arb_granted}),
@@ -26,8 +26,8 @@ struct FlightSoftware::Objects {
                             kernel::Resource::idd_stowed}),
         cmd(c.params, c.tod_limit_ms, log),
         mobm(c.params, log),
-        img(log),
-        nav(navigator) {
+        img(c.params, camera, log),
+        nav(navigator, c.params, img.pool(), log) {
     scheduler.attach(ObjectId::mot, mot);
     scheduler.attach(ObjectId::imu, imu);
     scheduler.attach(ObjectId::sapp, sapp);
@@ -55,8 +55,8 @@ struct FlightSoftware::Objects {
   Nav nav;
 };
 
-tl::expected<std::unique_ptr<FlightSoftware>, std::string> FlightSoftware::create(FswConfig config,
-                                                                                  Navigator& navigator) {
+tl::expected<std::unique_ptr<FlightSoftware>, std::string> FlightSoftware::create(
+    FswConfig config, Navigator& navigator, CameraDevice& camera) {
   const kernel::KernelParams kp = config.params.kernel();
   const kernel::ParamCheck check = kernel::make_limits(kp);
   if (!check.ok) {
@@ -66,7 +66,7 @@ tl::expected<std::unique_ptr<FlightSoftware>, std::string> FlightSoftware::creat
   auto state = kernel::initial_state(kp);
   if (!state) return tl::unexpected(std::string("the kernel parameters do not make a valid state"));
   std::unique_ptr<FlightSoftware> fsw(new FlightSoftware());
-  fsw->objects_ = std::make_unique<Objects>(config, *state, navigator);
+  fsw->objects_ = std::make_unique<Objects>(config, *state, navigator, camera);
   return fsw;
 }
 
@@ -81,9 +81,7 @@ void FlightSoftware::uplink_realtime(const Uplink& command) {
 
 ActuatorFrame FlightSoftware::cycle(double t_s, const HardwareFrame& readings) {
   Bus& bus = objects_->scheduler.bus();
-  for (const ObjectId to : {ObjectId::mot, ObjectId::imu, ObjectId::img}) {
-    bus.post(ObjectId::hw, to, HwReadings{readings});
-  }
+  for (const ObjectId to : {ObjectId::mot, ObjectId::imu}) bus.post(ObjectId::hw, to, HwReadings{readings});
   objects_->scheduler.run_cycle(t_s);
   return objects_->mot.actuators();
 }

@@ -13,6 +13,8 @@
 #include "mer/platform/flight_software.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/sim/ground_truth.hpp"
+#include "mer/sim/perception_record.hpp"
+#include "mer/sim/sim_camera.hpp"
 #include "mer/sim/sim_params.hpp"
 #include "mer/sim/sim_hardware.hpp"
 #include "mer/version.hpp"
@@ -107,6 +109,15 @@ std::optional<ObjectId> object_named(std::string_view n) {
   return std::nullopt;
 }
 
+std::string_view camera_name(platform::CameraId c) {
+  switch (c) {
+    case platform::CameraId::navcam: return "navcam";
+    case platform::CameraId::front_hazcam: return "front_hazcam";
+    case platform::CameraId::rear_hazcam: return "rear_hazcam";
+  }
+  return "?";
+}
+
 struct ActiveFault {
   FaultSpec spec;
   bool started = false;
@@ -133,35 +144,32 @@ class FaultInjector {
   }
 
   // Everything due at time t (seconds into the sol) with `steps` primitives admitted so far.
-  void apply(double t, std::uint32_t steps, SimHardware& hw, platform::FlightSoftware& fsw,
-             platform::HardwareFrame* frame, std::vector<std::string>& messages) {
+  void apply(double t, std::uint32_t steps, SimHardware& hw, SimCameraDevice& camera,
+             platform::FlightSoftware& fsw, std::vector<std::string>& messages) {
     for (ActiveFault& a : faults_) {
       if (!a.started) {
         const bool due = a.spec.at_s ? t + 1e-9 >= *a.spec.at_s : (a.spec.at_step && steps >= *a.spec.at_step);
         if (!due) continue;
         a.started = true;
         a.start_s = t;
-        set(a.spec, true, hw, fsw);
+        set(a.spec, true, hw, camera, fsw);
         char line[160];
         std::snprintf(line, sizeof line, "t=%.3f s: fault injected: %s%s%s", t, std::string(name(a.spec.kind)).c_str(),
                       a.spec.target.empty() ? "" : " on ", a.spec.target.c_str());
         messages.emplace_back(line);
       } else if (!a.ended && a.spec.duration_s && t + 1e-9 >= a.start_s + *a.spec.duration_s) {
         a.ended = true;
-        set(a.spec, false, hw, fsw);
+        set(a.spec, false, hw, camera, fsw);
         char line[160];
         std::snprintf(line, sizeof line, "t=%.3f s: fault cleared: %s", t, std::string(name(a.spec.kind)).c_str());
         messages.emplace_back(line);
-      }
-      if (frame != nullptr && a.started && !a.ended) {
-        if (a.spec.kind == FaultKind::camera_fail) frame->camera_ok = false;
-        if (a.spec.kind == FaultKind::image_corrupt) frame->image_checksum_ok = false;
       }
     }
   }
 
  private:
-  static void set(const FaultSpec& f, bool on, SimHardware& hw, platform::FlightSoftware& fsw) {
+  static void set(const FaultSpec& f, bool on, SimHardware& hw, SimCameraDevice& camera,
+                  platform::FlightSoftware& fsw) {
     DeviceFaults& d = hw.faults();
     const std::size_t motor = motor_index(f.target).value_or(0);
     switch (f.kind) {
@@ -176,8 +184,13 @@ class FaultInjector {
       case FaultKind::imu_spike:  // magnitude: deg of roll rate integrated over one cycle (45)
         if (on) d.gyro_bias_rad_per_s[0] = f.magnitude.value_or(45.0) * kDegToRad / platform::kCycle_s;
         break;
-      case FaultKind::camera_fail:
-      case FaultKind::image_corrupt: break;  // applied to each frame while active
+      case FaultKind::camera_fail:  // the named camera (navcam, front_hazcam, rear_hazcam; all if none)
+      case FaultKind::image_corrupt:
+        for (std::size_t c = 0; c < platform::kCameraCount; ++c) {
+          if (!f.target.empty() && f.target != camera_name(static_cast<platform::CameraId>(c))) continue;
+          (f.kind == FaultKind::camera_fail ? camera.faults().no_response : camera.faults().corrupt)[c] = on;
+        }
+        break;
       case FaultKind::tables_corrupt:
         if (on) fsw.corrupt_drive_tables();
         break;
@@ -368,12 +381,13 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
 
   // The flight software.
   autonomy::WaypointNavigator navigator(params);
+  SimCameraDevice camera;
   platform::FswConfig config;
   config.params = params;
   config.start_pose = {scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad};
   config.sol_start_ms = scenario.sol.start_ms;
   config.tod_limit_ms = scenario.sol.tod_limit_ms;
-  auto fsw_or = platform::FlightSoftware::create(config, navigator);
+  auto fsw_or = platform::FlightSoftware::create(config, navigator, camera);
   if (!fsw_or) return tl::unexpected(RunError{true, fsw_or.error()});
   platform::FlightSoftware& fsw = **fsw_or;
 
@@ -434,7 +448,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   std::uint32_t admitted_steps = 0;
   while (true) {
     // 1. faults and real-time commands due now.
-    injector.apply(t, admitted_steps, **hw, fsw, nullptr, rec.messages);
+    injector.apply(t, admitted_steps, **hw, camera, fsw, rec.messages);
     for (Realtime& r : realtime) {
       if (!r.sent && t + 1e-9 >= r.at_s) {
         for (const auto& u : r.uplinks) fsw.uplink_realtime(u);
@@ -447,7 +461,6 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     physics_wall += seconds_since(c0);
     physics_steps += static_cast<std::uint64_t>(std::llround(steps_per_cycle));
     injector.after_cycle(**hw);
-    injector.apply(t, admitted_steps, **hw, fsw, &frame, rec.messages);  // frame-level faults
     t += platform::kCycle_s;
     // 3. the flight software.
     c0 = Clock::now();
@@ -473,6 +486,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     last_truth = now;
 
     for (const platform::LogEntry& e : fsw.drain_log()) {
+      if (record_perception(e, rec)) continue;  // goodness map, visodom (perception_record.hpp)
       const double ts = e.t_s;
       if (const auto* a = std::get_if<kernel::Action>(&e.body)) {
         if (const auto* admit = std::get_if<kernel::AdmitMotion>(a)) {
@@ -523,6 +537,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
           c.outcome = outcome;
           if (cd->fault) c.fault = std::string(kernel::name(*cd->fault));
           if (cd->veto) c.veto = std::string(kernel::name(*cd->veto));
+          if (cd->param_error) c.veto = std::string(platform::name(*cd->param_error));  // SET_PARAM
         }
       } else if (const auto* pe = std::get_if<platform::PrimitiveEndLog>(&e.body)) {
         if (open_step != kNoStep) {

@@ -9,9 +9,13 @@
 
 namespace mer::platform {
 
-void Cmd::complete_local(const Uplink& u, kernel::Outcome outcome, Bus& bus) {
-  const kernel::CommandId id = waiting_.value_or(0);
-  CommandDone d{u.index, id, u.realtime, outcome, std::nullopt, std::nullopt};
+void Cmd::broadcast(const ParamChanged& change, Bus& bus) {
+  for (const ObjectId to : kParamReaders) bus.post(ObjectId::cmd, to, change);
+}
+
+void Cmd::complete_local(const Uplink& u, kernel::CommandId id, kernel::Outcome outcome,
+                         std::optional<ParamErrorKind> param_error, Bus& bus) {
+  CommandDone d{u.index, id, u.realtime, outcome, std::nullopt, std::nullopt, param_error};
   log_.add(bus.now_s(), d);
   if (!u.realtime) {
     waiting_.reset();
@@ -30,16 +34,21 @@ void Cmd::dispatch(const Uplink& u, Bus& bus) {
   }
   if (const auto* sp = std::get_if<SetParam>(&u.body)) {
     const std::string_view param(sp->name.data());
+    const double previous = params_.registry().find(param) != nullptr ? params_.get(param) : 0.0;
     if (auto err = params_.set_at_run_time(param, sp->value)) {
       log_.add(bus.now_s(), NoteLog{"CMD: SET_PARAM refused: " + err->message});
-      return complete_local(u, kernel::Outcome::vetoed, bus);
+      return complete_local(u, id, kernel::Outcome::vetoed, err->kind, bus);
     }
-    for (const ObjectId to : {ObjectId::drive, ObjectId::sapp, ObjectId::mobm}) {
-      bus.post(ObjectId::cmd, to, ParamChanged{sp->name, sp->value});
+    if (kernel::KernelParams::find(param) == nullptr) {
+      broadcast(ParamChanged{sp->name, sp->value}, bus);
+      return complete_local(u, id, kernel::Outcome::success, std::nullopt, bus);
     }
-    if (kernel::KernelParams::find(param) == nullptr) return complete_local(u, kernel::Outcome::success, bus);
+    // A kernel limit: the kernel takes it first (it may refuse, e.g. BUSY while a command runs);
+    // the other readers hear of it only once the kernel accepted it.
+    pending_params_.push_back(PendingParam{id, ParamChanged{sp->name, sp->value}, previous});
     MobilityCommand m;
     m.index = u.index;
+    m.realtime = u.realtime;
     m.command.id = id;
     m.command.body = kernel::SetParamsCmd{params_.kernel()};
     bus.post(ObjectId::cmd, ObjectId::mobm, m);
@@ -71,6 +80,17 @@ void Cmd::dispatch(const Uplink& u, Bus& bus) {
 void Cmd::receive(const Envelope& e, Bus& bus) {
   const auto* d = std::get_if<CommandDone>(&e.body);
   if (d == nullptr) return;
+  const auto pending = std::find_if(pending_params_.begin(), pending_params_.end(),
+                                    [&](const PendingParam& p) { return p.id == d->id; });
+  if (pending != pending_params_.end()) {
+    if (d->outcome == kernel::Outcome::success) {
+      broadcast(pending->change, bus);
+    } else if (auto err = params_.set(pending->change.name.data(), pending->previous)) {
+      // The old value was accepted before, so this cannot fail; if it did, say so.
+      log_.add(bus.now_s(), NoteLog{"CMD: SET_PARAM could not restore the old value: " + err->message});
+    }
+    pending_params_.erase(pending);
+  }
   log_.add(bus.now_s(), *d);
   if (!d->realtime && waiting_ == d->id) {
     waiting_.reset();
@@ -89,7 +109,7 @@ void Cmd::tick(double t_s, Bus& bus) {
   if (wait_until_s_ && t_s + 1e-9 >= *wait_until_s_ && next_ < sequence_.size()) {
     wait_until_s_.reset();
     const Uplink u = sequence_[next_];
-    complete_local(u, kernel::Outcome::success, bus);
+    complete_local(u, waiting_.value_or(0), kernel::Outcome::success, std::nullopt, bus);
   }
 }
 

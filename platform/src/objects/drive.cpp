@@ -5,14 +5,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "mer/platform/flight_software.hpp"
+#include "param_mirror.hpp"
 
 namespace mer::platform {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr std::uint16_t kWheelMask = 0x3F;   // motors 0..5
-constexpr std::uint16_t kSteerMask = 0x3C0;  // motors 6..9
+constexpr std::uint16_t kWheelMask = kWheelMotorMask;
+constexpr std::uint16_t kSteerMask = kSteerMotorMask;
 constexpr double deg(double d) noexcept { return d * std::numbers::pi / 180.0; }
 }  // namespace
 
@@ -23,12 +23,12 @@ void Drive::receive(const Envelope& e, Bus& bus) {
     pose_ = *p;
   } else if (const auto* i = std::get_if<ImuState>(&e.body)) {
     imu_ = *i;
-  } else if (const auto* g = std::get_if<MotionGranted>(&e.body)) {
+  } else if (const auto* g = std::get_if<MotionGranted>(&e.body); g != nullptr && e.from == ObjectId::krn) {
     start(g->grant, bus);
   } else if (std::holds_alternative<MotorsStop>(e.body)) {
     stop(bus, false);
   } else if (const auto* pc = std::get_if<ParamChanged>(&e.body)) {
-    (void)params_.set(pc->name.data(), pc->value);
+    apply_param_change(params_, *pc, ObjectId::drive, log_, bus.now_s());
   }
 }
 
@@ -59,6 +59,7 @@ void Drive::command_steering(const CornerAngles& target, Bus& bus) {
     worst = std::max(worst, std::fabs(target[c] - motors_.position_rad[6 + c]));
   }
   g.duration_s = worst / deg(params_.get("drive.steer_rate_dps"));
+  g.grant = grant_ ? grant_->serial() : 0U;
   bus.post(ObjectId::drive, ObjectId::mot, g);
   phase_ = Phase::steering;
   phase_started_s_ = bus.now_s();
@@ -154,6 +155,7 @@ void Drive::start_wheels(Bus& bus) {
     if (speed[w] > 0.0) duration = std::max(duration, reach * std::fabs(path[w]) / speed[w]);
   }
   g.duration_s = duration;
+  g.grant = grant_->serial();
   yaw_at_start_ = imu_.yaw_rad;
   bus.post(ObjectId::drive, ObjectId::mot, g);
   phase_ = Phase::driving;

@@ -51,7 +51,7 @@ void Imu::receive(const Envelope& e, Bus& bus) {
   if (!r.valid) {
     state_.valid = false;
     last_t_ = t;
-    for (const ObjectId to : {ObjectId::sapp, ObjectId::drive}) bus.post(ObjectId::imu, to, state_);
+    for (const ObjectId to : {ObjectId::sapp, ObjectId::drive, ObjectId::img}) bus.post(ObjectId::imu, to, state_);
     return;
   }
   const double ax = r.accel_mps2[0], ay = r.accel_mps2[1], az = r.accel_mps2[2];
@@ -94,7 +94,7 @@ void Imu::receive(const Envelope& e, Bus& bus) {
   state_.q_SB = q_;
   ypr(q_, yaw, state_.pitch_rad, state_.roll_rad);
   state_.yaw_rad = yaw_unwrapped_;
-  for (const ObjectId to : {ObjectId::sapp, ObjectId::drive}) bus.post(ObjectId::imu, to, state_);
+  for (const ObjectId to : {ObjectId::sapp, ObjectId::drive, ObjectId::img}) bus.post(ObjectId::imu, to, state_);
 }
 
 }  // namespace mer::platform

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "param_mirror.hpp"
 
 namespace mer::platform {
 
@@ -32,14 +33,7 @@ void Mobm::receive(const Envelope& e, Bus& bus) {
   } else if (const auto* k = std::get_if<KernelOutput>(&e.body)) {
     on_kernel(k->action, bus);
   } else if (const auto* img = std::get_if<ImageReady>(&e.body)) {
-    if (img->serial != image_serial_) return;
-    if (!img->ok) return report(kernel::Report::img_error, bus);
-    Active* a = driving_ ? find(*driving_) : nullptr;
-    if (a != nullptr && kernel::traits(a->mode).visual_odometry && !visodom_noted_) {
-      log_.add(bus.now_s(), NoteLog{"MOBM: visual odometry is not built yet: images taken, no pose update"});
-      visodom_noted_ = true;
-    }
-    plan(bus);
+    on_images(*img, bus);
   } else if (const auto* r = std::get_if<PlanResult>(&e.body)) {
     Active* a = driving_ ? find(*driving_) : nullptr;
     if (a == nullptr) return;
@@ -57,8 +51,31 @@ void Mobm::receive(const Envelope& e, Bus& bus) {
     Active* a = driving_ ? find(*driving_) : nullptr;
     if (a != nullptr && a->stepped_arc && end->nominal) a->remaining_m -= a->proposed.length_m;
   } else if (const auto* pc = std::get_if<ParamChanged>(&e.body)) {
-    (void)params_.set(pc->name.data(), pc->value);
+    apply_param_change(params_, *pc, ObjectId::mobm, log_, bus.now_s());
   }
+}
+
+void Mobm::on_images(const ImageReady& img, Bus& bus) {
+  // IMG reported a failed acquisition to the kernel itself; the command ends there.
+  if (!img.ok) return;
+  Active* a = driving_ ? find(*driving_) : nullptr;
+  if (img.serial != image_serial_ || a == nullptr) {
+    // Not (or no longer) wanted: the buffers go straight back.
+    bus.post(ObjectId::mobm, ObjectId::img, ImageRelease{img.pair.left, img.pair.right});
+    return;
+  }
+  if (kernel::traits(a->mode).visual_odometry && !visodom_noted_) {
+    log_.add(bus.now_s(), NoteLog{"MOBM: visual odometry is not built yet: images taken, no pose update"});
+    visodom_noted_ = true;
+  }
+  if (a->goal) {
+    step_images_ = img.pair;  // NAV gets them with the step's first plan, and releases them
+  } else {
+    // A directed step in an imaging mode: nothing consumes the pair yet (visual odometry and
+    // guarded terrain assessment are not built), so MOBM gives it back.
+    bus.post(ObjectId::mobm, ObjectId::img, ImageRelease{img.pair.left, img.pair.right});
+  }
+  plan(bus);
 }
 
 void Mobm::on_command(const MobilityCommand& m, Bus& bus) {
@@ -91,8 +108,15 @@ void Mobm::on_kernel(const kernel::Action& action, Bus& bus) {
   if (const auto* c = std::get_if<kernel::Completion>(&action)) {
     Active* a = find(c->command);
     if (a == nullptr) return;
-    bus.post(ObjectId::mobm, ObjectId::cmd, CommandDone{a->index, a->id, a->realtime, c->outcome, c->fault, c->veto});
-    if (driving_ == c->command) driving_.reset();
+    bus.post(ObjectId::mobm, ObjectId::cmd,
+             CommandDone{a->index, a->id, a->realtime, c->outcome, c->fault, c->veto, std::nullopt});
+    if (driving_ == c->command) {
+      driving_.reset();
+      if (step_images_) {  // the command ended before NAV got its pair
+        bus.post(ObjectId::mobm, ObjectId::img, ImageRelease{step_images_->left, step_images_->right});
+        step_images_.reset();
+      }
+    }
     commands_.erase(commands_.begin() + (a - commands_.data()));
     return;
   }
@@ -110,6 +134,16 @@ void Mobm::on_kernel(const kernel::Action& action, Bus& bus) {
   }
 }
 
+CameraId Mobm::step_camera(kernel::DrivingMode mode) const {
+  // Terrain assessment images with the pair Table 3 names (nav.autonav_camera: 0 = the front
+  // HAZCAMs, Spirit; 1 = the NAVCAMs, Opportunity); visual odometry always with the NAVCAMs
+  // (paper §5: the HAZCAMs' wide field makes feature tracking difficult).
+  if (kernel::traits(mode).terrain_assessment) {
+    return params_.get("nav.autonav_camera") != 0.0 ? CameraId::navcam : CameraId::front_hazcam;
+  }
+  return CameraId::navcam;
+}
+
 void Mobm::next_step(Bus& bus) {
   Active* a = driving_ ? find(*driving_) : nullptr;
   if (a == nullptr) return;
@@ -120,7 +154,7 @@ void Mobm::next_step(Bus& bus) {
   }
   const kernel::ModeTraits t = kernel::traits(a->mode);
   if (t.terrain_assessment || t.visual_odometry) {
-    bus.post(ObjectId::mobm, ObjectId::img, ImageRequest{++image_serial_});
+    bus.post(ObjectId::mobm, ObjectId::img, ImageRequest{++image_serial_, step_camera(a->mode)});
     return;
   }
   plan(bus);
@@ -139,6 +173,11 @@ void Mobm::plan(Bus& bus) {
     req.attempt = a->attempt;
     req.new_command = a->first_step;
     req.goal = a->waypoint;
+    if (step_images_) {
+      req.images[0] = *step_images_;
+      req.image_count = 1;
+      step_images_.reset();
+    }
     a->first_step = false;
     bus.post(ObjectId::mobm, ObjectId::nav, req);
     return;

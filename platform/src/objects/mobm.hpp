@@ -1,7 +1,9 @@
 // MOBM — the mobility manager (paper §3): the command handlers of every mobility command, and the
 // step loop of goal commands (images when the mode needs them, NAV's plan, the proposal to the
 // kernel, a re-plan with the vetoed candidate blocked); directed arcs in imaging modes are
-// driven in steps of at most max_image_step_m.
+// driven in steps of at most max_image_step_m. It picks the camera pair for each step and asks
+// IMG for it; a goal command's pair goes to NAV with the step's first plan request (NAV releases
+// it), any other pair straight back to IMG.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +44,8 @@ class Mobm final : public Object {
   void next_step(Bus& bus);
   void plan(Bus& bus);
   void report(kernel::Report r, Bus& bus);
+  void on_images(const ImageReady& img, Bus& bus);
+  [[nodiscard]] CameraId step_camera(kernel::DrivingMode mode) const;
   Active* find(kernel::CommandId id) noexcept;
 
   ParamSet params_;
@@ -50,6 +54,7 @@ class Mobm final : public Object {
   std::vector<Active> commands_;   // every command the kernel has not completed yet
   std::optional<kernel::CommandId> driving_;  // the mobility command that holds the kernel
   std::uint32_t image_serial_ = 0;
+  std::optional<ImagePair> step_images_;  // this step's pair, on its way to NAV
   bool visodom_noted_ = false;
 };
 

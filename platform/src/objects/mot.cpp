@@ -4,16 +4,44 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mer/platform/flight_software.hpp"
+#include <string>
 
 namespace mer::platform {
+
+std::string_view name(MotRefusal r) noexcept {
+  switch (r) {
+    case MotRefusal::not_drive: return "not_drive";
+    case MotRefusal::no_live_grant: return "no_live_grant";
+    case MotRefusal::stale_grant: return "stale_grant";
+    case MotRefusal::wheels_not_granted: return "wheels_not_granted";
+    case MotRefusal::motor_fault: return "motor_fault";
+  }
+  return "?";
+}
 
 void Mot::receive(const Envelope& e, Bus& bus) {
   if (const auto* hw = std::get_if<HwReadings>(&e.body)) {
     on_readings(hw->frame, bus);
   } else if (const auto* g = std::get_if<MotorGroupCommand>(&e.body)) {
-    on_group(*g);
+    on_group(*g, e.from, bus.now_s());
+  } else if (const auto* issued = std::get_if<GrantIssued>(&e.body)) {
+    if (e.from == ObjectId::krn) grant_ = LiveGrant{issued->serial, issued->kind};
+  } else if (const auto* revoked = std::get_if<GrantRevoked>(&e.body)) {
+    if (e.from == ObjectId::krn && grant_ && grant_->serial == revoked->serial) {
+      grant_.reset();
+      if (active_) hold_all();  // nothing runs past its grant
+    }
   }
+}
+
+std::optional<MotRefusal> Mot::refusal(const MotorGroupCommand& g, ObjectId from) const noexcept {
+  if (from != ObjectId::drive) return MotRefusal::not_drive;
+  if (!grant_) return MotRefusal::no_live_grant;
+  if (g.grant != grant_->serial) return MotRefusal::stale_grant;
+  const bool steering_only = grant_->kind == kernel::PrimitiveKind::steer ||
+                             grant_->kind == kernel::PrimitiveKind::cal_steering;
+  if (steering_only && (g.mask & kWheelMotorMask) != 0) return MotRefusal::wheels_not_granted;
+  return std::nullopt;
 }
 
 void Mot::hold_all() noexcept {
@@ -22,14 +50,22 @@ void Mot::hold_all() noexcept {
   group_ = 0;
 }
 
-void Mot::on_group(const MotorGroupCommand& g) {
+void Mot::on_group(const MotorGroupCommand& g, ObjectId from, double now_s) {
   if (g.stop) {
     hold_all();
+    return;
+  }
+  if (const auto why = refusal(g, from)) {
+    hold_all();
+    log_.add(now_s, MotRefusalLog{from, g.grant, *why});
+    log_.add(now_s, NoteLog{"MOT: group refused (" + std::string(name(*why)) + ") from " +
+                            std::string(name(from)) + ", grant " + std::to_string(g.grant)});
     return;
   }
   free_ = g.free_mask;
   if ((g.mask & status_.fault_bits) != 0) {  // a faulted motor cannot join a group
     hold_all();
+    log_.add(now_, MotRefusalLog{from, g.grant, MotRefusal::motor_fault});
     log_.add(now_, NoteLog{"MOT: group refused, a motor in it has a fault"});
     return;
   }

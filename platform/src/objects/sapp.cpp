@@ -5,6 +5,8 @@
 #include <numbers>
 
 #include "mer/platform/ackermann.hpp"
+#include "mer/platform/math.hpp"
+#include "param_mirror.hpp"
 
 namespace mer::platform {
 
@@ -13,15 +15,44 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 double wrap_pi(double a) noexcept { return std::remainder(a, kTwoPi); }
 }  // namespace
 
-void Sapp::receive(const Envelope& e, Bus& /*bus*/) {
+void Sapp::receive(const Envelope& e, Bus& bus) {
   if (const auto* i = std::get_if<ImuState>(&e.body)) {
     imu_ = *i;
   } else if (const auto* m = std::get_if<MotorStatus>(&e.body)) {
     motors_ = *m;
     have_motors_ = true;
   } else if (const auto* p = std::get_if<ParamChanged>(&e.body)) {
-    (void)params_.set(p->name.data(), p->value);
+    apply_param_change(params_, *p, ObjectId::sapp, log_, bus.now_s());
+  } else if (const auto* g = std::get_if<GrantIssued>(&e.body)) {
+    if (e.from == ObjectId::krn) live_grant_ = g->serial;
+  } else if (const auto* r = std::get_if<GrantRevoked>(&e.body)) {
+    if (e.from == ObjectId::krn && live_grant_ == r->serial) live_grant_.reset();
+  } else if (const auto* c = std::get_if<PoseCorrection>(&e.body)) {
+    on_correction(*c, bus.now_s());
   }
+}
+
+void Sapp::on_correction(const PoseCorrection& c, double t_s) {
+  PoseCorrectionLog entry{c.serial, false, std::nullopt, estimate_.pose, estimate_.pose};
+  const auto finite = [](const kernel::Pose2& p) {
+    return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.heading_rad);
+  };
+  if (live_grant_) {
+    entry.refusal = CorrectionRefusal::primitive_running;
+  } else if (!finite(c.corrects) || !finite(c.corrected) || !std::isfinite(c.t_valid_s)) {
+    entry.refusal = CorrectionRefusal::not_finite;
+  } else {
+    // X_new = X_corrected · X_corrects⁻¹ · X_now: the rover's motion since t_valid is kept.
+    const math::Pose2 now = math::from_kernel(estimate_.pose);
+    const math::Pose2 fixed = math::from_kernel(c.corrected) * math::from_kernel(c.corrects).inverse() * now;
+    const double turn_rad = math::wrap_pi(c.corrected.heading_rad - c.corrects.heading_rad);
+    heading_ += turn_rad;
+    heading_correction_rad_ += turn_rad;
+    estimate_.pose = kernel::Pose2{fixed.translation().x(), fixed.translation().y(), math::wrap_pi(heading_)};
+    entry.applied = true;
+    entry.after = estimate_.pose;
+  }
+  log_.add(t_s, entry);
 }
 
 void Sapp::tick(double t_s, Bus& bus) {
@@ -57,7 +88,7 @@ void Sapp::tick(double t_s, Bus& bus) {
       dheading_odo = *turn;
     }
     const bool gyro = params_.get("sapp.gyro_heading") != 0.0 && imu_.valid;
-    const double new_heading = gyro ? imu_.yaw_rad : heading_ + dheading_odo;
+    const double new_heading = gyro ? imu_.yaw_rad + heading_correction_rad_ : heading_ + dheading_odo;
     const double mid = 0.5 * (heading_ + new_heading);
     const double horizontal = attitude_known_ ? std::cos(imu_.pitch_rad) : 1.0;
     estimate_.pose.x_m += ds * horizontal * std::cos(mid);
@@ -68,8 +99,7 @@ void Sapp::tick(double t_s, Bus& bus) {
     started_ = true;
   }
   estimate_.valid = !imu_lost;
-  bus.post(ObjectId::sapp, ObjectId::drive, estimate_);
-  bus.post(ObjectId::sapp, ObjectId::mobm, estimate_);
+  for (const ObjectId to : {ObjectId::drive, ObjectId::mobm, ObjectId::img}) bus.post(ObjectId::sapp, to, estimate_);
 }
 
 }  // namespace mer::platform

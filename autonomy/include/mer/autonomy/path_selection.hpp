@@ -163,6 +163,8 @@ class LimitCycleCheck {
 
   Status record(double distance_to_goal_m) noexcept;
   void reset() noexcept { count_ = 0; }
+  [[nodiscard]] int steps() const noexcept { return steps_; }
+  [[nodiscard]] double min_progress_m() const noexcept { return min_progress_m_; }
   // Progress over the last `steps` steps; 0 until that many have been recorded.
   double progress_m() const noexcept;
   int recorded() const noexcept { return count_; }

@@ -22,6 +22,7 @@
 #include <span>
 
 #include "mer/kernel/events.hpp"
+#include "mer/platform/checksum.hpp"
 #include "mer/platform/geometry.hpp"
 
 namespace mer::platform {
@@ -43,9 +44,6 @@ struct DriveTables {
 // Bytes of the canonical image: per table, count (4 bytes) then x and y (8 bytes per double).
 inline constexpr std::size_t kTableImageBytes = std::size_t{4} + std::size_t{16} * kMaxTableKnots;
 inline constexpr std::size_t kDriveTablesImageBytes = (kCornerCount + 1) * kTableImageBytes;
-
-// CRC-32 (IEEE) of bytes; crc32 of "123456789" is 0xCBF43926.
-std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept;
 
 // The canonical byte image the checksum covers (every field but `checksum`, little-endian,
 // doubles by their IEEE-754 bit patterns, so any changed bit changes the image).

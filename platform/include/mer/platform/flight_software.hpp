@@ -15,13 +15,15 @@
 //   CMD    the sequencer: one command at a time, the next only after the previous completes;
 //          real-time commands on receipt
 //   ARB, ACM   resource arbitration and activity constraints (what the kernel's limits consult)
-//   IMG    image acquisition (buffer reservations); NAV wraps an autonomy Navigator
+//   IMG    image acquisition through the camera device, into its buffer pool; NAV wraps an
+//          autonomy Navigator
 //
-// Nothing here knows it is simulated: hardware arrives as HardwareFrame, leaves as ActuatorFrame.
+// Nothing here knows it is simulated: hardware arrives as HardwareFrame, leaves as ActuatorFrame;
+// images come from a CameraDevice (camera.hpp).
 //
-//   FlightSoftware fsw(config, navigator);
-//   fsw.load_sequence(uplinks);
-//   for (;;) { actuators = fsw.cycle(t, hardware.exchange(actuators)); t += 0.125; }
+//   auto fsw = FlightSoftware::create(config, navigator, camera);
+//   (*fsw)->load_sequence(uplinks);
+//   for (;;) { actuators = (*fsw)->cycle(t, hardware.exchange(actuators)); t += 0.125; }
 #pragma once
 
 #include <memory>
@@ -35,6 +37,7 @@
 #include <vector>
 
 #include "mer/kernel/kernel.hpp"
+#include "mer/platform/camera.hpp"
 #include "mer/platform/geometry.hpp"
 #include "mer/platform/messages.hpp"
 #include "mer/platform/navigator.hpp"
@@ -55,8 +58,9 @@ struct FswConfig {
 class FlightSoftware {
  public:
   // Errors: the parameters do not make a valid kernel state (names the parameter).
-  static tl::expected<std::unique_ptr<FlightSoftware>, std::string> create(FswConfig config,
-                                                                           Navigator& navigator);
+  // `navigator` and `camera` must outlive the flight software.
+  [[nodiscard]] static tl::expected<std::unique_ptr<FlightSoftware>, std::string> create(
+      FswConfig config, Navigator& navigator, CameraDevice& camera);
   ~FlightSoftware();
   FlightSoftware(const FlightSoftware&) = delete;
   FlightSoftware& operator=(const FlightSoftware&) = delete;

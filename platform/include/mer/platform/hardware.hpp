@@ -24,7 +24,9 @@ namespace mer::platform {
 constexpr std::size_t index(kernel::Motor m) noexcept { return static_cast<std::size_t>(m); }
 
 // The rover's stereo camera pairs (paper §5, Table 3): the mast-mounted NAVCAMs (45° field of
-// view, pointable) and the body-mounted front and rear HAZCAMs (about 120°, fish-eye).
+// view, pointable) and the body-mounted front and rear HAZCAMs (about 120°, fish-eye). The camera
+// device (camera.hpp) is asked for a pair by this id; camera models and mounts (issue 9) are
+// keyed by it too.
 enum class CameraId : std::uint8_t { navcam, front_hazcam, rear_hazcam };
 inline constexpr std::size_t kCameraCount = 3;
 constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_t>(c); }
@@ -69,8 +71,7 @@ struct HardwareFrame {
   double bogie_right_rad = 0.0;
   bool contact_switch = false;         // a body-mounted contact switch is pressed
   bool idd_stowed = true;              // the instrument arm's stow switch
-  bool camera_ok = true;               // the camera electronics answer (IMG can grab images)
-  bool image_checksum_ok = true;       // the last image read out intact
+  // (The cameras are the other half of the boundary: camera.hpp.)
 };
 
 }  // namespace mer::platform

@@ -34,9 +34,11 @@ namespace mer::math {
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
+using Mat2 = Eigen::Matrix2d;
 using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;    // unit quaternion; Quat(w, x, y, z)
 using Pose3 = Eigen::Isometry3d;    // X_AB: rotation R_AB and translation p_AB
+using Pose2 = Eigen::Isometry2d;    // X_AB in the ground plane (the site frame's x, y; heading)
 
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -95,6 +97,18 @@ struct HeadingPitchRoll {
 // The ground-plane pose the kernel reasons in, from a position and an attitude.
 [[nodiscard]] inline kernel::Pose2 to_kernel_pose2(const Vec3& p_WB, const Quat& q_WB) noexcept {
   return kernel::Pose2{p_WB.x(), p_WB.y(), heading_pitch_roll(q_WB).heading_rad};
+}
+
+// The ground-plane pose as an isometry, and back (heading wrapped into [-π, π]).
+[[nodiscard]] inline Pose2 from_kernel(const kernel::Pose2& X) noexcept {
+  Pose2 out = Pose2::Identity();
+  out.linear() = Eigen::Rotation2Dd(X.heading_rad).toRotationMatrix();
+  out.translation() = Vec2{X.x_m, X.y_m};
+  return out;
+}
+[[nodiscard]] inline kernel::Pose2 to_kernel(const Pose2& X) noexcept {
+  const Mat2 R = X.linear();
+  return kernel::Pose2{X.translation().x(), X.translation().y(), std::atan2(R(1, 0), R(0, 0))};
 }
 
 // The point (x, y) of a kernel pose.
