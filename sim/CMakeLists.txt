@@ -29,7 +29,7 @@ target_sources(mer_sim_types INTERFACE FILE_SET HEADERS BASE_DIRS include FILES
   include/mer/sim/input_error.hpp
   include/mer/sim/run_record.hpp)
 target_include_directories(mer_sim_types INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(mer_sim_types INTERFACE mer_kernel)
+target_link_libraries(mer_sim_types INTERFACE mer_kernel mer_platform)
 
 # Terrain: height field, slope, hills, loose soil, Golombek–Rapp rocks.
 mer_sim_library(mer_sim_terrain
@@ -52,6 +52,18 @@ mer_sim_library(mer_sim_physics
           include/mer/sim/rover_model.hpp
   PUBLIC_LIBS mer_sim_terrain mer_platform mer::bullet)
 
+# The simulator layer's parameters (sim.*) and the whole registry: flight tables + these.
+mer_sim_library(mer_sim_params
+  SOURCES src/sim_params.cpp
+  HEADERS include/mer/sim/sim_params.hpp
+  PUBLIC_LIBS mer_platform)
+
+# The simulated camera device below platform/camera.hpp (uniform frames until issue 9's renderer).
+mer_sim_library(mer_sim_camera
+  SOURCES src/sim_camera.cpp
+  HEADERS include/mer/sim/sim_camera.hpp
+  PUBLIC_LIBS mer_platform)
+
 # The strict YAML reader (src/yaml/strict_yaml.hpp: an internal header, so consumers get src/).
 mer_sim_library(mer_sim_yaml
   SOURCES src/yaml/strict_yaml.cpp
@@ -73,7 +85,7 @@ add_custom_command(
 mer_sim_library(mer_sim_scenario
   SOURCES src/scenario.cpp "${_mer_default_scenario_cpp}"
   HEADERS include/mer/sim/scenario.hpp
-  PUBLIC_LIBS mer_sim_types mer_sim_terrain mer_platform mer_kernel
+  PUBLIC_LIBS mer_sim_types mer_sim_terrain mer_sim_params mer_platform mer_kernel
   PRIVATE_LIBS mer_sim_yaml)
 
 # The FCL ground truth (safety oracle): hazard contacts, clearance, keep-outs, tilt (ground_truth.hpp).
@@ -101,7 +113,7 @@ mer_sim_library(mer_sim_outputs
 # kernel, autonomy's navigator) + the fault injector + GroundTruth, stepped at 8 Hz; the run
 # recorder turns the flight software's telemetry log into the RunRecord.
 mer_sim_library(mer_sim_runner
-  SOURCES src/runner.cpp
-  HEADERS include/mer/sim/runner.hpp
-  PUBLIC_LIBS mer_sim_scenario mer_sim_physics mer_sim_truth mer_autonomy mer_platform
-              mer_version)
+  SOURCES src/runner.cpp src/perception_record.cpp
+  HEADERS include/mer/sim/runner.hpp include/mer/sim/perception_record.hpp
+  PUBLIC_LIBS mer_sim_params mer_sim_camera mer_sim_scenario mer_sim_physics mer_sim_truth
+              mer_autonomy mer_platform mer_version)

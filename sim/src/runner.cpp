@@ -13,6 +13,9 @@
 #include "mer/platform/math.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/sim/ground_truth.hpp"
+#include "mer/sim/perception_record.hpp"
+#include "mer/sim/sim_camera.hpp"
+#include "mer/sim/sim_params.hpp"
 #include "mer/sim/sim_hardware.hpp"
 #include "mer/version.hpp"
 
@@ -99,6 +102,15 @@ std::optional<ObjectId> object_named(std::string_view n) {
   return std::nullopt;
 }
 
+std::string_view camera_name(platform::CameraId c) {
+  switch (c) {
+    case platform::CameraId::navcam: return "navcam";
+    case platform::CameraId::front_hazcam: return "front_hazcam";
+    case platform::CameraId::rear_hazcam: return "rear_hazcam";
+  }
+  return "?";
+}
+
 struct ActiveFault {
   FaultSpec spec;
   bool started = false;
@@ -125,35 +137,32 @@ class FaultInjector {
   }
 
   // Everything due at time t (seconds into the sol) with `steps` primitives admitted so far.
-  void apply(double t, std::uint32_t steps, SimHardware& hw, platform::FlightSoftware& fsw,
-             platform::HardwareFrame* frame, std::vector<std::string>& messages) {
+  void apply(double t, std::uint32_t steps, SimHardware& hw, SimCameraDevice& camera,
+             platform::FlightSoftware& fsw, std::vector<std::string>& messages) {
     for (ActiveFault& a : faults_) {
       if (!a.started) {
         const bool due = a.spec.at_s ? t + 1e-9 >= *a.spec.at_s : (a.spec.at_step && steps >= *a.spec.at_step);
         if (!due) continue;
         a.started = true;
         a.start_s = t;
-        set(a.spec, true, hw, fsw);
+        set(a.spec, true, hw, camera, fsw);
         char line[160];
         std::snprintf(line, sizeof line, "t=%.3f s: fault injected: %s%s%s", t, std::string(name(a.spec.kind)).c_str(),
                       a.spec.target.empty() ? "" : " on ", a.spec.target.c_str());
         messages.emplace_back(line);
       } else if (!a.ended && a.spec.duration_s && t + 1e-9 >= a.start_s + *a.spec.duration_s) {
         a.ended = true;
-        set(a.spec, false, hw, fsw);
+        set(a.spec, false, hw, camera, fsw);
         char line[160];
         std::snprintf(line, sizeof line, "t=%.3f s: fault cleared: %s", t, std::string(name(a.spec.kind)).c_str());
         messages.emplace_back(line);
-      }
-      if (frame != nullptr && a.started && !a.ended) {
-        if (a.spec.kind == FaultKind::camera_fail) frame->camera_ok = false;
-        if (a.spec.kind == FaultKind::image_corrupt) frame->image_checksum_ok = false;
       }
     }
   }
 
  private:
-  static void set(const FaultSpec& f, bool on, SimHardware& hw, platform::FlightSoftware& fsw) {
+  static void set(const FaultSpec& f, bool on, SimHardware& hw, SimCameraDevice& camera,
+                  platform::FlightSoftware& fsw) {
     DeviceFaults& d = hw.faults();
     const std::size_t motor = motor_index(f.target).value_or(0);
     switch (f.kind) {
@@ -163,13 +172,18 @@ class FaultInjector {
       case FaultKind::pot_bad: d.pot_bad = on; break;
       case FaultKind::imu_dropout: d.imu_dropout = on; break;
       case FaultKind::imu_bias:  // magnitude: deg/s on the yaw axis (default 0.5)
-        d.gyro_bias_rps[2] = on ? math::deg_to_rad(f.magnitude.value_or(0.5)) : 0.0;
+        d.gyro_bias_rad_per_s[2] = on ? math::deg_to_rad(f.magnitude.value_or(0.5)) : 0.0;
         break;
       case FaultKind::imu_spike:  // magnitude: deg of roll rate integrated over one cycle (45)
-        if (on) d.gyro_bias_rps[0] = math::deg_to_rad(f.magnitude.value_or(45.0)) / platform::kCycle_s;
+        if (on) d.gyro_bias_rad_per_s[0] = math::deg_to_rad(f.magnitude.value_or(45.0)) / platform::kCycle_s;
         break;
-      case FaultKind::camera_fail:
-      case FaultKind::image_corrupt: break;  // applied to each frame while active
+      case FaultKind::camera_fail:  // the named camera (navcam, front_hazcam, rear_hazcam; all if none)
+      case FaultKind::image_corrupt:
+        for (std::size_t c = 0; c < platform::kCameraCount; ++c) {
+          if (!f.target.empty() && f.target != camera_name(static_cast<platform::CameraId>(c))) continue;
+          (f.kind == FaultKind::camera_fail ? camera.faults().no_response : camera.faults().corrupt)[c] = on;
+        }
+        break;
       case FaultKind::tables_corrupt:
         if (on) fsw.corrupt_drive_tables();
         break;
@@ -199,7 +213,7 @@ class FaultInjector {
   void after_cycle(SimHardware& hw) {
     for (ActiveFault& a : faults_) {
       if (a.spec.kind == FaultKind::imu_spike && a.started && !a.ended) {
-        hw.faults().gyro_bias_rps[0] = 0.0;
+        hw.faults().gyro_bias_rad_per_s[0] = 0.0;
         a.ended = true;
       }
     }
@@ -296,15 +310,15 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   const ProfileName profile = options.profile.value_or(scenario.profile);
 
   // Parameters: the profile, then the scenario's overrides, then --param.
-  platform::ParamSet params = platform::ParamSet::for_profile(to_platform(profile));
+  platform::ParamSet params = params_for(to_platform(profile));
   for (const ParamOverride& p : scenario.params) {
     if (auto err = params.set(p.name, p.value)) {
-      return tl::unexpected(RunError{RunErrorKind::bad_parameter, scenario.file, p.line, *err});
+      return tl::unexpected(RunError{RunErrorKind::bad_parameter, scenario.file, p.line, err->message});
     }
   }
   for (const auto& [n, v] : options.params) {
     if (auto err = params.set(n, v)) {
-      return tl::unexpected(RunError{RunErrorKind::bad_parameter, "", 0, "--param: " + *err});
+      return tl::unexpected(RunError{RunErrorKind::bad_parameter, "", 0, "--param: " + err->message});
     }
   }
   for (const FaultSpec& f : scenario.faults) {
@@ -354,12 +368,13 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
 
   // The flight software.
   autonomy::WaypointNavigator navigator(params);
+  SimCameraDevice camera;
   platform::FswConfig config;
   config.params = params;
   config.start_pose = {scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad};
   config.sol_start_ms = scenario.sol.start_ms;
   config.tod_limit_ms = scenario.sol.tod_limit_ms;
-  auto fsw_or = platform::FlightSoftware::create(config, navigator);
+  auto fsw_or = platform::FlightSoftware::create(config, navigator, camera);
   if (!fsw_or) {
     return tl::unexpected(RunError{RunErrorKind::bad_flight_software_config, "", 0, fsw_or.error()});
   }
@@ -393,13 +408,17 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   rec.terrain.rocks_total = result.terrain.rocks().size();
   rec.terrain.rocks_by_min_diameter = count_rocks_by_min_diameter(result.terrain.rocks());
   for (std::size_t i = 0; i < scenario.sequence.size(); ++i) {
-    rec.commands.push_back(CommandRecord{static_cast<int>(i), scenario.sequence[i].kind(),
-                                         CommandOutcome::not_run, {}, {}, 0.0, 0.0, false});
+    CommandRecord c;
+    c.index = static_cast<int>(i);
+    c.cmd = scenario.sequence[i].kind();
+    rec.commands.push_back(c);
   }
   for (std::size_t i = 0; i < scenario.realtime.size(); ++i) {
-    rec.commands.push_back(CommandRecord{static_cast<int>(scenario.sequence.size() + i),
-                                         scenario.realtime[i].command.kind(), CommandOutcome::not_run,
-                                         {}, {}, 0.0, 0.0, true});
+    CommandRecord c;
+    c.index = static_cast<int>(scenario.sequence.size() + i);
+    c.cmd = scenario.realtime[i].command.kind();
+    c.realtime = true;
+    rec.commands.push_back(c);
   }
   std::map<kernel::CommandId, std::uint32_t> id_to_index;
   std::vector<bool> started(rec.commands.size(), false);
@@ -426,7 +445,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   std::uint32_t admitted_steps = 0;
   while (true) {
     // 1. faults and real-time commands due now.
-    injector.apply(t, admitted_steps, **hw, fsw, nullptr, rec.messages);
+    injector.apply(t, admitted_steps, **hw, camera, fsw, rec.messages);
     for (Realtime& r : realtime) {
       if (!r.sent && t + 1e-9 >= r.at_s) {
         for (const auto& u : r.uplinks) fsw.uplink_realtime(u);
@@ -439,7 +458,6 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     physics_wall += seconds_since(c0);
     physics_steps += static_cast<std::uint64_t>(std::llround(steps_per_cycle));
     injector.after_cycle(**hw);
-    injector.apply(t, admitted_steps, **hw, fsw, &frame, rec.messages);  // frame-level faults
     t += platform::kCycle_s;
     // 3. the flight software.
     c0 = Clock::now();
@@ -454,6 +472,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     last_truth = now;
 
     for (const platform::LogEntry& e : fsw.drain_log()) {
+      if (record_perception(e, rec)) continue;  // goodness map, visodom (perception_record.hpp)
       const double ts = e.t_s;
       if (const auto* a = std::get_if<kernel::Action>(&e.body)) {
         if (const auto* admit = std::get_if<kernel::AdmitMotion>(a)) {
@@ -504,6 +523,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
           c.outcome = to_command_outcome(cd->outcome);
           if (cd->fault) c.fault = *cd->fault;
           if (cd->veto) c.veto = *cd->veto;
+          if (cd->param_error) c.param_error = *cd->param_error;  // SET_PARAM refused
         }
         completed[cd->index] = true;
       } else if (const auto* pe = std::get_if<platform::PrimitiveEndLog>(&e.body)) {

@@ -17,6 +17,7 @@
 #include "mer/platform/math.hpp"
 #include "mer/platform/messages.hpp"
 #include "mer/platform/registry.hpp"
+#include "mer/sim/sim_params.hpp"
 #include "yaml/strict_yaml.hpp"
 
 namespace mer::sim {
@@ -119,10 +120,22 @@ kernel::DrivingMode mode_value(const Value& v, std::string_view cmd,
   return mode;
 }
 
+InputErrorKind input_error_kind(platform::ParamErrorKind k) {
+  switch (k) {
+    case platform::ParamErrorKind::unknown_name: return Kind::unknown_name;
+    case platform::ParamErrorKind::not_finite: return Kind::non_finite;
+    case platform::ParamErrorKind::out_of_range: return Kind::out_of_range;
+    case platform::ParamErrorKind::not_integral:
+    case platform::ParamErrorKind::not_a_flag: return Kind::wrong_type;
+    case platform::ParamErrorKind::fixed_for_the_sol: return Kind::not_allowed;
+  }
+  return Kind::out_of_range;
+}
+
 // A parameter override `name: value`, checked against the registry for the profile.
 double param_value(const Value& name_value, const Value& value, platform::ParamSet& params) {
   const std::string param = name_value.string();
-  if (platform::find_param(param) == nullptr) {
+  if (param_registry().find(param) == nullptr) {
     name_value.fail(Kind::unknown_name,
                     "unknown parameter " + excerpt(param) + " (see `rover params` for the list)");
   }
@@ -133,7 +146,7 @@ double param_value(const Value& name_value, const Value& value, platform::ParamS
   } else {
     v = value.finite();
   }
-  if (auto err = params.set(param, v)) value.fail(Kind::out_of_range, *err);
+  if (auto err = params.set(param, v)) value.fail(input_error_kind(err->kind), err->message);
   return v;
 }
 
@@ -154,7 +167,7 @@ Disc disc(const Mapping& m, std::initializer_list<std::string_view> extra = {}) 
 // ---- the schema ------------------------------------------------------------------------------
 
 struct Loader {
-  platform::ParamSet params = platform::ParamSet::for_profile(platform::Profile::spirit);
+  platform::ParamSet params = params_for(platform::Profile::spirit);
   ProfileName profile = ProfileName::spirit;
   Scenario out;
 
@@ -173,7 +186,7 @@ struct Loader {
       });
     }
     out.profile = profile;
-    params = platform::ParamSet::for_profile(to_platform(profile));
+    params = params_for(to_platform(profile));
     if (const auto v = top.get("params")) load_params(v->mapping());
     if (const auto v = top.get("rover")) load_rover(v->mapping());
     load_terrain(top.require("terrain").mapping(), top.key_line("rover"));
@@ -442,7 +455,7 @@ struct Loader {
         const Value name_value = f.require("name");
         s.name = name_value.string();
         // Checked against the profile's ranges, independently of earlier overrides.
-        platform::ParamSet scratch = platform::ParamSet::for_profile(to_platform(profile));
+        platform::ParamSet scratch = params_for(to_platform(profile));
         s.value = param_value(name_value, f.require("value"), scratch);
         c.body = s;
         break;

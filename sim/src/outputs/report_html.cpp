@@ -112,7 +112,7 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
     h += "<tr>" +
          td(std::to_string(c.index) + " " + std::string(name(c.cmd)) + (c.realtime ? " (realtime)" : "")) +
          (bad ? "<td class=\"bad\">" + html_escape(outcome) + "</td>" : td(outcome)) +
-         td(c.fault ? kernel::name(*c.fault) : "") + td(c.veto ? kernel::name(*c.veto) : "") +
+         td(c.fault ? kernel::name(*c.fault) : "") + td(veto_name(c).value_or("")) +
          tdn(num(c.start_s, 2)) +
          tdn(num(c.end_s, 2)) + "</tr>\n";
   }

@@ -26,6 +26,9 @@ template <typename T>
 Json optional_name(const std::optional<T>& v) {
   return v ? Json(std::string(name(*v))) : Json(nullptr);
 }
+Json optional_name(const std::optional<std::string_view>& v) {
+  return v ? Json(std::string(*v)) : Json(nullptr);
+}
 
 Json pose(const Pose6& p) {
   return Json{{"x", number(p.x_m)},
@@ -50,7 +53,7 @@ Json document(const RunRecord& run, bool with_timing) {
                             {"cmd", std::string(name(c.cmd))},
                             {"outcome", std::string(name(c.outcome))},
                             {"fault", optional_name(c.fault)},
-                            {"veto", optional_name(c.veto)},
+                            {"veto", optional_name(veto_name(c))},
                             {"start_s", number(c.start_s)},
                             {"end_s", number(c.end_s)},
                             {"realtime", c.realtime}});

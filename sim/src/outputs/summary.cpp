@@ -23,7 +23,7 @@ std::string summary_text(const RunRecord& run) {
     line += name(c.outcome);
     // (Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on "text" + std::string here.)
     if (c.fault) line.append(" ").append(kernel::name(*c.fault));
-    if (c.veto) line.append(" veto ").append(kernel::name(*c.veto));
+    if (const auto veto = veto_name(c)) line.append(" veto ").append(*veto);
     line += "  " + fixed(c.start_s, 1, "?") + "-" + fixed(c.end_s, 1, "?") + " s";
     s += line + "\n";
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -18,6 +19,14 @@ namespace mer::sim {
   for (const auto& [reason, count] : kernel.vetoed) out.emplace_back(kernel::name(reason), count);
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// Why a command was vetoed, as the writers spell it: the kernel's reason, or CMD's refusal of a
+// SET_PARAM (platform::ParamErrorKind); nullopt when neither.
+[[nodiscard]] inline std::optional<std::string_view> veto_name(const CommandRecord& c) {
+  if (c.veto) return kernel::name(*c.veto);
+  if (c.param_error) return platform::name(*c.param_error);
+  return std::nullopt;
 }
 
 [[nodiscard]] inline std::uint64_t total_vetoes(const KernelRecord& kernel) {

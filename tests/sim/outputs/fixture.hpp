@@ -58,13 +58,13 @@ inline RunRecord make_record(const Terrain& terrain) {
   r.profile = ProfileName::spirit;
   r.version = "0.1.0";
   r.commands = {
-      {0, CommandKind::arc, CommandOutcome::success, std::nullopt, std::nullopt, 0.0, 5.5, false},
+      {0, CommandKind::arc, CommandOutcome::success, std::nullopt, std::nullopt, 0.0, 5.5, false, {}},
       {1, CommandKind::go_to_waypoint, CommandOutcome::motion_error, kernel::FaultType::TILT,
-       std::nullopt, 5.5, 12.375, false},
+       std::nullopt, 5.5, 12.375, false, {}},
       {2, CommandKind::turn_in_place, CommandOutcome::vetoed, std::nullopt,
-       kernel::VetoReason::keepout, 12.375, 12.375, false},
+       kernel::VetoReason::keepout, 12.375, 12.375, false, {}},
       {3, CommandKind::stop_driving, CommandOutcome::success, std::nullopt, std::nullopt, 12.4,
-       12.5, true},
+       12.5, true, {}},
   };
   r.drive.odometry_distance_m = 12.25;
   r.drive.true_distance_m = 11.88;

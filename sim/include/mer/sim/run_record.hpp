@@ -18,6 +18,7 @@
 #include "mer/kernel/faults.hpp"
 #include "mer/kernel/state.hpp"
 #include "mer/kernel/types.hpp"
+#include "mer/platform/registry.hpp"
 #include "mer/sim/types.hpp"
 
 namespace mer::sim {
@@ -41,6 +42,7 @@ struct CommandRecord {
   double start_s = 0.0;                // seconds after the sol's start; not_run: 0
   double end_s = 0.0;
   bool realtime = false;
+  std::optional<platform::ParamErrorKind> param_error;  // SET_PARAM refused by CMD (vetoed): why
 };
 
 struct FaultRecord {
