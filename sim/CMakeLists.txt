@@ -113,7 +113,10 @@ mer_sim_library(mer_sim_outputs
 # kernel, autonomy's navigator) + the fault injector + GroundTruth, stepped at 8 Hz; the run
 # recorder turns the flight software's telemetry log into the RunRecord.
 mer_sim_library(mer_sim_runner
-  SOURCES src/runner.cpp src/perception_record.cpp
-  HEADERS include/mer/sim/runner.hpp include/mer/sim/perception_record.hpp
+  SOURCES src/runner.cpp src/uplinks.cpp src/fault_injector.cpp src/run_recorder.cpp
+          src/perception_record.cpp src/expectation.cpp
+  HEADERS include/mer/sim/runner.hpp include/mer/sim/uplinks.hpp
+          include/mer/sim/fault_injector.hpp include/mer/sim/run_recorder.hpp
+          include/mer/sim/perception_record.hpp include/mer/sim/expectation.hpp
   PUBLIC_LIBS mer_sim_params mer_sim_camera mer_sim_scenario mer_sim_physics mer_sim_truth
               mer_autonomy mer_platform mer_version)

@@ -7,6 +7,9 @@ mer_add_gtest(scenario_load_test LABELS scenario unit
 target_compile_definitions(scenario_load_test PRIVATE
   MER_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# The generic strict YAML reader alone (an internal header of sim/src).
+mer_add_gtest(strict_yaml_test LABELS scenario unit SOURCES strict_yaml_test.cpp LIBS mer_sim_yaml)
+
 mer_add_gtest(scenario_property_test LABELS scenario property
   SOURCES scenario_property_test.cpp
   LIBS mer_sim_scenario rapidcheck_gtest)

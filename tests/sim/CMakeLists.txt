@@ -14,3 +14,12 @@ mer_add_gtest(sim_outputs_test LABELS sim
 target_include_directories(sim_outputs_test PRIVATE "${PROJECT_SOURCE_DIR}/sim/src")
 target_compile_definitions(sim_outputs_test PRIVATE
   MER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outputs/golden")
+
+# The fault injector alone, against a recording sink (no simulator, no flight software).
+mer_add_gtest(sim_fault_injector_test LABELS sim unit SOURCES fault_injector_test.cpp LIBS mer_sim_runner)
+# The run recorder alone: a scripted telemetry log (grants minted by the real kernel through the
+# kernel tests' harness) gives the expected record.
+mer_add_gtest(sim_run_recorder_test LABELS sim unit SOURCES run_recorder_test.cpp
+  LIBS mer_sim_runner mer_kernel_test_support)
+# The shared world index (terrain tiles, rock grid, grid walks) against brute force.
+mer_add_gtest(sim_world_index_test LABELS sim unit SOURCES world_index_test.cpp LIBS mer_sim_world)

@@ -255,7 +255,7 @@ std::vector<Value> Value::list() const {
   for (std::size_t i = 0; i < node_.size(); ++i) {
     Value item(node_[i], index(path_, i));
     // An empty item ("- " alone) is marked at the next token; the list's own line is nearer.
-    if (item.node().IsNull()) item.fail(InputErrorKind::empty_value, "is an empty item");
+    if (item.node().IsNull()) fail_at(InputErrorKind::empty_value, line(), item.path(), "is an empty item");
     items.push_back(std::move(item));
   }
   return items;

@@ -1,6 +1,7 @@
 // runner.hpp — one simulated sol: the scenario's terrain, the Bullet rover, the flight software
-// (platform objects + the safety kernel + autonomy's path selection), the fault injector and the
-// FCL ground truth, stepped together at 8 Hz; the result is a RunRecord (outputs.hpp writes it).
+// (platform objects + the safety kernel + autonomy's path selection), the fault injector
+// (fault_injector.hpp) and the FCL ground truth (ground_truth.hpp), stepped together at 8 Hz; the
+// run recorder (run_recorder.hpp) makes the RunRecord, which outputs.hpp writes.
 //
 // The loop, per 8 Hz cycle (t → t + 0.125 s):
 //   1. the fault injector applies what is due (device faults, resources, bus routes, tables);
@@ -26,6 +27,7 @@
 
 #include <tl/expected.hpp>
 
+#include "mer/sim/expectation.hpp"
 #include "mer/sim/run_record.hpp"
 #include "mer/sim/scenario.hpp"
 #include "mer/sim/terrain.hpp"
@@ -45,7 +47,7 @@ struct RunOptions {
 // when the scenario holds it), and a one-line message.
 enum class RunErrorKind : std::uint8_t {
   bad_parameter,    // a scenario `params:` entry or a --param refused by the registry
-  bad_fault_route,  // a message_loss / message_delay route that is not FROM->TO of bus objects
+  unsupported_fault,  // a fault the injector cannot apply (fault_injector.hpp unsupported())
   bad_terrain,      // the terrain cannot be generated from the spec
   bad_time_step,    // sim.dt_s does not divide the 8 Hz cycle
   bad_flight_software_config,  // the parameters do not make a valid flight software
@@ -76,8 +78,5 @@ struct RunResult {
 [[nodiscard]] tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario,
                                                             const RunOptions& options);
 
-// The expectation check alone (exposed for tests): every way `record` misses `expect`.
-[[nodiscard]] std::vector<std::string> check_expectation(const Expectation& expect,
-                                                         const RunRecord& record);
 
 }  // namespace mer::sim
