@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "mer/kernel/kernel.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::rover {
 
@@ -19,7 +20,6 @@ namespace {
 
 using namespace mer::kernel;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint32_t kCycleMs = 125;  // 8 Hz
 
 std::string describe(const Primitive& p) {
@@ -29,7 +29,7 @@ std::string describe(const Primitive& p) {
       std::snprintf(buf.data(), buf.size(), "ARC k=%.3f/m L=%.2fm", p.curvature_per_m, p.length_m);
       return buf.data();
     case PrimitiveKind::turn_in_place:
-      std::snprintf(buf.data(), buf.size(), "TURN %.1fdeg", p.turn_rad * 180.0 / kPi);
+      std::snprintf(buf.data(), buf.size(), "TURN %.1fdeg", math::rad_to_deg(p.turn_rad));
       return buf.data();
     case PrimitiveKind::steer: return "STEER";
     case PrimitiveKind::cal_steering: return "CAL_STEERING";
@@ -118,8 +118,7 @@ class Demo {
 
   SensorSample make_sample(double tilt_deg) const {
     SensorSample x;
-    const double half = tilt_deg * kPi / 360.0;
-    x.q_SB = Quaternion{std::cos(half), 0.0, std::sin(half), 0.0};
+    x.q_SB = math::to_kernel(math::from_heading_pitch_roll(0.0, math::deg_to_rad(tilt_deg), 0.0));
     x.current_a.fill(0.8);
     x.pose = pose_;
     return x;

@@ -1,6 +1,8 @@
 // terrain.cpp — see mer/sim/terrain.hpp for the model, the frame and the determinism contract.
 #include "mer/sim/terrain.hpp"
 
+#include "mer/platform/math.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -37,7 +39,7 @@ bool finite_point(double x_m, double y_m) { return std::isfinite(x_m) && std::is
 // The integrand of N in t = ln s: n(s) * s = 4 k q exp(-q s) / (pi s).
 double log_integrand(const GolombekRapp& model, double t) {
   const double s = std::exp(t);
-  return 4.0 * model.k * model.q_per_m * std::exp(-model.q_per_m * s) / (std::numbers::pi * s);
+  return 4.0 * model.k * model.q_per_m * std::exp(-model.q_per_m * s) / (math::kPi * s);
 }
 
 double integrate_log(const GolombekRapp& model, double d_low_m, double d_high_m, int intervals) {
@@ -84,7 +86,7 @@ double hill_height(const Hill& hill, double x_m, double y_m) {
   if (r >= hill.radius_m) {
     return 0.0;
   }
-  return hill.height_m * 0.5 * (1.0 + std::cos(std::numbers::pi * r / hill.radius_m));
+  return hill.height_m * 0.5 * (1.0 + std::cos(math::kPi * r / hill.radius_m));
 }
 
 std::size_t points_along(double size_m, double resolution_m) {
@@ -135,7 +137,7 @@ double GolombekRapp::number_density(double d_m) const {
   if (k == 0.0 || d_m < d_min_m || d_m > d_max_m) {
     return 0.0;
   }
-  return 4.0 * k * q_per_m * std::exp(-q_per_m * d_m) / (std::numbers::pi * d_m * d_m);
+  return 4.0 * k * q_per_m * std::exp(-q_per_m * d_m) / (math::kPi * d_m * d_m);
 }
 
 double GolombekRapp::expected_count_at_least(double d_m) const {
@@ -285,8 +287,8 @@ tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, st
   terrain.points_y_ = points_along(spec.size_y_m, spec.resolution_m);
   terrain.heights_m_.assign(terrain.points_x_ * terrain.points_y_, 0.0);
 
-  const double tan_slope = std::tan(spec.slope_deg * std::numbers::pi / 180.0);
-  const double direction_rad = spec.slope_direction_deg * std::numbers::pi / 180.0;
+  const double tan_slope = std::tan(math::deg_to_rad(spec.slope_deg));
+  const double direction_rad = math::deg_to_rad(spec.slope_direction_deg);
   const double rise_x = tan_slope * std::cos(direction_rad);
   const double rise_y = tan_slope * std::sin(direction_rad);
   for (std::size_t iy = 0; iy < terrain.points_y_; ++iy) {

@@ -7,13 +7,14 @@
 #include <string>
 
 #include "mer/sim/outputs.hpp"
+#include "mer/platform/math.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
 
 namespace mer::sim {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = math::deg_to_rad(1.0);
 
 RunResult run_text(const std::string& yaml) {
   auto s = parse_scenario(yaml, "<test>");

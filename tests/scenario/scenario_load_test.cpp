@@ -3,6 +3,7 @@
 // test per class of malformed input, asserting the exact 1-based line and the key phrase of the
 // message (and the key path, where there is one).
 #include "mer/sim/scenario.hpp"
+#include "mer/platform/math.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +24,7 @@ using mer::sim::parse_scenario;
 using mer::sim::Scenario;
 using mer::sim::ScenarioError;
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = mer::math::kPi;
 
 // A valid scenario whose lines are numbered; tests replace or append lines.
 //   1 name, 2 seed, 3 terrain, 4 size_m, 5 rover, 6 sol, 7 sequence, 8 first command

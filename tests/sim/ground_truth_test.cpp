@@ -24,12 +24,13 @@
 #include <gtest/gtest.h>
 
 #include "mer/sim/rock_shape.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::sim {
 namespace {
 
 constexpr double kMargin_m = 0.01;
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = math::deg_to_rad(1.0);
 
 Terrain flat_terrain(std::vector<Rock> rocks, double size_m = 10.0) {
   TerrainSpec spec;
@@ -501,7 +502,7 @@ TEST(GroundTruth, CollideVerdictEqualsABruteForceOverEveryRockAndTheWholeMesh) {
       const double a = steer_of_wheel[w] >= 0 ? steer[static_cast<std::size_t>(steer_of_wheel[w])] : 0.0;
       fcl::Transform3d tf = fcl::Transform3d::Identity();
       tf.linear() = r * Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                    Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+                    Eigen::AngleAxisd(math::kHalfPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
       tf.translation() = Eigen::Vector3d(s.wheel_centre_W[w][0], s.wheel_centre_W[w][1], s.wheel_centre_W[w][2]);
       for (std::size_t k = 0; k < hulls.size(); ++k) {
         if (terrain.rocks()[k].height_m > model.step_limit_m && hits(wheel, tf, *hulls[k])) {

@@ -8,16 +8,16 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <string>
 
+#include "mer/platform/math.hpp"
 #include "mer/sim/run_record.hpp"
 #include "mer/sim/terrain.hpp"
 
 namespace mer::sim::test {
 
-inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kPi = math::kPi;
 inline constexpr int kRows = 100;
 
 // Telemetry: the rover goes from (2, 0) towards +x at 0.12 m per row; the estimate runs 1 m to

@@ -71,7 +71,7 @@ TEST_F(OutputsTest, ReportJsonHasEverySpecFieldInOrderWithTypesAndValues) {
               (std::vector<std::string>{"x", "y", "z", "heading_deg", "roll_deg", "pitch_deg"}));
   }
   EXPECT_DOUBLE_EQ(d["final_pose_estimated"]["heading_deg"].get<double>(), 45.0);
-  EXPECT_NEAR(d["final_pose_true"]["roll_deg"].get<double>(), 0.99 * 180.0 / kPi, 1e-12);
+  EXPECT_NEAR(d["final_pose_true"]["roll_deg"].get<double>(), math::rad_to_deg(0.99), 1e-12);
   EXPECT_NEAR(d["final_pose_true"]["x"].get<double>(), 2.0 + 0.12 * 99, 1e-12);
 
   const auto& k = j["kernel"];
