@@ -9,17 +9,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+#include "mer/platform/math.hpp"
 
 namespace mer::autonomy {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kHalfPi = 0.5 * std::numbers::pi;
-constexpr double kQuarterPi = 0.25 * std::numbers::pi;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+using math::kHalfPi;
+using math::kPi;
+using math::kTwoPi;
+constexpr double kQuarterPi = 0.5 * math::kHalfPi;  // the 45° of the κ* blend
 
 bool finite(double v) noexcept { return std::isfinite(v); }
 
@@ -178,7 +177,7 @@ tl::expected<PathChoice, PathError> select_path(const PathQuery& query,
         break;
       case CandidateKind::point_turn: {
         const double residual_deg =
-            std::abs(std::remainder(bearing - c.primitive.turn_rad, kTwoPi)) * kDegPerRad;
+            math::rad_to_deg(std::abs(math::wrap_pi(bearing - c.primitive.turn_rad)));
         vote = turn_share * gaussian(residual_deg, p.point_turn_sigma_deg);
         break;
       }

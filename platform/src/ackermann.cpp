@@ -3,12 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "mer/platform/math.hpp"
 
 namespace mer::platform {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using math::kTwoPi;
 
 bool finite(double value) noexcept { return std::isfinite(value); }
 
@@ -162,7 +163,7 @@ tl::expected<double, KinematicsError> curvature_from_steering(const MobilityGeom
   double numerator = 0.0;
   double denominator = 0.0;
   for (std::size_t c = 0; c < kCornerCount; ++c) {
-    if (std::abs(steer_rad[c]) >= std::numbers::pi / 2.0) {
+    if (std::abs(steer_rad[c]) >= math::kHalfPi) {
       return tl::unexpected(KinematicsError::steering_out_of_range);
     }
     const WheelMount& mount = geometry.mount(static_cast<Corner>(c));

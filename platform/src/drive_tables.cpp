@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <numbers>
 
 #include "mer/platform/ackermann.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::platform {
 namespace {
@@ -108,10 +108,9 @@ DriveTables make_default_tables(const MobilityGeometry& geometry) noexcept {
       tables.steer_vs_curvature[c].y[k] = plan ? plan->steer_rad[c] : 0.0;
     }
   }
-  constexpr double kDeg = std::numbers::pi / 180.0;
   LookupTable& slip = tables.slip_vs_tilt;
   slip.count = 4;
-  slip.x = {0.0, 10.0 * kDeg, 20.0 * kDeg, 30.0 * kDeg};
+  slip.x = {0.0, math::deg_to_rad(10.0), math::deg_to_rad(20.0), math::deg_to_rad(30.0)};
   slip.y = {0.0, 0.02, 0.08, 0.2};
   seal(tables);
   return tables;

@@ -8,11 +8,11 @@
 
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <ostream>
 #include <vector>
 
 #include "mer/autonomy/path_selection.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::autonomy {
 
@@ -25,7 +25,7 @@ void showValue(const NavParams& p, std::ostream& os) {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using math::kPi;
 
 NavParams defaults() {
   return NavParams::from(platform::ParamSet::for_profile(platform::Profile::spirit));

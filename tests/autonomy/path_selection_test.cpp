@@ -1,17 +1,16 @@
 // Path selection (paper §5): the candidate table, the waypoint votes in the paper's situations,
 // obstacle-vote merging, errors, the Limit Cycle Check and goal_reached.
 #include "mer/autonomy/path_selection.hpp"
+#include "mer/platform/math.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 namespace mer::autonomy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 NavParams defaults() {
   return NavParams::from(platform::ParamSet::for_profile(platform::Profile::spirit));
@@ -60,7 +59,7 @@ TEST(Candidates, PointTurnsAreEvenlySpacedExcludingZero) {
   for (int j = 0; j < p.point_turns; ++j) {
     const Candidate c = candidate(p, p.arc_count + j);
     ASSERT_EQ(c.kind, CandidateKind::point_turn);
-    turns_deg.push_back(c.primitive.turn_rad / kDeg);
+    turns_deg.push_back(math::rad_to_deg(c.primitive.turn_rad));
   }
   const double delta = 360.0 / 17.0;
   EXPECT_NEAR(turns_deg.front(), -8 * delta, 1e-9);
@@ -72,8 +71,8 @@ TEST(Candidates, PointTurnsAreEvenlySpacedExcludingZero) {
   }
   NavParams odd = p;
   odd.point_turns = 15;  // 22.5° apart: the last is exactly +180°
-  EXPECT_EQ(candidate(odd, odd.arc_count + 14).primitive.turn_rad, std::numbers::pi);
-  EXPECT_NEAR(candidate(odd, odd.arc_count).primitive.turn_rad / kDeg, -157.5, 1e-9);
+  EXPECT_EQ(candidate(odd, odd.arc_count + 14).primitive.turn_rad, math::kPi);
+  EXPECT_NEAR(math::rad_to_deg(candidate(odd, odd.arc_count).primitive.turn_rad), -157.5, 1e-9);
 }
 
 TEST(Candidates, BackupsAreTheTightestArcsBackwards) {
@@ -127,7 +126,7 @@ TEST(SelectPath, GoalAheadLeftTakesTheArcThroughTheGoal) {
 TEST(SelectPath, GoalBehindTurnsInPlaceTowardIt) {
   const PathChoice c = choose(-10.0, 0.5);  // bearing 177.1°
   ASSERT_EQ(c.primitive.kind, kernel::PrimitiveKind::turn_in_place);
-  EXPECT_NEAR(c.primitive.turn_rad / kDeg, 8 * 360.0 / 17.0, 1e-9);  // 169.4°, the nearest turn
+  EXPECT_NEAR(math::rad_to_deg(c.primitive.turn_rad), 8 * 360.0 / 17.0, 1e-9);  // 169.4°, the nearest turn
   EXPECT_FALSE(c.backup);
   const PathChoice right = choose(-10.0, -0.5);
   EXPECT_EQ(right.primitive.turn_rad, -c.primitive.turn_rad);
@@ -146,18 +145,18 @@ TEST(SelectPath, GoalBehindWithoutPointTurnsTurnsAroundOnTheTightestArc) {
 TEST(SelectPath, ArcsAndPointTurnsSplitAtTheRoversBeam) {
   // 80° off: the arc wins; 100° off: the point turn wins (cos²(β/2) vs sin²(β/2)).
   const double d = 10.0;
-  const PathChoice ahead = choose(d * std::cos(80 * kDeg), d * std::sin(80 * kDeg));
+  const PathChoice ahead = choose(d * std::cos(math::deg_to_rad(80.0)), d * std::sin(math::deg_to_rad(80.0)));
   EXPECT_EQ(ahead.primitive.kind, kernel::PrimitiveKind::arc);
-  const PathChoice behind = choose(d * std::cos(100 * kDeg), d * std::sin(100 * kDeg));
+  const PathChoice behind = choose(d * std::cos(math::deg_to_rad(100.0)), d * std::sin(math::deg_to_rad(100.0)));
   EXPECT_EQ(behind.primitive.kind, kernel::PrimitiveKind::turn_in_place);
-  EXPECT_NEAR(behind.primitive.turn_rad / kDeg, 5 * 360.0 / 17.0, 1e-9);  // 105.9°
+  EXPECT_NEAR(math::rad_to_deg(behind.primitive.turn_rad), 5 * 360.0 / 17.0, 1e-9);  // 105.9°
 }
 
 TEST(SelectPath, GoalInsideTurningCirclePrefersPointTurnOverHalvedBackup) {
   const PathChoice c = choose(0.0, 0.8);  // beside the rover, inside the 1 m left circle
   EXPECT_TRUE(c.goal_inside_turning_circle);
   ASSERT_EQ(c.primitive.kind, kernel::PrimitiveKind::turn_in_place);
-  EXPECT_NEAR(c.primitive.turn_rad / kDeg, 4 * 360.0 / 17.0, 1e-9);  // 84.7°
+  EXPECT_NEAR(math::rad_to_deg(c.primitive.turn_rad), 4 * 360.0 / 17.0, 1e-9);  // 84.7°
   EXPECT_FALSE(c.backup);
   EXPECT_GT(c.vote, 0.99);
   EXPECT_DOUBLE_EQ(c.waypoint_votes[41], 0.5);  // the back-up away from the goal, halved
@@ -208,7 +207,7 @@ TEST(SelectPath, EveryArcBlockedTurnsInPlaceInstead) {
   for (int i = 0; i < p.arc_count; ++i) obstacle[static_cast<std::size_t>(i)] = 0.0;
   const PathChoice c = choose(10.0, 1.0, p, obstacle);  // goal ahead, a little left
   ASSERT_EQ(c.primitive.kind, kernel::PrimitiveKind::turn_in_place);
-  EXPECT_NEAR(c.primitive.turn_rad / kDeg, 360.0 / 17.0, 1e-9);  // the smallest turn toward it
+  EXPECT_NEAR(math::rad_to_deg(c.primitive.turn_rad), 360.0 / 17.0, 1e-9);  // the smallest turn toward it
   EXPECT_LT(c.vote, 0.01);  // sin²(β/2) for β = 5.7°: a last resort
 }
 
@@ -262,7 +261,7 @@ TEST(SelectPath, RejectsBadInputsAsValues) {
 
 TEST(SelectPath, ReprojectsTheGoalIntoTheRoverFrame) {
   // Rover at (5, 5) facing +y (west of north... heading 90°): a goal at (5, 15) is dead ahead.
-  const kernel::Pose2 X_SR{.x_m = 5.0, .y_m = 5.0, .heading_rad = std::numbers::pi / 2};
+  const kernel::Pose2 X_SR{.x_m = 5.0, .y_m = 5.0, .heading_rad = math::kHalfPi};
   const Point2 g = goal_in_rover_frame(X_SR, {.x_m = 5.0, .y_m = 15.0});
   EXPECT_NEAR(g.x_m, 10.0, 1e-12);
   EXPECT_NEAR(g.y_m, 0.0, 1e-12);

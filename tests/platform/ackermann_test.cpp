@@ -2,17 +2,17 @@
 // corners at (±0.625, ±0.5) m, middle wheels at (0, ±0.5) m, wheel radius 0.125 m.
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "mer/platform/ackermann.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::platform {
 namespace {
 
 constexpr double kTol = 1e-12;
-constexpr double kPi = std::numbers::pi;
+using math::kPi;
 const MobilityGeometry kGeometry{};
 
 std::size_t W(Wheel wheel) { return index(wheel); }

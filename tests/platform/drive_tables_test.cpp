@@ -10,6 +10,7 @@
 
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/drive_tables.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::platform {
 namespace {
@@ -102,10 +103,9 @@ TEST(Interpolate, RejectsInvalidTablesAndNonFiniteQueries) {
 
 TEST(Interpolate, SlipTableRisesWithTilt) {
   const DriveTables tables = make_default_tables(MobilityGeometry{});
-  const double deg = std::acos(-1.0) / 180.0;
   EXPECT_EQ(*interpolate(tables.slip_vs_tilt, 0.0), 0.0);
-  EXPECT_NEAR(*interpolate(tables.slip_vs_tilt, 25.0 * deg), 0.14, 1e-12);
-  EXPECT_EQ(*interpolate(tables.slip_vs_tilt, 45.0 * deg), 0.2);
+  EXPECT_NEAR(*interpolate(tables.slip_vs_tilt, math::deg_to_rad(25.0)), 0.14, 1e-12);
+  EXPECT_EQ(*interpolate(tables.slip_vs_tilt, math::deg_to_rad(45.0)), 0.2);
 }
 
 }  // namespace

@@ -3,13 +3,13 @@
 // wheels travelling farther, and the fastest wheel running at the nominal speed.
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
 #include "mer/platform/ackermann.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::platform {
 namespace {
@@ -38,7 +38,7 @@ RC_GTEST_PROP(KinematicsLaws, ArcRoundTripRecoversCurvatureAndLength, ()) {
 }
 
 RC_GTEST_PROP(KinematicsLaws, TurnRoundTripRecoversHeadingChange, ()) {
-  const double turn_rad = *uniform(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi);
+  const double turn_rad = *uniform(-math::kTwoPi, math::kTwoPi);
   const auto plan = plan_turn_in_place(kGeometry, turn_rad);
   RC_ASSERT(plan.has_value());
   const auto turned = turn_from_wheels(kGeometry, plan->steer_rad, plan->revolutions);

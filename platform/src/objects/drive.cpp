@@ -3,17 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "param_mirror.hpp"
 
 namespace mer::platform {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using math::deg_to_rad;
+using math::kTwoPi;
 constexpr std::uint16_t kWheelMask = kWheelMotorMask;
 constexpr std::uint16_t kSteerMask = kSteerMotorMask;
-constexpr double deg(double d) noexcept { return d * std::numbers::pi / 180.0; }
 }  // namespace
 
 void Drive::receive(const Envelope& e, Bus& bus) {
@@ -58,7 +57,7 @@ void Drive::command_steering(const CornerAngles& target, Bus& bus) {
     g.goal_rad[6 + c] = target[c];
     worst = std::max(worst, std::fabs(target[c] - motors_.position_rad[6 + c]));
   }
-  g.duration_s = worst / deg(params_.get("drive.steer_rate_dps"));
+  g.duration_s = worst / deg_to_rad(params_.get("drive.steer_rate_dps"));
   g.grant = grant_ ? grant_->serial() : 0U;
   bus.post(ObjectId::drive, ObjectId::mot, g);
   phase_ = Phase::steering;
@@ -104,7 +103,7 @@ void Drive::start(const kernel::MotionGrant& grant, Bus& bus) {
 
 CornerAngles Drive::cal_target(std::size_t i) noexcept {
   constexpr std::array<double, 3> kSweep_deg = {20.0, -20.0, 0.0};
-  const double a = deg(kSweep_deg[std::min<std::size_t>(i, 2)]);
+  const double a = deg_to_rad(kSweep_deg[std::min<std::size_t>(i, 2)]);
   return {a, a, a, a};
 }
 
@@ -131,7 +130,7 @@ void Drive::finish(Bus& bus) {
 }
 
 bool Drive::steering_reached() const noexcept {
-  const double tol = deg(params_.get("drive.steer_tolerance_deg"));
+  const double tol = deg_to_rad(params_.get("drive.steer_tolerance_deg"));
   for (std::size_t c = 0; c < kCornerCount; ++c) {
     const double measured = motors_.steer_pot_valid ? motors_.steer_pot_rad[c] : motors_.position_rad[6 + c];
     if (std::fabs(measured - steer_target_[c]) > tol) return false;
@@ -174,7 +173,7 @@ void Drive::tick(double t_s, Bus& bus) {
   if (imu_.valid) last_attitude_ = imu_.q_SB;
   kernel::SensorSample s;
   // SAPP holds the last attitude through a dropout shorter than its IMU timeout.
-  s.q_SB = last_attitude_;
+  s.q_SB = math::to_kernel(last_attitude_);
   s.attitude_valid = sapp_attitude_valid();
   s.rocker_rad = motors_.rocker_left_rad;
   s.bogie_left_rad = motors_.bogie_left_rad;
@@ -208,7 +207,7 @@ void Drive::progress(double /*t_s*/, Bus& bus) {
         if (arc_terminated(arc_, rotated)) return finish(bus);
       } else {
         const double turned = imu_.yaw_rad - yaw_at_start_;
-        if (turn_terminated(turn_, turned, deg(params_.get("drive.turn_tolerance_deg")))) return finish(bus);
+        if (turn_terminated(turn_, turned, deg_to_rad(params_.get("drive.turn_tolerance_deg")))) return finish(bus);
         if (!motors_.group_active && bus.now_s() - phase_started_s_ > 2 * kCycle_s) return finish(bus);
       }
       return;
@@ -220,7 +219,7 @@ void Drive::progress(double /*t_s*/, Bus& bus) {
       }
       // At a sweep point: every pot must read valid and agree with its motor's encoder.
       for (std::size_t c = 0; c < kCornerCount; ++c) {
-        if (!motors_.steer_pot_valid || std::fabs(motors_.steer_pot_rad[c] - motors_.position_rad[6 + c]) > deg(2.0)) {
+        if (!motors_.steer_pot_valid || std::fabs(motors_.steer_pot_rad[c] - motors_.position_rad[6 + c]) > deg_to_rad(2.0)) {
           cal_bad_ = true;
         }
       }

@@ -9,6 +9,7 @@
 
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/drive_tables.hpp"
+#include "mer/platform/math.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/platform/scheduler.hpp"
 #include "mer/platform/telemetry.hpp"
@@ -46,7 +47,7 @@ class Drive final : public Object {
   MotorStatus motors_;
   PoseEstimate pose_;
   ImuState imu_;
-  kernel::Quaternion last_attitude_;
+  math::Quat last_attitude_ = math::Quat::Identity();
   std::optional<kernel::MotionGrant> grant_;
   Phase phase_ = Phase::idle;
   double phase_started_s_ = 0.0;

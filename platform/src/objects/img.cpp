@@ -109,7 +109,7 @@ void Img::acquire(const ImageRequest& request, Bus& bus) {
   pair.acquired.t_s = frame->pose_source.t_s;
   pair.acquired.pose = pose_.pose;
   pair.acquired.pose_valid = pose_.valid;
-  pair.acquired.q_SB = math::from_kernel(imu_.q_SB);
+  pair.acquired.q_SB = imu_.q_SB;
   pair.acquired.attitude_valid = imu_.valid;
   pair.acquired.mast = frame->pose_source.mast;
   bus.post(ObjectId::img, ObjectId::mobm, ImageReady{request.serial, true, std::nullopt, pair});

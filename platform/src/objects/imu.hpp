@@ -2,6 +2,7 @@
 // over the cycle) with a complementary accelerometer levelling; heading from the gyro, unwrapped.
 #pragma once
 
+#include "mer/platform/math.hpp"
 #include "mer/platform/scheduler.hpp"
 
 namespace mer::platform {
@@ -17,7 +18,7 @@ class Imu final : public Object {
   double start_heading_;
   bool started_ = false;
   double last_t_ = 0.0;
-  kernel::Quaternion q_;
+  math::Quat q_ = math::Quat::Identity();
   double yaw_unwrapped_ = 0.0;
   ImuState state_;
 };

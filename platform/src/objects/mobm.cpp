@@ -3,16 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "commands.hpp"
+#include "mer/platform/math.hpp"
 #include "param_mirror.hpp"
 
 namespace mer::platform {
 
-namespace {
-double wrap_pi(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
-}  // namespace
 
 Mobm::Active* Mobm::find(kernel::CommandId id) noexcept {
   for (Active& a : commands_) {
@@ -81,7 +78,7 @@ void Mobm::on_images(const ImageReady& img, Bus& bus) {
 void Mobm::on_command(const MobilityCommand& m, Bus& bus) {
   kernel::GroundCommand g = m.command;
   if (m.absolute_heading_rad) {
-    g.body = kernel::TurnInPlaceCmd{wrap_pi(*m.absolute_heading_rad - pose_.pose.heading_rad)};
+    g.body = kernel::TurnInPlaceCmd{math::wrap_pi(*m.absolute_heading_rad - pose_.pose.heading_rad)};
   }
   Active a;
   a.index = m.index;

@@ -2,7 +2,6 @@
 #include "sapp.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/math.hpp"
@@ -10,10 +9,8 @@
 
 namespace mer::platform {
 
-namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-double wrap_pi(double a) noexcept { return std::remainder(a, kTwoPi); }
-}  // namespace
+using math::kTwoPi;
+using math::wrap_pi;
 
 void Sapp::receive(const Envelope& e, Bus& bus) {
   if (const auto* i = std::get_if<ImuState>(&e.body)) {

@@ -16,7 +16,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <numbers>
+
+#include "mer/platform/math.hpp"
 
 namespace mer::platform {
 
@@ -61,7 +62,7 @@ struct MobilityGeometry {
   }};
   double min_turn_radius_m = 1.0;             // tightest arc, measured at the rover origin
   double nominal_speed_m_per_s = 0.0375;      // straight-line driving speed (3.75 cm/s)
-  double turn_rate_rad_per_s = 2.1 * std::numbers::pi / 180.0;  // turn in place, ~2.1 deg/s
+  double turn_rate_rad_per_s = math::deg_to_rad(2.1);  // turn in place, ~2.1 deg/s
 
   constexpr const WheelMount& mount(Wheel wheel) const noexcept { return wheels[index(wheel)]; }
   constexpr const WheelMount& mount(Corner corner) const noexcept {

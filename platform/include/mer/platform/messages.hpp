@@ -54,7 +54,7 @@ struct HwReadings {
 
 struct ImuState {
   bool valid = false;
-  kernel::Quaternion q_SB;   // attitude of the body in the site frame
+  math::Quat q_SB = math::Quat::Identity();  // attitude of the body in the site frame
   double yaw_rad = 0.0;      // gyro-integrated heading, unwrapped
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
