@@ -3,6 +3,7 @@
 # scheduler, and the flight-software objects. Links mer_kernel for its vocabulary and Eigen.
 set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/math.hpp
+  include/mer/platform/rover_dimensions.hpp
   include/mer/platform/geometry.hpp
   include/mer/platform/ackermann.hpp
   include/mer/platform/drive_tables.hpp

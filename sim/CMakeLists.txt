@@ -60,7 +60,7 @@ add_library(mer_sim_truth
   src/ground_truth.cpp)
 target_sources(mer_sim_truth PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/mer/sim/ground_truth.hpp)
-target_link_libraries(mer_sim_truth PUBLIC mer_sim_terrain mer_kernel fcl tl::expected)
+target_link_libraries(mer_sim_truth PUBLIC mer_sim_terrain mer_platform mer_kernel fcl tl::expected)
 mer_strict_flags(mer_sim_truth)
 
 # The outputs of `rover drive --out DIR` (SPEC.md "Outputs"): report.json, telemetry.csv, map.png,

@@ -9,3 +9,7 @@ mer_add_gtest(sim_physics_test LABELS sim SOURCES physics_test.cpp LIBS mer_sim_
 find_package(nlohmann_json 3 REQUIRED)
 mer_add_gtest(sim_outputs_test LABELS sim SOURCES outputs_test.cpp
   LIBS mer_sim_outputs nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+# The simulator's rover model and the flight software's mobility geometry agree (one source:
+# platform/rover_dimensions.hpp).
+mer_add_gtest(sim_rover_dimensions_test LABELS sim SOURCES rover_dimensions_test.cpp
+  LIBS mer_sim_physics mer_platform)

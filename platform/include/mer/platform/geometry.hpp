@@ -1,13 +1,12 @@
 // mer/platform/geometry.hpp — the MER mobility geometry, as DRIVE knows it (paper §1, §4).
 //
 // Rover frame R: x forward, y left, z up; the origin is the turn-in-place point, midway between
-// the two middle wheels. Six 25 cm wheels; the four corners steer. The paper gives the wheel
-// baseline as "roughly 1 m side-to-side and 1.25 m front-to-back"; the defaults place the corner
-// wheels symmetrically at x = ±0.625 m and all wheels at y = ±0.5 m (the flight rover's middle
-// wheels sit a little aft of centre; this model does not claim that detail).
+// the two middle wheels. Six 25 cm wheels; the four corners steer. The defaults are the rover's
+// build (rover_dimensions.hpp: corners at x = ±0.625 m, every wheel at y = ±0.5 m), the one
+// source the simulator's rover model is built from too.
 //
-// DRIVE is the only code that knows these numbers (paper §4): nothing outside platform/ may
-// include this header to reason about wheels.
+// DRIVE is the only flight code that knows these numbers (paper §4): nothing else in the flight
+// software reasons about wheels.
 //
 //   const MobilityGeometry geometry;                        // the paper's rover
 //   double r_m = geometry.wheels[index(Wheel::lf)].y_m;     // 0.5
@@ -18,6 +17,7 @@
 #include <cstdint>
 
 #include "mer/platform/math.hpp"
+#include "mer/platform/rover_dimensions.hpp"
 
 namespace mer::platform {
 
@@ -51,14 +51,14 @@ struct WheelMount {
 };
 
 struct MobilityGeometry {
-  double wheel_radius_m = 0.125;  // 25 cm diameter
+  double wheel_radius_m = rover::kWheelRadius_m;
   std::array<WheelMount, kWheelCount> wheels{{
-      {.x_m = 0.625, .y_m = 0.5, .steered = true},    // lf
-      {.x_m = 0.0, .y_m = 0.5, .steered = false},     // lm
-      {.x_m = -0.625, .y_m = 0.5, .steered = true},   // lr
-      {.x_m = 0.625, .y_m = -0.5, .steered = true},   // rf
-      {.x_m = 0.0, .y_m = -0.5, .steered = false},    // rm
-      {.x_m = -0.625, .y_m = -0.5, .steered = true},  // rr
+      {.x_m = rover::kWheelContact_m[0][0], .y_m = rover::kWheelContact_m[0][1], .steered = true},   // lf
+      {.x_m = rover::kWheelContact_m[1][0], .y_m = rover::kWheelContact_m[1][1], .steered = false},  // lm
+      {.x_m = rover::kWheelContact_m[2][0], .y_m = rover::kWheelContact_m[2][1], .steered = true},   // lr
+      {.x_m = rover::kWheelContact_m[3][0], .y_m = rover::kWheelContact_m[3][1], .steered = true},   // rf
+      {.x_m = rover::kWheelContact_m[4][0], .y_m = rover::kWheelContact_m[4][1], .steered = false},  // rm
+      {.x_m = rover::kWheelContact_m[5][0], .y_m = rover::kWheelContact_m[5][1], .steered = true},   // rr
   }};
   double min_turn_radius_m = 1.0;             // tightest arc, measured at the rover origin
   double nominal_speed_m_per_s = 0.0375;      // straight-line driving speed (3.75 cm/s)

@@ -1,7 +1,8 @@
 // rover_model.hpp — the simulated rover's body: dimensions, masses and the true-state record,
 // shared by the Bullet world (rover_physics) and the FCL ground truth (ground_truth), so both
 // see the same machine. Ground truth only: the flight software knows the rover through
-// platform/geometry.hpp (DRIVE's wheel mounts), which these numbers agree with.
+// platform/geometry.hpp (DRIVE's wheel mounts); both take the wheels from the one description of
+// the rover's build, platform/rover_dimensions.hpp (tests/sim/rover_dimensions_test.cpp).
 //
 // Rover frame R: origin on the ground plane midway between the two middle wheels when the rover
 // stands on flat ground, x forward, y left, z up (the turn-in-place point, paper §1).
@@ -10,6 +11,8 @@
 #pragma once
 
 #include <array>
+
+#include "mer/platform/rover_dimensions.hpp"
 
 namespace mer::sim {
 
@@ -22,15 +25,20 @@ struct BoxR {
 };
 
 struct RoverModel {
-  double wheel_radius_m = 0.125;
-  double wheel_width_m = 0.16;
-  // Wheel centres in R on flat ground (lf lm lr rf rm rr; kernel::Motor order).
-  std::array<Vec3, 6> wheel_centre_m{{{0.625, 0.5, 0.125},
-                                      {0.0, 0.5, 0.125},
-                                      {-0.625, 0.5, 0.125},
-                                      {0.625, -0.5, 0.125},
-                                      {0.0, -0.5, 0.125},
-                                      {-0.625, -0.5, 0.125}}};
+  double wheel_radius_m = platform::rover::kWheelRadius_m;
+  double wheel_width_m = platform::rover::kWheelWidth_m;
+  // Wheel centres in R on flat ground (lf lm lr rf rm rr; kernel::Motor order): above the
+  // contact points of platform/rover_dimensions.hpp by one wheel radius.
+  std::array<Vec3, 6> wheel_centre_m = wheel_centres();
+
+  static constexpr std::array<Vec3, 6> wheel_centres() noexcept {
+    std::array<Vec3, 6> c{};
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i] = {platform::rover::kWheelContact_m[i][0], platform::rover::kWheelContact_m[i][1],
+              platform::rover::kWheelRadius_m};
+    }
+    return c;
+  }
   // Warm electronics box: bottom at the 30 cm clearance, top under the deck.
   BoxR body{{0.0, 0.0, 0.45}, {0.5, 0.3, 0.15}};
   // Solar-panel deck: 60 cm above the ground, wider than the wheel track.
