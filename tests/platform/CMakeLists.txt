@@ -15,3 +15,4 @@ gtest_discover_tests(platform_law_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2005 max_success=2000")
+add_subdirectory(objects)

@@ -76,6 +76,9 @@ class Scheduler {
   // Delivers pending messages, highest priority first; bounded (a message storm is a defect and
   // stops the cycle: `overflowed()` then says so).
   void deliver_all();
+  // Sets the bus clock without running a cycle (component tests drive one object's receive and
+  // tick separately: tests/platform/support/component_harness.hpp).
+  void set_time(double t_s) noexcept { bus_.now_s_ = t_s; }
   bool overflowed() const noexcept { return overflowed_; }
 
   // The order objects tick in: estimation before the monitors that use it, NAV last.
