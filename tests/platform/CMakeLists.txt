@@ -1,6 +1,6 @@
 # Platform tests: DRIVE's kinematics and look-up tables (unit), and their laws (property).
 mer_add_gtest(platform_unit_test LABELS unit
-  SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp registry_test.cpp
+  SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp registry_test.cpp image_pool_test.cpp
   LIBS mer_platform)
 
 # Law tests, built like mer_add_gtest plus a fixed rapidcheck seed so every ctest run checks the
