@@ -24,3 +24,8 @@ mer_add_gtest(drive_runner_test LABELS scenario
   LIBS mer_sim_runner mer_sim_outputs)
 target_compile_definitions(drive_runner_test PRIVATE
   MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# 3. Runtime parameters per group (kernel, drive, sapp, nav; sim refused), whole sols.
+mer_add_gtest(drive_runtime_params_test LABELS scenario
+  SOURCES runtime_params_test.cpp
+  LIBS mer_sim_runner)
