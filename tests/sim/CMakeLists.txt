@@ -13,3 +13,6 @@ mer_add_gtest(sim_outputs_test LABELS sim SOURCES outputs_test.cpp
 # platform/rover_dimensions.hpp).
 mer_add_gtest(sim_rover_dimensions_test LABELS sim SOURCES rover_dimensions_test.cpp
   LIBS mer_sim_physics mer_platform)
+# The run record's map and visodom fields filled from the flight software's telemetry log.
+mer_add_gtest(sim_perception_record_test LABELS sim SOURCES perception_record_test.cpp
+  LIBS mer_sim_runner)
