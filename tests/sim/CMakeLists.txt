@@ -23,3 +23,11 @@ mer_add_gtest(sim_run_recorder_test LABELS sim unit SOURCES run_recorder_test.cp
   LIBS mer_sim_runner mer_kernel_test_support)
 # The shared world index (terrain tiles, rock grid, grid walks) against brute force.
 mer_add_gtest(sim_world_index_test LABELS sim unit SOURCES world_index_test.cpp LIBS mer_sim_world)
+
+# The simulator's rover model and the flight software's mobility geometry agree (one source:
+# platform/rover_dimensions.hpp).
+mer_add_gtest(sim_rover_dimensions_test LABELS sim SOURCES rover_dimensions_test.cpp
+  LIBS mer_sim_physics mer_platform)
+# The run record's map and visodom fields filled from the flight software's telemetry log.
+mer_add_gtest(sim_perception_record_test LABELS sim SOURCES perception_record_test.cpp
+  LIBS mer_sim_runner)
