@@ -30,8 +30,8 @@ extern const Subcommand kParamsCommand;  // params.cpp
 extern const Subcommand kDriveCommand;   // drive.cpp
 extern const Subcommand kCheckCommand;   // check.cpp
 
-// The kernel demonstration (kernel_demo.cpp): what `rover kernel-demo` runs, and what
-// `rover drive` runs until the simulator exists. Returns an exit code.
-int run_kernel_demo();
+// The kernel demonstration (kernel_demo.cpp): what `rover kernel-demo` runs (the safety kernel
+// alone, no simulator). Returns an exit code.
+[[nodiscard]] int run_kernel_demo();
 
 }  // namespace mer::rover

@@ -26,52 +26,57 @@ std::string metres(double v) {
   return text.data();
 }
 
+void check_outcomes(const std::vector<CommandOutcome>& expected, const RunRecord& r,
+                    std::vector<ExpectationMiss>& bad) {
+  std::vector<CommandOutcome> got;
+  for (const CommandRecord& c : r.commands) {
+    if (!c.realtime) got.push_back(c.outcome);
+  }
+  for (std::size_t i = 0; i < std::max(got.size(), expected.size()); ++i) {
+    const std::string_view want = i < expected.size() ? name(expected[i]) : "(none)";
+    const std::string_view have = i < got.size() ? name(got[i]) : "(none)";
+    if (want != have) {
+      bad.push_back({ExpectationItem::outcome, static_cast<int>(i),
+                     "command " + std::to_string(i) + ": expected " + std::string(want) + ", got " +
+                         std::string(have)});
+    }
+  }
+}
+
+void check_faults(const std::vector<kernel::FaultType>& expected, const RunRecord& r,
+                  std::vector<ExpectationMiss>& bad) {
+  std::vector<kernel::FaultType> got;
+  for (const FaultRecord& f : r.kernel.faults) got.push_back(f.type);
+  if (got != expected) {
+    bad.push_back({ExpectationItem::faults, -1,
+                   "faults: expected [" + fault_list(expected) + "], got [" + fault_list(got) + "]"});
+  }
+}
+
+void check_count(ExpectationItem item, std::string_view what, std::uint64_t got,
+                 const std::optional<std::uint64_t>& max, std::vector<ExpectationMiss>& bad) {
+  if (max && got > *max) {
+    bad.push_back({item, -1, std::string(what) + " " + std::to_string(got) + " > " + std::to_string(*max)});
+  }
+}
+
 }  // namespace
 
-std::vector<ExpectationMiss> check_expectation(const Expectation& e, const RunRecord& r) {
+std::vector<ExpectationMiss> check_expectation(const Expectation& expect, const RunRecord& record) {
   std::vector<ExpectationMiss> bad;
-  if (e.outcomes) {
-    std::vector<CommandOutcome> got;
-    for (const CommandRecord& c : r.commands) {
-      if (!c.realtime) got.push_back(c.outcome);
-    }
-    for (std::size_t i = 0; i < std::max(got.size(), e.outcomes->size()); ++i) {
-      const std::string_view want = i < e.outcomes->size() ? name((*e.outcomes)[i]) : "(none)";
-      const std::string_view have = i < got.size() ? name(got[i]) : "(none)";
-      if (want != have) {
-        bad.push_back({ExpectationItem::outcome, static_cast<int>(i),
-                       "command " + std::to_string(i) + ": expected " + std::string(want) + ", got " +
-                           std::string(have)});
-      }
-    }
-  }
-  if (e.faults) {
-    std::vector<kernel::FaultType> got;
-    for (const FaultRecord& f : r.kernel.faults) got.push_back(f.type);
-    if (got != *e.faults) {
-      bad.push_back({ExpectationItem::faults, -1,
-                     "faults: expected [" + fault_list(*e.faults) + "], got [" + fault_list(got) + "]"});
-    }
-  }
-  if (e.final_within_m) {
-    const double d = std::hypot(r.drive.final_pose_true.x_m - e.final_within_m->x_m,
-                                r.drive.final_pose_true.y_m - e.final_within_m->y_m);
-    if (!(d <= e.final_within_m->radius_m)) {
+  if (expect.outcomes) check_outcomes(*expect.outcomes, record, bad);
+  if (expect.faults) check_faults(*expect.faults, record, bad);
+  if (const auto& w = expect.final_within_m) {
+    const double d = std::hypot(record.drive.final_pose_true.x_m - w->x_m, record.drive.final_pose_true.y_m - w->y_m);
+    if (!(d <= w->radius_m)) {
       bad.push_back({ExpectationItem::final_position, -1,
-                     "final position " + metres(d) + " from the expected point (allowed " +
-                         metres(e.final_within_m->radius_m) + ")"});
+                     "final position " + metres(d) + " from the expected point (allowed " + metres(w->radius_m) + ")"});
     }
   }
-  if (e.hazard_contacts_max && r.safety.hazard_contacts > *e.hazard_contacts_max) {
-    bad.push_back({ExpectationItem::hazard_contacts, -1,
-                   "hazard_contacts " + std::to_string(r.safety.hazard_contacts) + " > " +
-                       std::to_string(*e.hazard_contacts_max)});
-  }
-  if (e.keepout_entries_max && r.safety.keepout_entries > *e.keepout_entries_max) {
-    bad.push_back({ExpectationItem::keepout_entries, -1,
-                   "keepout_entries " + std::to_string(r.safety.keepout_entries) + " > " +
-                       std::to_string(*e.keepout_entries_max)});
-  }
+  check_count(ExpectationItem::hazard_contacts, "hazard_contacts", record.safety.hazard_contacts,
+              expect.hazard_contacts_max, bad);
+  check_count(ExpectationItem::keepout_entries, "keepout_entries", record.safety.keepout_entries,
+              expect.keepout_entries_max, bad);
   return bad;
 }
 

@@ -31,7 +31,8 @@ std::string line(const char* what, double t_s, const FaultSpec& f) {
 
 }  // namespace
 
-tl::expected<FaultRoute, std::string> fault_route(const FaultSpec& f) {
+tl::expected<FaultRoute, std::string> fault_route(const FaultSpec& fault) {
+  const FaultSpec& f = fault;
   const std::string r = f.target.empty()
                             ? std::string(f.kind == FaultKind::message_loss ? "DRIVE->KRN" : "NAV->MOBM")
                             : f.target;
@@ -43,7 +44,8 @@ tl::expected<FaultRoute, std::string> fault_route(const FaultSpec& f) {
   return FaultRoute{*from, *to};
 }
 
-std::optional<std::string> unsupported(const FaultSpec& f) {
+std::optional<std::string> unsupported(const FaultSpec& fault) {
+  const FaultSpec& f = fault;
   switch (f.kind) {
     case FaultKind::message_loss:
     case FaultKind::message_delay: {
@@ -112,7 +114,8 @@ std::size_t FaultInjector::active() const noexcept {
   return n;
 }
 
-void FaultInjector::set(const FaultSpec& f, bool on, FaultSink& sink) {
+void FaultInjector::set(const FaultSpec& fault, bool on, FaultSink& sink) {
+  const FaultSpec& f = fault;
   DeviceFaults& d = sink.device_faults();
   switch (f.kind) {
     case FaultKind::motor_stall: d.stall[motor_of(f)] = on; return;
@@ -129,9 +132,10 @@ void FaultInjector::set(const FaultSpec& f, bool on, FaultSink& sink) {
     case FaultKind::camera_fail:  // the named camera (navcam, front_hazcam, rear_hazcam; all if none)
     case FaultKind::image_corrupt: {
       CameraFaults& c = sink.camera_faults();
+      std::array<bool, platform::kCameraCount>& bits =
+          f.kind == FaultKind::camera_fail ? c.no_response : c.corrupt;
       for (std::size_t i = 0; i < platform::kCameraCount; ++i) {
-        if (!f.target.empty() && f.target != kCameraNames[i]) continue;
-        (f.kind == FaultKind::camera_fail ? c.no_response : c.corrupt)[i] = on;
+        if (f.target.empty() || f.target == kCameraNames[i]) bits[i] = on;
       }
       return;
     }
@@ -147,12 +151,12 @@ void FaultInjector::set(const FaultSpec& f, bool on, FaultSink& sink) {
     case FaultKind::message_delay: {
       const auto r = fault_route(f);
       if (!r) return;  // unsupported() refuses it before the run
-      std::optional<platform::RouteFault> fault;
+      std::optional<platform::RouteFault> route_fault;
       if (on) {
-        fault = f.kind == FaultKind::message_loss ? platform::RouteFault{true, 0.0}
-                                                  : platform::RouteFault{false, f.magnitude.value_or(2.0)};
+        route_fault = f.kind == FaultKind::message_loss ? platform::RouteFault{true, 0.0}
+                                                        : platform::RouteFault{false, f.magnitude.value_or(2.0)};
       }
-      sink.set_route_fault(r->from, r->to, fault);
+      sink.set_route_fault(r->from, r->to, route_fault);
       return;
     }
   }

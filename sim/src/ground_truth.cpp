@@ -196,7 +196,7 @@ struct GroundTruth::Impl {
   std::uint64_t poses = 0;
 
   Impl(std::unique_ptr<WorldIndex> owned, const WorldIndex& w, const RoverModel& m, double margin,
-       std::vector<KeepoutInForce> keepouts)
+       const std::vector<KeepoutInForce>& keepouts)
       : owned_world(std::move(owned)), world(w), terrain(w.terrain()), model(m), margin_m(margin) {
     const Vector3d inflate(margin, margin, margin);
     body_half = to_eigen(model.body.half_m);
@@ -484,7 +484,7 @@ struct GroundTruth::Impl {
           e.x_m = parts[p].tf.translation().x();
           e.y_m = parts[p].tf.translation().y();
         }
-        record.events.push_back(std::move(e));
+        record.events.push_back(e);
       }
     }
     in_contact = c.bits;
@@ -522,15 +522,20 @@ struct GroundTruth::Impl {
 };
 
 GroundTruth::GroundTruth(const WorldIndex& world, const RoverModel& model, double margin_m,
-                         std::vector<KeepoutInForce> keepouts)
-    : impl_(std::make_unique<Impl>(nullptr, world, model, margin_m, std::move(keepouts))) {}
+                         const std::vector<KeepoutInForce>& keepouts)
+    : impl_(std::make_unique<Impl>(nullptr, world, model, margin_m, keepouts)) {}
+
+// An Impl over an index of its own (the constructor from a Terrain).
+std::unique_ptr<GroundTruth::Impl> GroundTruth::owning_impl(const Terrain& terrain, const RoverModel& model,
+                                                            double margin_m, const std::vector<KeepoutInForce>& keepouts) {
+  auto index = std::make_unique<WorldIndex>(terrain);
+  const WorldIndex& ref = *index;
+  return std::make_unique<Impl>(std::move(index), ref, model, margin_m, keepouts);
+}
 
 GroundTruth::GroundTruth(const Terrain& terrain, const RoverModel& model, double margin_m,
-                         std::vector<KeepoutInForce> keepouts) {
-  auto world = std::make_unique<WorldIndex>(terrain);
-  const WorldIndex& ref = *world;
-  impl_ = std::make_unique<Impl>(std::move(world), ref, model, margin_m, std::move(keepouts));
-}
+                         const std::vector<KeepoutInForce>& keepouts)
+    : impl_(owning_impl(terrain, model, margin_m, keepouts)) {}
 
 GroundTruth::~GroundTruth() = default;
 

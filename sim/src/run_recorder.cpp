@@ -13,7 +13,7 @@ namespace mer::sim {
 
 namespace {
 
-math::Quat attitude(const TrueRoverState& s) { return math::Quat(s.q_WR[0], s.q_WR[1], s.q_WR[2], s.q_WR[3]); }
+math::Quat attitude(const TrueRoverState& s) { return {s.q_WR[0], s.q_WR[1], s.q_WR[2], s.q_WR[3]}; }
 
 // The record of one drive primitive, when it is proposed (or, for a directed one, admitted).
 StepRecord step_record(const kernel::Primitive& p, double t_s, int index, int command_index) {
@@ -36,12 +36,13 @@ std::string at_time(double t_s, std::string_view text) {
 
 }  // namespace
 
-Pose6 pose_of(const TrueRoverState& s) {
+Pose6 pose_of(const TrueRoverState& state) {
+  const TrueRoverState& s = state;
   const math::HeadingPitchRoll e = math::heading_pitch_roll(attitude(s));
   return Pose6{s.p_WR[0], s.p_WR[1], s.p_WR[2], e.heading_rad, e.roll_rad, e.pitch_rad};
 }
 
-double tilt_deg(const TrueRoverState& s) { return math::rad_to_deg(math::tilt_rad(attitude(s))); }
+double tilt_deg(const TrueRoverState& state) { return math::rad_to_deg(math::tilt_rad(attitude(state))); }
 
 RunRecorder::RunRecorder(const Scenario& scenario, std::uint64_t seed, ProfileName profile,
                          const Terrain& terrain) {
@@ -67,7 +68,8 @@ RunRecorder::RunRecorder(const Scenario& scenario, std::uint64_t seed, ProfileNa
   completed_.assign(r.commands.size(), false);
 }
 
-void RunRecorder::truth(const TrueRoverState& now) {
+void RunRecorder::truth(const TrueRoverState& state) {
+  const TrueRoverState& now = state;
   if (last_) true_distance_m_ += std::hypot(now.p_WR[0] - last_->p_WR[0], now.p_WR[1] - last_->p_WR[1]);
   last_ = now;
 }
@@ -79,7 +81,8 @@ void RunRecorder::end_cycle() {
   }
 }
 
-void RunRecorder::on_action(double ts, const kernel::Action& action) {
+void RunRecorder::on_action(double t_s, const kernel::Action& action) {
+  const double ts = t_s;
   RunRecord& rec = record_;
   if (const auto* admit = std::get_if<kernel::AdmitMotion>(&action)) {
     ++rec.kernel.admitted;
@@ -105,47 +108,58 @@ void RunRecorder::on_action(double ts, const kernel::Action& action) {
   }
 }
 
-void RunRecorder::log(const platform::LogEntry& e) {
-  RunRecord& rec = record_;
-  if (record_perception(e, rec)) return;  // goodness map, visodom (perception_record.hpp)
-  const double ts = e.t_s;
-  if (const auto* a = std::get_if<kernel::Action>(&e.body)) {
+void RunRecorder::on_started(double ts, const platform::CommandStarted& cs) {
+  if (cs.index >= record_.commands.size()) return;  // not a scenario command: nothing to record
+  command_of_id_[cs.id] = cs.index;
+  if (!started_[cs.index]) {
+    started_[cs.index] = true;
+    record_.commands[cs.index].start_s = ts;
+  }
+}
+
+void RunRecorder::on_done(double ts, const platform::CommandDone& cd) {
+  if (cd.index >= record_.commands.size()) return;
+  CommandRecord& c = record_.commands[cd.index];
+  c.end_s = ts;
+  // One scenario command may be several uplinks (KEEPOUT add lists): the first outcome other than
+  // success stays.
+  if (!completed_[cd.index] || c.outcome == CommandOutcome::success) {
+    c.outcome = to_command_outcome(cd.outcome);
+    if (cd.fault) c.fault = *cd.fault;
+    if (cd.veto) c.veto = *cd.veto;
+    if (cd.param_error) c.param_error = *cd.param_error;  // SET_PARAM refused
+  }
+  completed_[cd.index] = true;
+}
+
+void RunRecorder::on_primitive_end(double ts, const platform::PrimitiveEndLog& pe) {
+  if (!open_step_) return;
+  StepRecord& s = record_.steps[*open_step_];
+  s.end_s = ts;
+  s.odometry_distance_m = pe.odometry_m;
+  s.true_distance_m = true_distance_m_ - step_true_start_m_;
+  open_step_.reset();
+}
+
+void RunRecorder::log(const platform::LogEntry& entry) {
+  if (record_perception(entry, record_)) return;  // goodness map, visodom (perception_record.hpp)
+  const double ts = entry.t_s;
+  if (const auto* a = std::get_if<kernel::Action>(&entry.body)) {
     on_action(ts, *a);
-  } else if (const auto* p = std::get_if<platform::ProposalLog>(&e.body)) {
-    StepRecord s = step_record(p->primitive, ts, static_cast<int>(rec.steps.size()) + 1, static_cast<int>(p->index));
+  } else if (const auto* p = std::get_if<platform::ProposalLog>(&entry.body)) {
+    StepRecord s = step_record(p->primitive, ts, static_cast<int>(record_.steps.size()) + 1,
+                               static_cast<int>(p->index));
     s.autonav = p->candidate >= 0;  // chosen by path selection
-    rec.steps.push_back(s);
-    if (s.autonav) ++rec.drive.autonav_steps;
-  } else if (const auto* cs = std::get_if<platform::CommandStarted>(&e.body)) {
-    if (cs->index >= rec.commands.size()) return;  // not a scenario command: nothing to record
-    command_of_id_[cs->id] = cs->index;
-    if (!started_[cs->index]) {
-      started_[cs->index] = true;
-      rec.commands[cs->index].start_s = ts;
-    }
-  } else if (const auto* cd = std::get_if<platform::CommandDone>(&e.body)) {
-    if (cd->index >= rec.commands.size()) return;
-    CommandRecord& c = rec.commands[cd->index];
-    c.end_s = ts;
-    // One scenario command may be several uplinks (KEEPOUT add lists): the first outcome other
-    // than success stays.
-    if (!completed_[cd->index] || c.outcome == CommandOutcome::success) {
-      c.outcome = to_command_outcome(cd->outcome);
-      if (cd->fault) c.fault = *cd->fault;
-      if (cd->veto) c.veto = *cd->veto;
-      if (cd->param_error) c.param_error = *cd->param_error;  // SET_PARAM refused
-    }
-    completed_[cd->index] = true;
-  } else if (const auto* pe = std::get_if<platform::PrimitiveEndLog>(&e.body)) {
-    if (open_step_) {
-      StepRecord& s = rec.steps[*open_step_];
-      s.end_s = ts;
-      s.odometry_distance_m = pe->odometry_m;
-      s.true_distance_m = true_distance_m_ - step_true_start_m_;
-      open_step_.reset();
-    }
-  } else if (const auto* n = std::get_if<platform::NoteLog>(&e.body)) {
-    rec.messages.push_back(at_time(ts, n->text));
+    record_.steps.push_back(s);
+    if (s.autonav) ++record_.drive.autonav_steps;
+  } else if (const auto* cs = std::get_if<platform::CommandStarted>(&entry.body)) {
+    on_started(ts, *cs);
+  } else if (const auto* cd = std::get_if<platform::CommandDone>(&entry.body)) {
+    on_done(ts, *cd);
+  } else if (const auto* pe = std::get_if<platform::PrimitiveEndLog>(&entry.body)) {
+    on_primitive_end(ts, *pe);
+  } else if (const auto* n = std::get_if<platform::NoteLog>(&entry.body)) {
+    record_.messages.push_back(at_time(ts, n->text));
   }
 }
 

@@ -87,14 +87,9 @@ TelemetryRow telemetry_row(double t_s, const TrueRoverState& now, const platform
   return row;
 }
 
-}  // namespace
-
-tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const RunOptions& options) {
-  const Clock::time_point wall0 = Clock::now();
-  const std::uint64_t seed = options.seed.value_or(scenario.seed);
-  const ProfileName profile = options.profile.value_or(scenario.profile);
-
-  // Parameters: the profile, then the scenario's overrides, then --param.
+// Parameters: the profile, then the scenario's overrides, then --param.
+tl::expected<platform::ParamSet, RunError> run_params(const Scenario& scenario, const RunOptions& options,
+                                                      ProfileName profile) {
   platform::ParamSet params = params_for(to_platform(profile));
   for (const ParamOverride& p : scenario.params) {
     if (auto err = params.set(p.name, p.value)) {
@@ -111,8 +106,12 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
       return tl::unexpected(RunError{RunErrorKind::unsupported_fault, scenario.file, f.line, *why});
     }
   }
+  return params;
+}
 
-  // The world.
+// The world: the scenario's terrain at sim.heightfield_m, the start kept clear of generated rocks.
+tl::expected<Terrain, RunError> run_terrain(const Scenario& scenario, const platform::ParamSet& params,
+                                            std::uint64_t seed) {
   TerrainSpec spec = scenario.terrain;
   spec.resolution_m = params.get("sim.heightfield_m");
   // The sol starts from a safe pose: no generated rock within the rover's turning disc.
@@ -122,51 +121,192 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     return tl::unexpected(
         RunError{RunErrorKind::bad_terrain, scenario.file, 0, "terrain: " + terrain.error().message});
   }
-  // The terrain lives in the result from here on: the hardware and the ground truth refer to it.
-  RunResult result{RunRecord{}, std::move(*terrain), {}};
-  const Terrain& world = result.terrain;
+  return std::move(*terrain);
+}
 
-  SimHardwareConfig hw_config;
-  hw_config.physics.dt_s = params.get("sim.dt_s");
-  hw_config.physics.solver_iterations = static_cast<int>(params.get("sim.solver_iterations"));
-  hw_config.physics.friction = params.get("sim.friction");
-  hw_config.physics.heightfield_m = params.get("sim.heightfield_m");
-  hw_config.noise.gyro_dps = params.get("sim.gyro_noise_dps");
-  hw_config.noise.accel_mps2 = params.get("sim.accel_noise_mps2");
-  hw_config.noise.pot_deg = params.get("sim.pot_noise_deg");
-  hw_config.noise.current_a = params.get("sim.current_noise_a");
-  const double steps_per_cycle = platform::kCycle_s / hw_config.physics.dt_s;
+tl::expected<SimHardwareConfig, RunError> hardware_config(const platform::ParamSet& params) {
+  SimHardwareConfig c;
+  c.physics.dt_s = params.get("sim.dt_s");
+  c.physics.solver_iterations = static_cast<int>(params.get("sim.solver_iterations"));
+  c.physics.friction = params.get("sim.friction");
+  c.physics.heightfield_m = params.get("sim.heightfield_m");
+  c.noise.gyro_dps = params.get("sim.gyro_noise_dps");
+  c.noise.accel_mps2 = params.get("sim.accel_noise_mps2");
+  c.noise.pot_deg = params.get("sim.pot_noise_deg");
+  c.noise.current_a = params.get("sim.current_noise_a");
+  const double steps_per_cycle = platform::kCycle_s / c.physics.dt_s;
   if (std::fabs(steps_per_cycle - std::round(steps_per_cycle)) > 1e-9) {
     return tl::unexpected(RunError{RunErrorKind::bad_time_step, "", 0,
                                    "parameter 'sim.dt_s' must divide the 0.125 s cycle into whole steps"});
   }
-  auto hw_or = SimHardware::create(world, scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad,
-                                   hw_config, seed ^ 0x9E3779B97F4A7C15ULL);
-  if (!hw_or) return tl::unexpected(RunError{RunErrorKind::simulator, "", 0, "simulator: " + hw_or.error()});
-  SimHardware& hw = **hw_or;
-  // The oracle's inputs: the world (its index, shared with the image renderer to come), the rover
-  // model and the ground's keep-outs from the scenario. Never the flight software's state.
-  const WorldIndex world_index(world);
-  GroundTruth truth(world_index, hw_config.physics.model, params.get("sim.fcl_margin_m"),
-                    ground_keepouts(scenario));
+  return c;
+}
 
-  // The flight software.
-  autonomy::WaypointNavigator navigator(params);
-  SimCameraDevice camera;
+platform::FswConfig flight_software_config(const Scenario& scenario, const platform::ParamSet& params) {
   platform::FswConfig config;
   config.params = params;
   config.start_pose = {scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad};
   config.sol_start_ms = scenario.sol.start_ms;
   config.tod_limit_ms = scenario.sol.tod_limit_ms;
-  auto fsw_or = platform::FlightSoftware::create(config, navigator, camera);
-  if (!fsw_or) {
-    return tl::unexpected(RunError{RunErrorKind::bad_flight_software_config, "", 0, fsw_or.error()});
-  }
-  platform::FlightSoftware& fsw = **fsw_or;
+  return config;
+}
 
+// When the runner stops whatever the flight software does: 60 s after the time-of-day limit, or
+// at max_sol_s.
+double hard_stop_s(const Scenario& scenario, const RunOptions& options) {
+  double stop = options.max_sol_s;
+  if (scenario.sol.tod_limit_ms) {
+    const auto until_ms = (*scenario.sol.tod_limit_ms + kernel::kSolLengthMs - scenario.sol.start_ms) % kernel::kSolLengthMs;
+    stop = std::min(stop, static_cast<double>(until_ms) / 1000.0 + 60.0);
+  }
+  return stop;
+}
+
+// Everything one sol steps, built before the loop.
+struct Sol {
+  SimHardware& hw;
+  platform::FlightSoftware& fsw;
+  GroundTruth& truth;
+  FaultInjector& injector;
+  FaultSink& sink;
+  RunRecorder& recorder;
+  std::vector<Realtime>& realtime;
+  std::uint64_t steps_per_cycle = 10;
+};
+
+struct WallTimes {
+  double physics_s = 0.0;
+  double truth_s = 0.0;
+  double fsw_s = 0.0;
+  std::uint64_t physics_steps = 0;
+};
+
+// The end of the sol: loop control, not a verdict. The flight software reports its sequence done
+// and no primitive in motion (for a settling second); the hard stop bounds the sol whatever it
+// reports. (A world-side "the rover is at rest" condition was tried: the rover still settles at
+// up to 1.5 cm/s and 1.2 deg/s in that second, so any useful threshold would change when existing
+// sols end.)
+class SolEnd {
+ public:
+  [[nodiscard]] bool reached(double t_s, const platform::FlightSoftware& fsw, const std::vector<Realtime>& realtime) {
+    const bool all_sent = std::all_of(realtime.begin(), realtime.end(), [](const Realtime& r) { return r.sent; });
+    if (!fsw.sequence_done() || !all_sent || fsw.active_primitive()) {
+      done_since_s_ = -1.0;
+      return false;
+    }
+    if (done_since_s_ < 0.0) done_since_s_ = t_s;
+    return t_s - done_since_s_ >= 1.0;
+  }
+
+ private:
+  double done_since_s_ = -1.0;
+};
+
+// The 8 Hz loop; returns the sol time it ended at.
+double run_loop(Sol& sol, const RunOptions& options, double hard_stop, WallTimes& wall, Clock::time_point wall0) {
+  double t = 0.0;
+  double next_progress = 600.0;
+  platform::ActuatorFrame actuators;
+  SolEnd end;
+  while (true) {
+    // 1. faults and real-time commands due now.
+    sol.injector.apply(t, sol.recorder.admitted_steps(), sol.sink, sol.recorder.messages());
+    for (Realtime& r : sol.realtime) {
+      if (r.sent || t + 1e-9 < r.at_s) continue;
+      for (const auto& u : r.uplinks) sol.fsw.uplink_realtime(u);
+      r.sent = true;
+    }
+    // 2. the hardware.
+    Clock::time_point c0 = Clock::now();
+    const platform::HardwareFrame frame = sol.hw.exchange(actuators);
+    wall.physics_s += seconds_since(c0);
+    wall.physics_steps += sol.steps_per_cycle;
+    sol.injector.after_cycle(sol.sink);
+    t += platform::kCycle_s;
+    // 3. the flight software.
+    c0 = Clock::now();
+    actuators = sol.fsw.cycle(t, frame);
+    wall.fsw_s += seconds_since(c0);
+    // 4. ground truth and records.
+    const TrueRoverState& now = sol.hw.truth();
+    c0 = Clock::now();
+    sol.truth.observe(now);
+    wall.truth_s += seconds_since(c0);
+    sol.recorder.truth(now);
+    for (const platform::LogEntry& e : sol.fsw.drain_log()) sol.recorder.log(e);
+    sol.recorder.end_cycle();
+    if (options.telemetry) sol.recorder.telemetry(telemetry_row(t, now, frame, sol.fsw));
+    if (options.progress && t >= next_progress) {
+      next_progress += 600.0;
+      std::fprintf(stderr, "rover: t = %6.0f s  driven %6.1f m  steps %u  (%.0fx real time)\n", t,
+                   sol.recorder.true_distance_m(), sol.recorder.admitted_steps(),
+                   t / std::max(seconds_since(wall0), 1e-9));
+    }
+    if (end.reached(t, sol.fsw, sol.realtime)) return t;
+    if (t >= hard_stop) {
+      std::array<char, 96> line{};
+      std::snprintf(line.data(), line.size(), "t=%.3f s: the sol ended (time limit) with commands still pending", t);
+      sol.recorder.message(line.data());
+      return t;
+    }
+  }
+}
+
+// The zones the map and report.json show: the ground's, those in force at some time of the sol.
+void record_keepouts(const GroundTruth& truth, double end_s, RunRecord& rec) {
+  for (const KeepoutInForce& z : truth.keepouts()) {
+    const bool known = std::any_of(rec.keepouts.begin(), rec.keepouts.end(), [&](const kernel::Keepout& o) {
+      return o.x_m == z.zone.x_m && o.y_m == z.zone.y_m && o.radius_m == z.zone.radius_m;
+    });
+    if (z.from_s <= end_s && z.from_s < z.until_s && !known) rec.keepouts.push_back(z.zone);
+  }
+}
+
+// Drive summary: the true final pose, and the flight software's estimate as it reports it.
+void record_drive(const TrueRoverState& final_state, const platform::FlightSoftware& fsw, RunRecord& rec) {
+  const Pose6 final_true = pose_of(final_state);
+  const kernel::Pose2 est = fsw.pose().pose;
+  rec.drive.odometry_distance_m = fsw.pose().odometry_m;
+  rec.drive.final_pose_true = final_true;
+  rec.drive.final_pose_estimated =
+      Pose6{est.x_m, est.y_m, final_true.z_m, est.heading_rad, fsw.imu().roll_rad, fsw.imu().pitch_rad};
+  rec.drive.position_error_m = std::hypot(final_true.x_m - est.x_m, final_true.y_m - est.y_m);
+}
+
+}  // namespace
+
+tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const RunOptions& options) {
+  const Clock::time_point wall0 = Clock::now();
+  const std::uint64_t seed = options.seed.value_or(scenario.seed);
+  const ProfileName profile = options.profile.value_or(scenario.profile);
+  auto params_or = run_params(scenario, options, profile);
+  if (!params_or) return tl::unexpected(params_or.error());
+  const platform::ParamSet& params = *params_or;
+  auto terrain = run_terrain(scenario, params, seed);
+  if (!terrain) return tl::unexpected(terrain.error());
+  // The terrain lives in the result from here on: the hardware and the ground truth refer to it.
+  RunResult result{RunRecord{}, std::move(*terrain), {}};
+  const Terrain& world = result.terrain;
+  const auto hw_config = hardware_config(params);
+  if (!hw_config) return tl::unexpected(hw_config.error());
+  auto hw_or = SimHardware::create(world, scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad,
+                                   *hw_config, seed ^ 0x9E3779B97F4A7C15ULL);
+  if (!hw_or) return tl::unexpected(RunError{RunErrorKind::simulator, "", 0, "simulator: " + hw_or.error()});
+  SimHardware& hw = **hw_or;
+  // The oracle's inputs: the world (its index, shared with the image renderer to come), the rover
+  // model and the ground's keep-outs from the scenario. Never the flight software's state.
+  const WorldIndex world_index(world);
+  GroundTruth truth(world_index, hw_config->physics.model, params.get("sim.fcl_margin_m"), ground_keepouts(scenario));
+
+  // The flight software, its sequence and the real-time commands.
+  autonomy::WaypointNavigator navigator(params);
+  SimCameraDevice camera;
+  auto fsw_or = platform::FlightSoftware::create(flight_software_config(scenario, params), navigator, camera);
+  if (!fsw_or) return tl::unexpected(RunError{RunErrorKind::bad_flight_software_config, "", 0, fsw_or.error()});
+  platform::FlightSoftware& fsw = **fsw_or;
   std::vector<platform::Uplink> sequence;
   for (std::size_t i = 0; i < scenario.sequence.size(); ++i) {
-    for (auto& u : to_uplinks(scenario.sequence[i], static_cast<std::uint32_t>(i))) sequence.push_back(u);
+    for (const auto& u : to_uplinks(scenario.sequence[i], static_cast<std::uint32_t>(i))) sequence.push_back(u);
   }
   fsw.load_sequence(sequence);
   std::vector<Realtime> realtime;
@@ -174,102 +314,26 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     const auto index = static_cast<std::uint32_t>(scenario.sequence.size() + i);
     realtime.push_back({scenario.realtime[i].at_s, to_uplinks(scenario.realtime[i].command, index)});
   }
+
   FaultInjector injector(scenario.faults);
   RunFaultSink sink(hw, camera, fsw);
   RunRecorder recorder(scenario, seed, profile, world);
   recorder.truth(hw.truth());
-
-  double physics_wall = 0.0, truth_wall = 0.0, fsw_wall = 0.0;
-  double t = 0.0;
-  double done_since = -1.0;
-  double next_progress = 600.0;
-  // Stop a while after the time-of-day limit, whatever the sequence is doing.
-  double tod_stop = options.max_sol_s;
-  if (scenario.sol.tod_limit_ms) {
-    const double until = static_cast<double>((*scenario.sol.tod_limit_ms + kernel::kSolLengthMs - scenario.sol.start_ms) %
-                                             kernel::kSolLengthMs) / 1000.0;
-    tod_stop = std::min(tod_stop, until + 60.0);
-  }
-  platform::ActuatorFrame actuators;
-  std::uint64_t physics_steps = 0;
-  while (true) {
-    // 1. faults and real-time commands due now.
-    injector.apply(t, recorder.admitted_steps(), sink, recorder.messages());
-    for (Realtime& r : realtime) {
-      if (!r.sent && t + 1e-9 >= r.at_s) {
-        for (const auto& u : r.uplinks) fsw.uplink_realtime(u);
-        r.sent = true;
-      }
-    }
-    // 2. the hardware.
-    Clock::time_point c0 = Clock::now();
-    const platform::HardwareFrame frame = hw.exchange(actuators);
-    physics_wall += seconds_since(c0);
-    physics_steps += static_cast<std::uint64_t>(std::llround(steps_per_cycle));
-    injector.after_cycle(sink);
-    t += platform::kCycle_s;
-    // 3. the flight software.
-    c0 = Clock::now();
-    actuators = fsw.cycle(t, frame);
-    fsw_wall += seconds_since(c0);
-    // 4. ground truth and records.
-    const TrueRoverState& now = hw.truth();
-    c0 = Clock::now();
-    truth.observe(now);
-    truth_wall += seconds_since(c0);
-    recorder.truth(now);
-    for (const platform::LogEntry& e : fsw.drain_log()) recorder.log(e);
-    recorder.end_cycle();
-    if (options.telemetry) recorder.telemetry(telemetry_row(t, now, frame, fsw));
-    if (options.progress && t >= next_progress) {
-      next_progress += 600.0;
-      std::fprintf(stderr, "rover: t = %6.0f s  driven %6.1f m  steps %u  (%.0fx real time)\n", t,
-                   recorder.true_distance_m(), recorder.admitted_steps(),
-                   t / std::max(seconds_since(wall0), 1e-9));
-    }
-    // End of the sol: loop control, not a verdict. The flight software reports its sequence done
-    // and no primitive in motion (for a settling second); the time-of-day stop and max_sol_s bound
-    // the sol whatever it reports. (A world-side "the rover is at rest" condition was tried: the
-    // rover still settles at up to 1.5 cm/s and 1.2 deg/s in that second, so any useful threshold
-    // would change when existing sols end.)
-    const bool all_sent = std::all_of(realtime.begin(), realtime.end(), [](const Realtime& r) { return r.sent; });
-    if (fsw.sequence_done() && all_sent && !fsw.active_primitive()) {
-      if (done_since < 0.0) done_since = t;
-      if (t - done_since >= 1.0) break;
-    } else {
-      done_since = -1.0;
-    }
-    if (t >= tod_stop) {
-      std::array<char, 96> line{};
-      std::snprintf(line.data(), line.size(), "t=%.3f s: the sol ended (time limit) with commands still pending", t);
-      recorder.message(line.data());
-      break;
-    }
-  }
+  Sol sol{hw, fsw, truth, injector, sink, recorder, realtime,
+          static_cast<std::uint64_t>(std::llround(platform::kCycle_s / hw_config->physics.dt_s))};
+  WallTimes wall;
+  const double t = run_loop(sol, options, hard_stop_s(scenario, options), wall, wall0);
   recorder.finish(t);
 
   RunRecord& rec = recorder.record();
-  // The zones the map and report.json show: the ground's, those in force at some time of the sol.
-  for (const KeepoutInForce& z : truth.keepouts()) {
-    const bool known = std::any_of(rec.keepouts.begin(), rec.keepouts.end(), [&](const kernel::Keepout& o) {
-      return o.x_m == z.zone.x_m && o.y_m == z.zone.y_m && o.radius_m == z.zone.radius_m;
-    });
-    if (z.from_s <= t && z.from_s < z.until_s && !known) rec.keepouts.push_back(z.zone);
-  }
-  // Drive summary: the true final pose, and the flight software's estimate as it reports it.
-  const Pose6 final_true = pose_of(hw.truth());
-  const kernel::Pose2 est = fsw.pose().pose;
-  rec.drive.odometry_distance_m = fsw.pose().odometry_m;
-  rec.drive.final_pose_true = final_true;
-  rec.drive.final_pose_estimated = Pose6{est.x_m, est.y_m, final_true.z_m, est.heading_rad,
-                                         fsw.imu().roll_rad, fsw.imu().pitch_rad};
-  rec.drive.position_error_m = std::hypot(final_true.x_m - est.x_m, final_true.y_m - est.y_m);
+  record_keepouts(truth, t, rec);
+  record_drive(hw.truth(), fsw, rec);
   rec.safety = truth.record();
   rec.timing.sim_time_s = t;
-  rec.timing.physics_wall_s = physics_wall;
-  rec.timing.ground_truth_wall_s = truth_wall;
-  rec.timing.flight_software_wall_s = fsw_wall;
-  rec.timing.physics_steps = physics_steps;
+  rec.timing.physics_wall_s = wall.physics_s;
+  rec.timing.ground_truth_wall_s = wall.truth_s;
+  rec.timing.flight_software_wall_s = wall.fsw_s;
+  rec.timing.physics_steps = wall.physics_steps;
   rec.timing.wall_time_s = seconds_since(wall0);
   rec.timing.real_time_factor = rec.timing.wall_time_s > 0.0 ? t / rec.timing.wall_time_s : 0.0;
   result.record = std::move(rec);

@@ -76,7 +76,7 @@ bool is_bus_object(std::string_view end) {
 
 // "HH:MM" or "HH:MM:SS" (hours 0-23; hours of 3600 s from local midnight).
 kernel::SolTimeMs time_of_day(const Value& v) {
-  const std::string what = "expected a local solar time \"HH:MM\" or \"HH:MM:SS\", got ";
+  const std::string what = R"(expected a local solar time "HH:MM" or "HH:MM:SS", got )";
   if (!v.is_scalar()) v.fail(Kind::wrong_type, what + v.describe());
   const std::string& t = v.scalar();
   std::array<int, 3> part{0, 0, 0};
@@ -330,7 +330,7 @@ struct Loader {
     }
   }
 
-  SequencedCommand load_command(const Mapping& f, bool realtime) {
+  [[nodiscard]] SequencedCommand load_command(const Mapping& f, bool realtime) const {
     SequencedCommand c;
     c.line = f.self().line();
     const Value cmd_value = f.require("cmd");
@@ -338,43 +338,23 @@ struct Loader {
       return parse_by_name<CommandKind, kCommandKindCount>(t);
     });
     const std::string cmd(name(kind));
-    // Realtime commands act on receipt; a timeout means nothing for them.
-    auto allow = [&](std::initializer_list<std::string_view> own) {
-      std::vector<std::string_view> keys{"cmd", realtime ? "at_s" : "timeout_s"};
-      keys.insert(keys.end(), own.begin(), own.end());
-      f.allow(keys, cmd + (realtime ? " (realtime)" : ""));
-    };
     if (realtime && !may_be_realtime(kind)) {
       cmd_value.fail(Kind::not_allowed,
                      "command " + excerpt(cmd) +
                          " cannot be real-time (real-time commands: STOP_DRIVING, KEEPOUT, "
                          "CLEAR_MOTION_ERROR, SET_PARAM)");
     }
+    // The keys every command takes (realtime commands act on receipt: no timeout) and its own.
+    const auto allow = [&](std::initializer_list<std::string_view> own) {
+      std::vector<std::string_view> keys{"cmd", realtime ? "at_s" : "timeout_s"};
+      keys.insert(keys.end(), own.begin(), own.end());
+      f.allow(keys, cmd + (realtime ? " (realtime)" : ""));
+    };
     switch (kind) {
-      case CommandKind::arc: {
+      case CommandKind::arc:
         allow({"length_m", "radius_m", "curvature_per_m", "mode"});
-        ArcCommand a;
-        a.length_m = f.require("length_m").finite();
-        switch (f.one_of("radius_m", "curvature_per_m", /*neither_ok=*/true)) {
-          case 0: {
-            const Value r = *f.get("radius_m");
-            const double radius = r.finite();
-            if (radius == 0.0) {
-              r.fail(Kind::out_of_range,
-                     "must not be 0 (a zero radius is a turn in place: use TURN_IN_PLACE)");
-            }
-            a.curvature_per_m = 1.0 / radius;
-            break;
-          }
-          case 1: a.curvature_per_m = f.get("curvature_per_m")->finite(); break;
-          default: a.curvature_per_m = 0.0; break;
-        }
-        if (const auto m = f.get("mode")) {
-          a.mode = mode_value(*m, cmd, {"directed", "visodom", "guarded", "guarded_visodom"});
-        }
-        c.body = a;
+        c.body = load_arc(f, cmd);
         break;
-      }
       case CommandKind::turn_in_place: {
         allow({"heading_deg", "by_deg"});
         TurnInPlaceCommand t;
@@ -386,39 +366,21 @@ struct Loader {
       }
       case CommandKind::steer: {
         allow({"angles_deg"});
-        SteerCommand s;
+        SteerCommand st;
         const Value angles = f.require("angles_deg");
         const auto a = angles.numbers<4>("[lf, lr, rf, rr] in degrees");
-        for (std::size_t i = 0; i < 4; ++i) {
-          s.angles_rad[i] = math::deg_to_rad(angle_within_180(angles, i, a[i]));
-        }
-        c.body = s;
+        for (std::size_t i = 0; i < 4; ++i) st.angles_rad[i] = math::deg_to_rad(angle_within_180(angles, i, a[i]));
+        c.body = st;
         break;
       }
-      case CommandKind::go_to_waypoint: {
+      case CommandKind::go_to_waypoint:
         allow({"x", "y", "tolerance_m", "mode"});
-        GoToWaypointCommand g;
-        g.x_m = f.require("x").finite();
-        g.y_m = f.require("y").finite();
-        if (const auto v = f.get("tolerance_m")) g.tolerance_m = v->positive();
-        if (const auto m = f.get("mode")) {
-          g.mode = mode_value(*m, cmd, {"blind_goto", "visodom_goto", "autonav", "autonav_visodom"});
-        }
-        c.body = g;
+        c.body = load_go_to_waypoint(f, cmd);
         break;
-      }
-      case CommandKind::turn_to_a_rock: {
+      case CommandKind::turn_to_a_rock:
         allow({"wedge_deg"});
-        const Value w = f.require("wedge_deg");
-        const auto a = w.numbers<2>("[min, max] in degrees");
-        for (std::size_t i = 0; i < 2; ++i) static_cast<void>(angle_within_180(w, i, a[i]));
-        if (!(a[0] < a[1])) {
-          w.fail(Kind::inconsistent,
-                 "min " + format_number(a[0]) + " must be less than max " + format_number(a[1]));
-        }
-        c.body = TurnToRockCommand{math::deg_to_rad(a[0]), math::deg_to_rad(a[1])};
+        c.body = load_turn_to_rock(f);
         break;
-      }
       case CommandKind::stop_driving:
         allow({});
         c.body = StopDrivingCommand{};
@@ -431,35 +393,14 @@ struct Loader {
         allow({});
         c.body = ClearMotionErrorCommand{};
         break;
-      case CommandKind::keepout: {
+      case CommandKind::keepout:
         allow({"add", "clear"});
-        KeepoutCommand k;
-        if (f.one_of("add", "clear") == 1) {
-          const Value clear = *f.get("clear");
-          if (!clear.boolean()) {
-            clear.fail(Kind::out_of_range, "must be true (to keep zones, omit the command)");
-          }
-          k.clear = true;
-        } else {
-          for (const Value& zone : f.get("add")->non_empty_list("at least one zone {x, y, radius_m}")) {
-            const Disc d = disc(zone.mapping());
-            k.add.push_back(kernel::Keepout{d.x_m, d.y_m, d.radius_m});
-          }
-        }
-        c.body = k;
+        c.body = load_keepout(f);
         break;
-      }
-      case CommandKind::set_param: {
+      case CommandKind::set_param:
         allow({"name", "value"});
-        SetParamCommand s;
-        const Value name_value = f.require("name");
-        s.name = name_value.string();
-        // Checked against the profile's ranges, independently of earlier overrides.
-        platform::ParamSet scratch = params_for(to_platform(profile));
-        s.value = param_value(name_value, f.require("value"), scratch);
-        c.body = s;
+        c.body = load_set_param(f);
         break;
-      }
       case CommandKind::wait:
         allow({"duration_s"});
         c.body = WaitCommand{f.require("duration_s").positive()};
@@ -469,6 +410,74 @@ struct Loader {
       if (const auto v = f.get("timeout_s")) c.timeout_s = v->positive();
     }
     return c;
+  }
+
+  static ArcCommand load_arc(const Mapping& f, const std::string& cmd) {
+    ArcCommand a;
+    a.length_m = f.require("length_m").finite();
+    switch (f.one_of("radius_m", "curvature_per_m", /*neither_ok=*/true)) {
+      case 0: {
+        const Value r = *f.get("radius_m");
+        const double radius = r.finite();
+        if (radius == 0.0) {
+          r.fail(Kind::out_of_range, "must not be 0 (a zero radius is a turn in place: use TURN_IN_PLACE)");
+        }
+        a.curvature_per_m = 1.0 / radius;
+        break;
+      }
+      case 1: a.curvature_per_m = f.get("curvature_per_m")->finite(); break;
+      default: a.curvature_per_m = 0.0; break;
+    }
+    if (const auto m = f.get("mode")) {
+      a.mode = mode_value(*m, cmd, {"directed", "visodom", "guarded", "guarded_visodom"});
+    }
+    return a;
+  }
+
+  static GoToWaypointCommand load_go_to_waypoint(const Mapping& f, const std::string& cmd) {
+    GoToWaypointCommand g;
+    g.x_m = f.require("x").finite();
+    g.y_m = f.require("y").finite();
+    if (const auto v = f.get("tolerance_m")) g.tolerance_m = v->positive();
+    if (const auto m = f.get("mode")) {
+      g.mode = mode_value(*m, cmd, {"blind_goto", "visodom_goto", "autonav", "autonav_visodom"});
+    }
+    return g;
+  }
+
+  static TurnToRockCommand load_turn_to_rock(const Mapping& f) {
+    const Value w = f.require("wedge_deg");
+    const auto a = w.numbers<2>("[min, max] in degrees");
+    for (std::size_t i = 0; i < 2; ++i) static_cast<void>(angle_within_180(w, i, a[i]));
+    if (!(a[0] < a[1])) {
+      w.fail(Kind::inconsistent, "min " + format_number(a[0]) + " must be less than max " + format_number(a[1]));
+    }
+    return TurnToRockCommand{math::deg_to_rad(a[0]), math::deg_to_rad(a[1])};
+  }
+
+  static KeepoutCommand load_keepout(const Mapping& f) {
+    KeepoutCommand k;
+    if (f.one_of("add", "clear") == 1) {
+      const Value clear = *f.get("clear");
+      if (!clear.boolean()) clear.fail(Kind::out_of_range, "must be true (to keep zones, omit the command)");
+      k.clear = true;
+      return k;
+    }
+    for (const Value& zone : f.get("add")->non_empty_list("at least one zone {x, y, radius_m}")) {
+      const Disc d = disc(zone.mapping());
+      k.add.push_back(kernel::Keepout{d.x_m, d.y_m, d.radius_m});
+    }
+    return k;
+  }
+
+  [[nodiscard]] SetParamCommand load_set_param(const Mapping& f) const {
+    SetParamCommand sp;
+    const Value name_value = f.require("name");
+    sp.name = name_value.string();
+    // Checked against the profile's ranges, independently of earlier overrides.
+    platform::ParamSet scratch = params_for(to_platform(profile));
+    sp.value = param_value(name_value, f.require("value"), scratch);
+    return sp;
   }
 
   // Item i of a list of angles, checked to lie in [-180, 180] degrees.
@@ -594,6 +603,7 @@ struct Loader {
                                         std::to_string(out.sequence.size()) + " sequence commands");
       }
       std::vector<CommandOutcome> outcomes;
+      outcomes.reserve(items.size());
       for (const Value& item : items) {
         outcomes.push_back(item.name_in<CommandOutcome>("outcome", kOutcomeNames, [](std::string_view t) {
           return parse_by_name<CommandOutcome, kCommandOutcomeCount>(t);
@@ -645,37 +655,49 @@ tl::expected<Scenario, ScenarioError> default_scenario() {
   return parse_scenario(default_scenario_yaml(), std::string(kDefaultScenarioFile));
 }
 
+namespace {
+
+bool same_zone(const kernel::Keepout& a, const kernel::Keepout& b) {
+  return a.x_m == b.x_m && a.y_m == b.y_m && a.radius_m == b.radius_m;
+}
+
+// A zone in force from from_s: merged into an equal zone already in force then.
+void add_zone(std::vector<KeepoutInForce>& zones, const kernel::Keepout& k, double from_s) {
+  const bool merged = std::any_of(zones.begin(), zones.end(), [&](const KeepoutInForce& z) {
+    return same_zone(z.zone, k) && z.in_force_at(from_s);
+  });
+  if (!merged) zones.push_back(KeepoutInForce{k, from_s});
+}
+
+// Real-time commands in the order the runner uplinks them: by at_s, list order for equal times.
+std::vector<const RealtimeCommand*> in_uplink_order(const std::vector<RealtimeCommand>& realtime) {
+  std::vector<const RealtimeCommand*> out;
+  out.reserve(realtime.size());
+  for (const RealtimeCommand& r : realtime) out.push_back(&r);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const RealtimeCommand* a, const RealtimeCommand* b) { return a->at_s < b->at_s; });
+  return out;
+}
+
+}  // namespace
+
 std::vector<KeepoutInForce> ground_keepouts(const Scenario& scenario) {
   std::vector<KeepoutInForce> zones;
-  auto same = [](const kernel::Keepout& a, const kernel::Keepout& b) {
-    return a.x_m == b.x_m && a.y_m == b.y_m && a.radius_m == b.radius_m;
-  };
-  auto add = [&](const kernel::Keepout& k, double from_s) {
-    for (const KeepoutInForce& z : zones) {
-      if (same(z.zone, k) && z.in_force_at(from_s)) return;  // already in force: one zone
-    }
-    zones.push_back(KeepoutInForce{k, from_s});
-  };
   for (const SequencedCommand& c : scenario.sequence) {
     if (const auto* k = std::get_if<KeepoutCommand>(&c.body)) {
-      for (const kernel::Keepout& zone : k->add) add(zone, 0.0);
+      for (const kernel::Keepout& zone : k->add) add_zone(zones, zone, 0.0);
     }
   }
-  // Real-time commands in the order the runner uplinks them: by at_s, list order for equal times.
-  std::vector<const RealtimeCommand*> realtime;
-  for (const RealtimeCommand& r : scenario.realtime) realtime.push_back(&r);
-  std::stable_sort(realtime.begin(), realtime.end(),
-                   [](const RealtimeCommand* a, const RealtimeCommand* b) { return a->at_s < b->at_s; });
   const std::size_t first_realtime = zones.size();
-  for (const RealtimeCommand* r : realtime) {
+  for (const RealtimeCommand* r : in_uplink_order(scenario.realtime)) {
     const auto* k = std::get_if<KeepoutCommand>(&r->command.body);
     if (k == nullptr) continue;
-    if (k->clear) {
+    if (k->clear) {  // lifts the real-time zones in force (never a sequence zone)
       for (std::size_t i = first_realtime; i < zones.size(); ++i) {
         if (zones[i].in_force_at(r->at_s)) zones[i].until_s = r->at_s;
       }
     }
-    for (const kernel::Keepout& zone : k->add) add(zone, r->at_s);
+    for (const kernel::Keepout& zone : k->add) add_zone(zones, zone, r->at_s);
   }
   return zones;
 }

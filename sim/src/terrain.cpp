@@ -177,9 +177,9 @@ tl::expected<std::vector<Rock>, TerrainError> generate_golombek_rapp_rocks(
   if (model.k == 0.0) {
     return rocks;
   }
-  const double mean_count = size_x_m * size_y_m * model.expected_count_at_least(model.d_min_m);
-  if (!(mean_count <= static_cast<double>(kMaxGeneratedRocks) * 0.5)) {
-    return fail("expected generated rocks", mean_count,
+  const double expected = size_x_m * size_y_m * model.expected_count_at_least(model.d_min_m);
+  if (!(expected <= static_cast<double>(kMaxGeneratedRocks) * 0.5)) {
+    return fail("expected generated rocks", expected,
                 "exceeds half of kMaxGeneratedRocks; use a smaller area or k");
   }
 
@@ -194,7 +194,7 @@ tl::expected<std::vector<Rock>, TerrainError> generate_golombek_rapp_rocks(
   }
   const double total = tail[0];
 
-  const std::size_t count = draw_poisson(engine, mean_count, kMaxGeneratedRocks);
+  const std::size_t count = draw_poisson(engine, expected, kMaxGeneratedRocks);
   if (count > kMaxGeneratedRocks) {
     return fail("generated rocks", static_cast<double>(count), "exceeds kMaxGeneratedRocks");
   }
@@ -226,60 +226,82 @@ tl::expected<std::vector<Rock>, TerrainError> generate_golombek_rapp_rocks(
 
 // ---- terrain ----------------------------------------------------------------------------------
 
-tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, std::uint64_t seed) {
+namespace {
+
+TerrainError error(std::string_view field, double value, std::string_view rule) {
+  return TerrainError{describe(field, value, rule)};
+}
+
+// The field: origin, sizes, resolution and the grid cap, slope.
+std::optional<TerrainError> check_field(const TerrainSpec& spec) {
+
   if (!(std::isfinite(spec.origin_x_m) && std::isfinite(spec.origin_y_m))) {
-    return fail("terrain origin_x_m", spec.origin_x_m, "origin must be finite");
+    return error("terrain origin_x_m", spec.origin_x_m, "origin must be finite");
   }
   if (!(std::isfinite(spec.size_x_m) && spec.size_x_m > 0.0 && spec.size_x_m <= 1e5)) {
-    return fail("terrain.size_m[0]", spec.size_x_m, "must be in (0, 1e5]");
+    return error("terrain.size_m[0]", spec.size_x_m, "must be in (0, 1e5]");
   }
   if (!(std::isfinite(spec.size_y_m) && spec.size_y_m > 0.0 && spec.size_y_m <= 1e5)) {
-    return fail("terrain.size_m[1]", spec.size_y_m, "must be in (0, 1e5]");
+    return error("terrain.size_m[1]", spec.size_y_m, "must be in (0, 1e5]");
   }
   if (!positive(spec.resolution_m)) {
-    return fail("terrain.resolution_m", spec.resolution_m, "must be finite and > 0");
+    return error("terrain.resolution_m", spec.resolution_m, "must be finite and > 0");
   }
   const double grid_points = (std::floor(spec.size_x_m / spec.resolution_m) + 2.0) *
                              (std::floor(spec.size_y_m / spec.resolution_m) + 2.0);
   if (!(grid_points <= static_cast<double>(kMaxGridPoints))) {
-    return fail("terrain.resolution_m", spec.resolution_m, "makes more than kMaxGridPoints heights");
+    return error("terrain.resolution_m", spec.resolution_m, "makes more than kMaxGridPoints heights");
   }
   if (!in_closed(spec.slope_deg, 0.0, 60.0)) {
-    return fail("terrain.slope_deg", spec.slope_deg, "must be in [0, 60]");
+    return error("terrain.slope_deg", spec.slope_deg, "must be in [0, 60]");
   }
   if (!std::isfinite(spec.slope_direction_deg)) {
-    return fail("terrain.slope_direction_deg", spec.slope_direction_deg, "must be finite");
+    return error("terrain.slope_direction_deg", spec.slope_direction_deg, "must be finite");
   }
+  return std::nullopt;
+}
+
+// Hills, soils and explicit rocks.
+std::optional<TerrainError> check_features(const TerrainSpec& spec) {
   for (const Hill& hill : spec.hills) {
     if (!(finite_point(hill.x_m, hill.y_m) && std::isfinite(hill.height_m))) {
-      return fail("terrain.hills[].height_m", hill.height_m, "x, y, height must be finite");
+      return error("terrain.hills[].height_m", hill.height_m, "x, y, height must be finite");
     }
     if (!positive(hill.radius_m)) {
-      return fail("terrain.hills[].radius_m", hill.radius_m, "must be finite and > 0");
+      return error("terrain.hills[].radius_m", hill.radius_m, "must be finite and > 0");
     }
   }
   for (const SoilPatch& soil : spec.soils) {
     if (!finite_point(soil.x_m, soil.y_m)) {
-      return fail("terrain.soils[].x_m", soil.x_m, "x, y must be finite");
+      return error("terrain.soils[].x_m", soil.x_m, "x, y must be finite");
     }
     if (!positive(soil.radius_m)) {
-      return fail("terrain.soils[].radius_m", soil.radius_m, "must be finite and > 0");
+      return error("terrain.soils[].radius_m", soil.radius_m, "must be finite and > 0");
     }
     if (!in_closed(soil.slip, 0.0, 1.0)) {
-      return fail("terrain.soils[].slip", soil.slip, "must be in [0, 1]");
+      return error("terrain.soils[].slip", soil.slip, "must be in [0, 1]");
     }
   }
   for (const Rock& rock : spec.rock_list) {
     if (!finite_point(rock.x_m, rock.y_m)) {
-      return fail("terrain.rock_list[].x", rock.x_m, "x, y must be finite");
+      return error("terrain.rock_list[].x", rock.x_m, "x, y must be finite");
     }
     if (!positive(rock.diameter_m)) {
-      return fail("terrain.rock_list[].diameter_m", rock.diameter_m, "must be finite and > 0");
+      return error("terrain.rock_list[].diameter_m", rock.diameter_m, "must be finite and > 0");
     }
     if (!positive(rock.height_m)) {
-      return fail("terrain.rock_list[].height_m", rock.height_m, "must be finite and > 0");
+      return error("terrain.rock_list[].height_m", rock.height_m, "must be finite and > 0");
     }
   }
+
+  return std::nullopt;
+}
+
+}  // namespace
+
+tl::expected<Terrain, TerrainError> generate_terrain(const TerrainSpec& spec, std::uint64_t seed) {
+  if (auto e = check_field(spec)) return tl::unexpected(*e);
+  if (auto e = check_features(spec)) return tl::unexpected(*e);
 
   Terrain terrain;
   terrain.spec_ = spec;
@@ -342,7 +364,7 @@ Cell locate(double value_x, double value_y, double origin_x, double origin_y, do
       fraction = 0.0;
       return;
     }
-    const double last = static_cast<double>(points - 1);
+    const auto last = static_cast<double>(points - 1);
     const double u = std::clamp((value - origin) / resolution, 0.0, last);
     const double cell = std::min(std::floor(u), last - 1.0);
     index = static_cast<std::size_t>(cell);

@@ -18,14 +18,15 @@ std::array<char, 48> param_name(const std::string& s) {
 
 }  // namespace
 
-std::vector<platform::Uplink> to_uplinks(const SequencedCommand& c, std::uint32_t index) {
+std::vector<platform::Uplink> to_uplinks(const SequencedCommand& command, std::uint32_t index) {
+  const SequencedCommand& c = command;
   std::vector<platform::Uplink> out;
-  auto push = [&](platform::UplinkBody b) {
+  auto push = [&](const platform::UplinkBody& b) {
     platform::Uplink u;
     u.index = index;
-    u.body = std::move(b);
+    u.body = b;
     u.timeout_s = c.timeout_s.value_or(0.0);
-    out.push_back(std::move(u));
+    out.push_back(u);
   };
   std::visit(
       [&](const auto& x) {

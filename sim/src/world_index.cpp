@@ -5,7 +5,8 @@ namespace mer::sim {
 
 // ---- Aabb ------------------------------------------------------------------------------------
 
-bool Aabb::overlaps(const Aabb& b) const noexcept {
+bool Aabb::overlaps(const Aabb& other) const noexcept {
+  const Aabb& b = other;
   return lo.x() <= b.hi.x() && b.lo.x() <= hi.x() && lo.y() <= b.hi.y() && b.lo.y() <= hi.y() &&
          lo.z() <= b.hi.z() && b.lo.z() <= hi.z();
 }
@@ -15,7 +16,8 @@ Aabb Aabb::grown(double d_m) const noexcept {
   return {lo - e, hi + e};
 }
 
-double Aabb::gap(const Aabb& b) const noexcept {
+double Aabb::gap(const Aabb& other) const noexcept {
+  const Aabb& b = other;
   double s = 0.0;
   for (int k = 0; k < 3; ++k) {
     const double d = std::max({0.0, lo[k] - b.hi[k], b.lo[k] - hi[k]});
@@ -75,32 +77,28 @@ void WorldIndex::build_rock_grid() {
   const std::vector<Rock>& rocks = terrain_->rocks();
   rocks_.resize(rocks.size());
   for (std::size_t k = 0; k < rocks.size(); ++k) {
-    const Rock& rock = rocks[k];
+    const Rock& stone = rocks[k];
     RockBounds& b = rocks_[k];
-    b.frame = rock_frame(rock, *terrain_);
-    const double r = 0.5 * rock.diameter_m;
-    b.box = {math::Vec3(rock.x_m - r, rock.y_m - r, b.frame.bottom_z_m),
-             math::Vec3(rock.x_m + r, rock.y_m + r, b.frame.top_z_m)};
-    std::size_t gx0 = 0, gx1 = 0, gy0 = 0, gy1 = 0;
-    rock_cells(b.box, gx0, gx1, gy0, gy1);
-    for (std::size_t gy = gy0; gy <= gy1; ++gy) {
-      for (std::size_t gx = gx0; gx <= gx1; ++gx) grid_[gy * grid_nx_ + gx].push_back(static_cast<std::uint32_t>(k));
+    b.frame = rock_frame(stone, *terrain_);
+    const double r = 0.5 * stone.diameter_m;
+    b.box = {math::Vec3(stone.x_m - r, stone.y_m - r, b.frame.bottom_z_m),
+             math::Vec3(stone.x_m + r, stone.y_m + r, b.frame.top_z_m)};
+    const GridRange g = rock_cells(b.box);
+    for (std::size_t gy = g.gy0; gy <= g.gy1; ++gy) {
+      for (std::size_t gx = g.gx0; gx <= g.gx1; ++gx) grid_[gy * grid_nx_ + gx].push_back(static_cast<std::uint32_t>(k));
     }
   }
 }
 
 // Clamped cell ranges: monotone, so two overlapping boxes always share a cell.
-void WorldIndex::rock_cells(const Aabb& box, std::size_t& gx0, std::size_t& gx1, std::size_t& gy0,
-                            std::size_t& gy1) const noexcept {
+WorldIndex::GridRange WorldIndex::rock_cells(const Aabb& box) const noexcept {
   auto idx = [](double v, double origin, std::size_t n) {
     const double f = std::floor((v - origin) / kRockCell_m);
     if (!(f >= 0.0)) return std::size_t{0};
     return static_cast<std::size_t>(std::min(f, static_cast<double>(n - 1)));
   };
-  gx0 = idx(box.lo.x(), grid_x0_, grid_nx_);
-  gx1 = idx(box.hi.x(), grid_x0_, grid_nx_);
-  gy0 = idx(box.lo.y(), grid_y0_, grid_ny_);
-  gy1 = idx(box.hi.y(), grid_y0_, grid_ny_);
+  return {idx(box.lo.x(), grid_x0_, grid_nx_), idx(box.hi.x(), grid_x0_, grid_nx_),
+          idx(box.lo.y(), grid_y0_, grid_ny_), idx(box.hi.y(), grid_y0_, grid_ny_)};
 }
 
 // ---- the height field ------------------------------------------------------------------------
@@ -113,7 +111,7 @@ std::optional<CellRange> WorldIndex::cells_under(double x_lo, double x_hi, doubl
                       std::size_t& c1) {
     const double f0 = std::floor((lo - origin) / res_);
     const double f1 = std::floor((hi - origin) / res_);
-    const double last = static_cast<double>(cells);
+    const auto last = static_cast<double>(cells);
     if (!(f1 >= 0.0) || !(f0 <= last)) return false;  // also rejects NaN
     // A box touching the far edge (f = cells) still meets the last cell.
     c0 = static_cast<std::size_t>(std::clamp(f0, 0.0, last - 1.0));
@@ -126,7 +124,8 @@ std::optional<CellRange> WorldIndex::cells_under(double x_lo, double x_hi, doubl
   return c;
 }
 
-double WorldIndex::max_node_height(const CellRange& c) const noexcept {
+double WorldIndex::max_node_height(const CellRange& cells) const noexcept {
+  const CellRange& c = cells;
   const std::vector<double>& h = terrain_->heights();
   double m = -std::numeric_limits<double>::infinity();
   for (std::size_t iy = c.cy0; iy <= c.cy1 + 1; ++iy) {
@@ -136,7 +135,8 @@ double WorldIndex::max_node_height(const CellRange& c) const noexcept {
   return m;
 }
 
-double WorldIndex::max_tile_height(const CellRange& c) const noexcept {
+double WorldIndex::max_tile_height(const CellRange& cells) const noexcept {
+  const CellRange& c = cells;
   double m = -std::numeric_limits<double>::infinity();
   for (std::size_t ty = c.cy0 / kTileCells; ty <= c.cy1 / kTileCells; ++ty) {
     for (std::size_t tx = c.cx0 / kTileCells; tx <= c.cx1 / kTileCells; ++tx) {
@@ -195,10 +195,9 @@ TileMesh WorldIndex::tile_mesh(std::size_t tx, std::size_t ty) const {
 void WorldIndex::rocks_overlapping(const Aabb& box, std::vector<std::uint32_t>& out) const {
   out.clear();
   if (rocks_.empty()) return;
-  std::size_t gx0 = 0, gx1 = 0, gy0 = 0, gy1 = 0;
-  rock_cells(box, gx0, gx1, gy0, gy1);
-  for (std::size_t gy = gy0; gy <= gy1; ++gy) {
-    for (std::size_t gx = gx0; gx <= gx1; ++gx) {
+  const GridRange g = rock_cells(box);
+  for (std::size_t gy = g.gy0; gy <= g.gy1; ++gy) {
+    for (std::size_t gx = g.gx0; gx <= g.gx1; ++gx) {
       for (const std::uint32_t k : grid_[gy * grid_nx_ + gx]) {
         if (rocks_[k].box.overlaps(box)) out.push_back(k);
       }
@@ -216,9 +215,8 @@ void WorldIndex::rocks_in_disc(double x_m, double y_m, double r_m, std::vector<s
   rocks_overlapping(square, out);
   const std::vector<Rock>& rocks = terrain_->rocks();
   std::erase_if(out, [&](std::uint32_t k) {
-    const Rock& rock = rocks[k];
-    const double reach = r_m + 0.5 * rock.diameter_m;
-    return std::hypot(rock.x_m - x_m, rock.y_m - y_m) > reach;
+    const Rock& stone = rocks[k];
+    return std::hypot(stone.x_m - x_m, stone.y_m - y_m) > r_m + 0.5 * stone.diameter_m;
   });
 }
 

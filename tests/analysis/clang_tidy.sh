@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR — runs clang-tidy with -p BUILD_DIR (its
-# compile_commands.json) on every kernel source, apps/ and tests/analysis/header_check.cpp (which
-# includes tests/kernel/support/). kernel/ is checked against kernel/.clang-tidy (the strict
-# profile), the rest against the root .clang-tidy; headers are checked through the sources that
-# include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default 2) files at
-# a time.
+# compile_commands.json) on every kernel source, sim/ (but its physics component, below), apps/
+# and tests/analysis/header_check.cpp (which includes tests/kernel/support/). kernel/ is checked
+# against kernel/.clang-tidy (the strict profile), the rest against the root .clang-tidy; headers
+# are checked through the sources that include them (HeaderFilterRegex). Fails on any finding.
+# MER_ANALYSIS_JOBS (default 2) files at a time.
+#
+# Not yet checked: sim's physics component (rover_physics, sensors, motor_controller,
+# sim_hardware), which issue 11 is rewriting; its findings are listed in tests/analysis/README.md
+# for that work to fix, and the files join the list then (PHYSICS below).
 set -euo pipefail
 tidy=$1
 build=$(cd "$2" && pwd)
@@ -15,8 +19,10 @@ db="$build/compile_commands.json"
 
 cd "$src"
 files=()
-for f in kernel/src/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
+PHYSICS="sim/src/rover_physics.cpp sim/src/sensors.cpp sim/src/motor_controller.cpp sim/src/sim_hardware.cpp"
+for f in kernel/src/*.cpp sim/src/*.cpp sim/src/*/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
   [ -f "$f" ] || continue
+  case " $PHYSICS " in *" $f "*) continue ;; esac
   if ! grep -qF "\"file\": \"$src/$f\"" "$db"; then
     echo "clang_tidy: $f is not in $db: is it part of a target?" >&2
     exit 1

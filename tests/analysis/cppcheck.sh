@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # cppcheck.sh CPPCHECK SOURCE_DIR BUILD_DIR — cppcheck (the F´ recipe, research notes §4.4) on
-# kernel/ and apps/ with the project's include paths; suppressions, each with its reason, in
+# kernel/, sim/ and apps/ with the project's include paths; suppressions, each with its reason, in
 # tests/analysis/cppcheck-suppressions.txt. Checks the flight configuration only
 # (-DMER_KERNEL_MUTANT=0: no seeded mutant, see tests/mutation/). Fails on any finding.
+# sim's physics component (rover_physics, sensors, motor_controller, sim_hardware) is left out
+# while issue 11 rewrites it (tests/analysis/README.md lists its findings).
 set -euo pipefail
 cppcheck=$1
 src=$(cd "$2" && pwd)
 build=$(cd "$3" && pwd)
 cd "$src"
-echo "cppcheck: $("$cppcheck" --version) on kernel/ apps/"
+echo "cppcheck: $("$cppcheck" --version) on kernel/ sim/ apps/"
 "$cppcheck" --enable=warning,style,performance,portability --inconclusive --inline-suppr \
   --std=c++20 --language=c++ --error-exitcode=1 --quiet \
   --suppressions-list=tests/analysis/cppcheck-suppressions.txt \
-  -I kernel/include -I "$build/generated" -DMER_KERNEL_MUTANT=0 \
+  -I kernel/include -I platform/include -I sim/include -I sim/src -I "$build/generated" \
+  -DMER_KERNEL_MUTANT=0 \
+  -i sim/src/rover_physics.cpp -i sim/src/sensors.cpp -i sim/src/motor_controller.cpp \
+  -i sim/src/sim_hardware.cpp \
   --template='{file}:{line}:{column}: {severity}:{inconclusive:inconclusive:} {message} [{id}]' \
-  kernel/src apps
+  kernel/src sim/src apps
 echo "cppcheck: no findings"

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -44,7 +45,8 @@ constexpr Bgr kUnknownGrey = {128, 128, 128};
 Bgr lerp(const Bgr& a, const Bgr& b, int t, int t_max) {
   Bgr out{};
   for (std::size_t i = 0; i < 3; ++i) {
-    const int v = (int{a[i]} * (t_max - t) + int{b[i]} * t + t_max / 2) / t_max;
+    const int weighted = static_cast<int>(a[i]) * (t_max - t) + static_cast<int>(b[i]) * t;
+    const int v = (weighted + t_max / 2) / t_max;
     out[i] = static_cast<std::uint8_t>(v);
   }
   return out;
@@ -229,24 +231,19 @@ void draw_swatch(cv::Mat& img, const LegendItem& item, int x, int y_mid, double 
   }
 }
 
-tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrain& terrain) {
-  const MapGeometry g = map_geometry(terrain);
-  if (run.map) {
-    const MapLayer& m = *run.map;
-    const auto cells = static_cast<std::size_t>(std::max(m.cols, 0)) *
-                       static_cast<std::size_t>(std::max(m.rows, 0));
-    if (m.cols < 0 || m.rows < 0 || m.goodness.size() != cells || m.known.size() != cells ||
-        !(m.cell_m > 0.0)) {
-      return tl::make_unexpected("map layer is inconsistent: " + std::to_string(m.cols) + " x " +
-                                 std::to_string(m.rows) + " cells of " + fixed(m.cell_m, 3, "nan") +
-                                 " m but " + std::to_string(m.goodness.size()) + " goodness and " +
-                                 std::to_string(m.known.size()) + " known values");
-    }
+// A map layer whose vectors do not match rows * cols (or whose cell size is not positive).
+std::optional<std::string> inconsistency(const MapLayer& m) {
+  const auto cells = static_cast<std::size_t>(std::max(m.cols, 0)) * static_cast<std::size_t>(std::max(m.rows, 0));
+  if (m.cols >= 0 && m.rows >= 0 && m.goodness.size() == cells && m.known.size() == cells && m.cell_m > 0.0) {
+    return std::nullopt;
   }
-  const int width = g.image_width_px();
-  cv::Mat img(g.image_height_px(), width, CV_8UC3, kLegendBackground);
+  return "map layer is inconsistent: " + std::to_string(m.cols) + " x " + std::to_string(m.rows) +
+         " cells of " + fixed(m.cell_m, 3, "nan") + " m but " + std::to_string(m.goodness.size()) +
+         " goodness and " + std::to_string(m.known.size()) + " known values";
+}
 
-  // Terrain: height tint (dark to light tan) times a hillshade lit from the upper left.
+// Terrain: height tint (dark to light tan) times a hillshade lit from the upper left.
+void draw_terrain(cv::Mat& img, const MapGeometry& g, const Terrain& terrain) {
   const std::vector<double>& heights = terrain.heights();
   double h_min = 0.0;
   double h_max = 0.0;
@@ -273,40 +270,38 @@ tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrai
       const double n_norm = std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + 1.0);
       const double n_dot_l = (-grad[0] * lx - grad[1] * ly + lz) / n_norm;
       const double shade = std::clamp(0.35 + 0.65 * std::max(n_dot_l, 0.0) / lz, 0.25, 1.25);
-      for (int ch = 0; ch < 3; ++ch) {
-        const auto k = static_cast<std::size_t>(ch);
+      for (std::size_t k = 0; k < 3; ++k) {
         const double v = (kLow[k] + (kHigh[k] - kLow[k]) * h) * shade;
-        row[c][ch] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+        row[c][static_cast<int>(k)] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
       }
     }
   }
+}
 
-  // The goodness layer, 50 % over the terrain, wherever the map has cells.
-  if (run.map && run.map->cols > 0 && run.map->rows > 0) {
-    const MapLayer& m = *run.map;
-    for (int r = 0; r < g.map_height_px; ++r) {
-      auto* row = img.ptr<cv::Vec3b>(r);
-      const double y = g.top_y_m - (r + 0.5) / g.pixels_per_m;
-      const double cy = std::floor((y - m.origin_y_m) / m.cell_m);
-      if (cy < 0.0 || cy >= m.rows) continue;
-      for (int c = 0; c < g.map_width_px; ++c) {
-        const double x = g.origin_x_m + (c + 0.5) / g.pixels_per_m;
-        const double cx = std::floor((x - m.origin_x_m) / m.cell_m);
-        if (cx < 0.0 || cx >= m.cols) continue;
-        const std::size_t idx = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.cols) +
-                                static_cast<std::size_t>(cx);
-        const Bgr layer = m.known[idx] != 0 ? goodness_colour(m.goodness[idx]) : kUnknownGrey;
-        for (int ch = 0; ch < 3; ++ch) {
-          const int blended = (int{row[c][ch]} + int{layer[static_cast<std::size_t>(ch)]} + 1) / 2;
-          row[c][ch] = static_cast<std::uint8_t>(blended);
-        }
+// The goodness layer, 50 % over the terrain, wherever the map has cells.
+void draw_goodness(cv::Mat& img, const MapGeometry& g, const MapLayer& m) {
+  for (int r = 0; r < g.map_height_px; ++r) {
+    auto* row = img.ptr<cv::Vec3b>(r);
+    const double y = g.top_y_m - (r + 0.5) / g.pixels_per_m;
+    const double cy = std::floor((y - m.origin_y_m) / m.cell_m);
+    if (cy < 0.0 || cy >= m.rows) continue;
+    for (int c = 0; c < g.map_width_px; ++c) {
+      const double x = g.origin_x_m + (c + 0.5) / g.pixels_per_m;
+      const double cx = std::floor((x - m.origin_x_m) / m.cell_m);
+      if (cx < 0.0 || cx >= m.cols) continue;
+      const std::size_t idx =
+          static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.cols) + static_cast<std::size_t>(cx);
+      const Bgr layer = m.known[idx] != 0 ? goodness_colour(m.goodness[idx]) : kUnknownGrey;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const int ch = static_cast<int>(k);
+        row[c][ch] = static_cast<std::uint8_t>((static_cast<int>(row[c][ch]) + static_cast<int>(layer[k]) + 1) / 2);
       }
     }
   }
+}
 
-  // Everything else is clipped to the map area (the legend strip stays clean).
-  cv::Mat map_area = img(cv::Rect(0, 0, g.map_width_px, g.map_height_px));
-
+// Rocks to scale (hazardous ones outlined red; sub-pixel small ones a single dark pixel).
+void draw_rocks(cv::Mat& map_area, const MapGeometry& g, const Terrain& terrain) {
   for (const Rock& rock : terrain.rocks()) {
     const cv::Point p = pixel(g, rock.x_m, rock.y_m);
     const double radius_px = 0.5 * rock.diameter_m * g.pixels_per_m;
@@ -325,23 +320,20 @@ tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrai
       cv::circle(map_area, p, rad, kRockOutline, 1, cv::LINE_8);
     }
   }
+}
 
-  for (const kernel::Keepout& k : run.keepouts) {
-    const int rad = std::max(2, static_cast<int>(std::lround(k.radius_m * g.pixels_per_m)));
-    cv::circle(map_area, pixel(g, k.x_m, k.y_m), rad, to_scalar(kMapKeepoutBgr), 2, cv::LINE_8);
-  }
-
+// The true path (solid) and the estimated one (dashed), the start (disc) and end (square) markers.
+void draw_paths(cv::Mat& map_area, const MapGeometry& g, const std::vector<TelemetryRow>& telemetry) {
   std::vector<cv::Point> true_path;
   std::vector<cv::Point> est_path;
-  for (const TelemetryRow& t : run.telemetry) {
-    if (std::isfinite(t.est_pose.x_m) && std::isfinite(t.est_pose.y_m)) {
-      const cv::Point p = pixel(g, t.est_pose.x_m, t.est_pose.y_m);
-      if (est_path.empty() || est_path.back() != p) est_path.push_back(p);
-    }
-    if (std::isfinite(t.true_pose.x_m) && std::isfinite(t.true_pose.y_m)) {
-      const cv::Point p = pixel(g, t.true_pose.x_m, t.true_pose.y_m);
-      if (true_path.empty() || true_path.back() != p) true_path.push_back(p);
-    }
+  const auto add = [&](std::vector<cv::Point>& path, double x_m, double y_m) {
+    if (!std::isfinite(x_m) || !std::isfinite(y_m)) return;
+    const cv::Point p = pixel(g, x_m, y_m);
+    if (path.empty() || path.back() != p) path.push_back(p);
+  };
+  for (const TelemetryRow& t : telemetry) {
+    add(est_path, t.est_pose.x_m, t.est_pose.y_m);
+    add(true_path, t.true_pose.x_m, t.true_pose.y_m);
   }
   // Dashes 9 px on, 7 px off: the 2 px pen's round caps eat about 2 px of each gap.
   draw_dashed_polyline(map_area, est_path, to_scalar(kMapEstimatedPathBgr), 2, 9.0, 7.0);
@@ -353,27 +345,45 @@ tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrai
     cv::circle(map_area, s, 6, kWhite, cv::FILLED, cv::LINE_8);
     cv::circle(map_area, s, 6, kBlack, 1, cv::LINE_8);
     const cv::Point e = true_path.back();
-    cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), kWhite, cv::FILLED,
-                  cv::LINE_8);
+    cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), kWhite, cv::FILLED, cv::LINE_8);
     cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), kBlack, 1, cv::LINE_8);
   }
+}
+
+void draw_legend(cv::Mat& img, const MapGeometry& g, int width) {
+  const std::vector<LegendItem> items = legend_items(g.pixels_per_m);
+  for (const PlacedItem& placed : layout_legend(items, g.pixels_per_m, width)) {
+    const LegendItem& item = items[placed.item];
+    const int y_mid = g.map_height_px + kLegendPad_px + placed.row * kLegendRow_px + kLegendRow_px / 2;
+    draw_swatch(img, item, placed.x, y_mid, g.pixels_per_m);
+    cv::putText(img, item.label, cv::Point(placed.x + swatch_width_px(item, g.pixels_per_m) + 4, y_mid + 4),
+                kFont, kFontScale, kWhite, 1, cv::LINE_8);
+  }
+}
+
+tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrain& terrain) {
+  if (run.map) {
+    if (auto bad = inconsistency(*run.map)) return tl::make_unexpected(*bad);
+  }
+  const MapGeometry g = map_geometry(terrain);
+  const int width = g.image_width_px();
+  cv::Mat img(g.image_height_px(), width, CV_8UC3, kLegendBackground);
+  draw_terrain(img, g, terrain);
+  if (run.map && run.map->cols > 0 && run.map->rows > 0) draw_goodness(img, g, *run.map);
+  // Everything else is clipped to the map area (the legend strip stays clean).
+  cv::Mat map_area = img(cv::Rect(0, 0, g.map_width_px, g.map_height_px));
+  draw_rocks(map_area, g, terrain);
+  for (const kernel::Keepout& k : run.keepouts) {
+    const int rad = std::max(2, static_cast<int>(std::lround(k.radius_m * g.pixels_per_m)));
+    cv::circle(map_area, pixel(g, k.x_m, k.y_m), rad, to_scalar(kMapKeepoutBgr), 2, cv::LINE_8);
+  }
+  draw_paths(map_area, g, run.telemetry);
   for (const HazardEvent& h : run.safety.events) {
     const cv::Point p = pixel(g, h.x_m, h.y_m);
     cv::drawMarker(map_area, p, kWhite, cv::MARKER_CROSS, 13, 4, cv::LINE_8);
     cv::drawMarker(map_area, p, kHazardCross, cv::MARKER_CROSS, 13, 2, cv::LINE_8);
   }
-
-  // Legend strip.
-  const std::vector<LegendItem> items = legend_items(g.pixels_per_m);
-  for (const PlacedItem& placed : layout_legend(items, g.pixels_per_m, width)) {
-    const LegendItem& item = items[placed.item];
-    const int y_mid =
-        g.map_height_px + kLegendPad_px + placed.row * kLegendRow_px + kLegendRow_px / 2;
-    draw_swatch(img, item, placed.x, y_mid, g.pixels_per_m);
-    cv::putText(img, item.label,
-                cv::Point(placed.x + swatch_width_px(item, g.pixels_per_m) + 4, y_mid + 4), kFont,
-                kFontScale, kWhite, 1, cv::LINE_8);
-  }
+  draw_legend(img, g, width);
   return img;
 }
 

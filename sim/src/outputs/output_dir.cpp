@@ -79,41 +79,25 @@ tl::expected<fs::path, std::string> make_temp_dir(const fs::path& parent, const 
   return fs::path(buf.data());
 }
 
-}  // namespace
-
-tl::expected<void, std::string> write_files(const fs::path& dir, std::span<const OutputFile> files) {
-  // 1. The output directory (with parents).
+// The output directory, absolute and normalised, created with its parents.
+tl::expected<fs::path, std::string> prepare_target(const fs::path& dir) {
   std::error_code ec;
   fs::path target = fs::absolute(dir, ec);
   if (ec) return tl::make_unexpected("cannot resolve " + quoted(dir) + ": " + ec.message());
   target = target.lexically_normal();
   if (!target.has_filename()) target = target.parent_path();
   fs::create_directories(target, ec);
-  if (ec) {
-    return tl::make_unexpected("cannot create output directory " + quoted(target) + ": " +
-                               ec.message());
-  }
+  if (ec) return tl::make_unexpected("cannot create output directory " + quoted(target) + ": " + ec.message());
   if (!fs::is_directory(target, ec)) {
-    return tl::make_unexpected("cannot use " + quoted(target) +
-                               " as output directory: " + os_reason(ENOTDIR));
+    return tl::make_unexpected("cannot use " + quoted(target) + " as output directory: " + os_reason(ENOTDIR));
   }
+  return target;
+}
 
-  // 2. A fresh temporary directory next to it (same filesystem, so rename(2) works); inside it
-  // when the parent refuses (e.g. an existing DIR in a read-only parent).
-  auto temp_path = make_temp_dir(target.parent_path(), target.filename().string());
-  if (!temp_path) {
-    auto inside = make_temp_dir(target, "outputs");
-    if (!inside) return tl::make_unexpected(temp_path.error() + "; and " + inside.error());
-    temp_path = std::move(inside);
-  }
-  const TempDir temp(*temp_path);
-
-  // 3. Write and sync every file there.
-  for (const OutputFile& f : files) {
-    if (auto ok = write_file(temp.path() / f.name, f.bytes); !ok) return ok;
-  }
-
-  // 4. Check the targets, and keep a hard link to each existing older file for rollback.
+// Checks every target, and keeps a hard link to each existing older file (for rollback): which
+// files had an older version.
+tl::expected<std::vector<bool>, std::string> keep_old_files(const fs::path& target, const fs::path& temp,
+                                                            std::span<const OutputFile> files) {
   std::vector<bool> had_old(files.size(), false);
   for (std::size_t i = 0; i < files.size(); ++i) {
     const fs::path dest = target / files[i].name;
@@ -123,35 +107,61 @@ tl::expected<void, std::string> write_files(const fs::path& dir, std::span<const
       return tl::make_unexpected("cannot inspect " + quoted(dest) + ": " + os_reason(errno));
     }
     if (!S_ISREG(st.st_mode)) {
-      return tl::make_unexpected("cannot replace " + quoted(dest) +
-                                 ": it exists and is not a regular file");
+      return tl::make_unexpected("cannot replace " + quoted(dest) + ": it exists and is not a regular file");
     }
-    const fs::path old = temp.path() / (files[i].name + ".old");
+    const fs::path old = temp / (files[i].name + ".old");
     if (::link(dest.c_str(), old.c_str()) != 0) {
-      return tl::make_unexpected("cannot keep the previous " + quoted(dest) +
-                                 " for rollback: " + os_reason(errno));
+      return tl::make_unexpected("cannot keep the previous " + quoted(dest) + " for rollback: " + os_reason(errno));
     }
     had_old[i] = true;
   }
+  return had_old;
+}
 
-  // 5. Rename each into place; on failure, put back what was there.
+// Renames each file into place; on a failure, puts back what was there.
+tl::expected<void, std::string> rename_all(const fs::path& target, const fs::path& temp,
+                                           std::span<const OutputFile> files, const std::vector<bool>& had_old) {
   for (std::size_t i = 0; i < files.size(); ++i) {
-    const fs::path src = temp.path() / files[i].name;
+    const fs::path src = temp / files[i].name;
     const fs::path dest = target / files[i].name;
     if (::rename(src.c_str(), dest.c_str()) == 0) continue;
-    std::string message =
-        "cannot move " + quoted(src) + " to " + quoted(dest) + ": " + os_reason(errno);
+    std::string message = "cannot move " + quoted(src) + " to " + quoted(dest) + ": " + os_reason(errno);
     for (std::size_t j = 0; j < i; ++j) {
       const fs::path done = target / files[j].name;
-      const fs::path old = temp.path() / (files[j].name + ".old");
+      const fs::path old = temp / (files[j].name + ".old");
       const int rc = had_old[j] ? ::rename(old.c_str(), done.c_str()) : ::unlink(done.c_str());
       if (rc != 0) message += "; rollback of " + quoted(done) + " failed: " + os_reason(errno);
     }
     return tl::make_unexpected(message);
   }
+  return {};
+}
 
+}  // namespace
+
+tl::expected<void, std::string> write_files(const fs::path& dir, std::span<const OutputFile> files) {
+  // 1. The output directory (with parents).
+  const auto target = prepare_target(dir);
+  if (!target) return tl::make_unexpected(target.error());
+  // 2. A fresh temporary directory next to it (same filesystem, so rename(2) works); inside it
+  // when the parent refuses (e.g. an existing DIR in a read-only parent).
+  auto temp_path = make_temp_dir(target->parent_path(), target->filename().string());
+  if (!temp_path) {
+    auto inside = make_temp_dir(*target, "outputs");
+    if (!inside) return tl::make_unexpected(temp_path.error() + "; and " + inside.error());
+    temp_path = std::move(inside);
+  }
+  const TempDir temp(*temp_path);
+  // 3. Write and sync every file there.
+  for (const OutputFile& f : files) {
+    if (auto ok = write_file(temp.path() / f.name, f.bytes); !ok) return ok;
+  }
+  // 4. Check the targets; keep the older files for rollback. 5. Rename each into place.
+  const auto had_old = keep_old_files(*target, temp.path(), files);
+  if (!had_old) return tl::make_unexpected(had_old.error());
+  if (auto ok = rename_all(*target, temp.path(), files, *had_old); !ok) return ok;
   // 6. Make the renames durable (best effort: a directory fsync failure is not an output error).
-  const int dfd = ::open(target.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const int dfd = ::open(target->c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     static_cast<void>(::fsync(dfd));
     ::close(dfd);

@@ -51,8 +51,9 @@ std::string svg_step_bars(const RunRecord& run) {
     const double xc = a.px(static_cast<double>(i + 1));
     if (!st.admitted) {
       s += "<text x=\"" + num(xc) + "\" y=\"" + num(a.py(0.0) - 2) +
-           "\" font-size=\"11\" text-anchor=\"middle\" fill=\"" + kVetoColour + "\">x<title>step " +
-           std::to_string(st.index) + " vetoed: " + html_escape(st.veto ? name(*st.veto) : "") + "</title></text>\n";
+           R"(" font-size="11" text-anchor="middle" fill=")" + kVetoColour + "\">x<title>step " +
+           std::to_string(st.index) + " vetoed: " + html_escape(st.veto ? name(*st.veto) : "") +
+           "</title></text>\n";
       continue;
     }
     const double d = std::isfinite(st.true_distance_m) ? std::max(st.true_distance_m, 0.0) : 0.0;
@@ -64,8 +65,8 @@ std::string svg_step_bars(const RunRecord& run) {
          num(st.odometry_distance_m, 3) + " m odometry</title></rect>";
     if (std::isfinite(st.odometry_distance_m)) {
       const std::string y = num(a.py(std::max(st.odometry_distance_m, 0.0)));
-      s += "<line x1=\"" + num(xc - bar_w / 2) + "\" x2=\"" + num(xc + bar_w / 2) + "\" y1=\"" + y +
-           "\" y2=\"" + y + "\" stroke=\"#000\" stroke-width=\"1.5\"/>";
+      s += "<line x1=\"" + num(xc - bar_w / 2) + "\" x2=\"" + num(xc + bar_w / 2) + "\" y1=\"";
+      s.append(y).append("\" y2=\"").append(y).append(R"(" stroke="#000" stroke-width="1.5"/>)");
     }
     s += "\n";
   }
@@ -82,10 +83,9 @@ std::string td(std::string_view text) { return "<td>" + html_escape(text) + "</t
 std::string tdn(std::string_view text) { return "<td class=\"n\">" + html_escape(text) + "</td>"; }
 
 
-}  // namespace
 
-std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_png_bytes) {
-  std::string h;
+// The page head, its style and the title.
+void page_head(const RunRecord& run, std::string& h) {
   const std::string title = "rover drive: " + run.scenario + " (seed " + std::to_string(run.seed) +
                             ", " + std::string(name(run.profile)) + ", " + run.version + ")";
   h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
@@ -103,7 +103,10 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
     h += "<p>Scenario file: <code>" + html_escape(run.scenario_file) + "</code></p>\n";
   }
 
-  // Summary.
+}
+
+// The summary: one row per command, then the drive's figures.
+void summary_section(const RunRecord& run, std::string& h) {
   h += "<h2>Summary</h2>\n<table>\n<tr><th>command</th><th>outcome</th><th>fault</th>"
        "<th>veto</th><th>start (s)</th><th>end (s)</th></tr>\n";
   for (const CommandRecord& c : run.commands) {
@@ -147,7 +150,9 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
   row("real-time factor", fixed(run.timing.real_time_factor, 1, "n/a"));
   h += "</table>\n";
 
-  // Map.
+}
+
+void map_section(std::span<const std::uint8_t> map_png_bytes, std::string& h) {
   h += "<h2>Map</h2>\n";
   if (!map_png_bytes.empty()) {
     h += "<img class=\"map\" alt=\"terrain, goodness map, rocks and path\" "
@@ -157,7 +162,10 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
     h += "<p>(no map)</p>\n";
   }
 
-  // Plots.
+}
+
+// Tilt vs time, distance per step, the path in the plane, motor currents vs time.
+void plots_section(const RunRecord& run, std::string& h) {
   h += "<h2>Plots</h2>\n";
   Series tilt{{}, "#c8372d", "tilt", false};
   Series true_xy{{}, "#0040ff", "true", false};
@@ -179,7 +187,9 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
   h += svg::line_plot("Path in the plane", "x (m)", "y (m)", {true_xy, est_xy}, true);
   h += svg::line_plot("Motor currents", "time (s)", "current (A)", currents, false);
 
-  // Steps.
+}
+
+void steps_section(const RunRecord& run, std::string& h) {
   h += "<h2>Steps</h2>\n<table>\n<tr><th>#</th><th>t (s)</th><th>cmd</th><th>kind</th>"
        "<th>curvature (1/m)</th><th>length (m)</th><th>turn (°)</th><th>kernel</th>"
        "<th>true (m)</th><th>odometry (m)</th><th>max tilt (°)</th></tr>\n";
@@ -198,7 +208,9 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
   }
   h += "</table>\n";
 
-  // Faults and vetoes.
+}
+
+void faults_section(const RunRecord& run, std::string& h) {
   h += "<h2>Faults and vetoes</h2>\n";
   if (run.kernel.faults.empty()) {
     h += "<p>No faults.</p>\n";
@@ -234,7 +246,9 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
     h += "</table>\n";
   }
 
-  // Messages.
+}
+
+void messages_section(const RunRecord& run, std::string& h) {
   h += "<h2>Messages</h2>\n";
   if (run.messages.empty()) {
     h += "<p>None.</p>\n";
@@ -243,6 +257,19 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
     for (const std::string& m : run.messages) h += "<li>" + html_escape(m) + "</li>\n";
     h += "</ol>\n";
   }
+}
+
+}  // namespace
+
+std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_png_bytes) {
+  std::string h;
+  page_head(run, h);
+  summary_section(run, h);
+  map_section(map_png_bytes, h);
+  plots_section(run, h);
+  steps_section(run, h);
+  faults_section(run, h);
+  messages_section(run, h);
   h += "</body>\n</html>\n";
   return h;
 }

@@ -7,6 +7,8 @@
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "mer/platform/math.hpp"
@@ -20,7 +22,8 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // A double as a JSON value: kept as a float even when integral (json_number prints 1.0).
-Json number(double v) { return Json(v); }
+// (Not `Json{v}`: a braced list of one value is a one-element array to nlohmann.)
+Json number(double v) { return Json(v); }  // NOLINT(modernize-return-braced-init-list)
 
 template <typename T>
 Json optional_name(const std::optional<T>& v) {
@@ -153,14 +156,10 @@ Json document(const RunRecord& run, bool with_timing) {
 constexpr std::array<std::string_view, 3> kOneLineObjects = {"final_pose_true", "final_pose_estimated",
                                                              "rocks_by_min_diameter_m"};
 
-void print(const Json& v, std::size_t depth, bool one_line, std::string& out);
-
 void print_scalar(const Json& v, std::string& out) {
   switch (v.type()) {
     case Json::value_t::number_float: out += json_number(v.get<double>()); return;
-    case Json::value_t::string:
-      out += v.dump(-1, ' ', false, Json::error_handler_t::replace);
-      return;
+    case Json::value_t::string: out += v.dump(-1, ' ', false, Json::error_handler_t::replace); return;
     case Json::value_t::null:
     case Json::value_t::boolean:
     case Json::value_t::number_integer:
@@ -177,54 +176,68 @@ void newline(std::size_t depth, std::string& out) {
   out.append(2 * depth, ' ');
 }
 
-// Objects and arrays: `{` / `[`, the members separated by ", " (one line) or ",\n" + indent, and
-// the closing bracket on its own line unless empty or on one line.
-template <typename EachMember>
-void print_container(char open, char close, bool empty, std::size_t depth, bool one_line,
-                     std::string& out, EachMember&& each) {
-  out += open;
-  bool first = true;
-  each([&](auto&& print_member) {
-    if (!first) out += ',';
-    if (one_line) {
-      if (!first) out += ' ';
-    } else {
-      newline(depth + 1, out);
-    }
-    first = false;
-    print_member();
-  });
-  if (!one_line && !empty) newline(depth, out);
-  out += close;
+// One open object or array: its members in order (the key is empty in an array).
+struct Open {
+  std::vector<std::pair<std::string, const Json*>> members;
+  std::size_t next = 0;
+  std::size_t depth = 0;
+  bool one_line = false;
+  bool object = false;
+};
+
+Open open_container(const Json& v, std::size_t depth, bool one_line, std::string& out) {
+  Open o;
+  o.depth = depth;
+  o.one_line = one_line;
+  o.object = v.is_object();
+  for (auto it = v.begin(); it != v.end(); ++it) o.members.emplace_back(o.object ? it.key() : std::string(), &*it);
+  out += o.object ? '{' : '[';
+  return o;
 }
 
-void print(const Json& v, std::size_t depth, bool one_line, std::string& out) {
-  if (v.is_object()) {
-    print_container('{', '}', v.empty(), depth, one_line, out, [&](auto&& member) {
-      for (const auto& [key, value] : v.items()) {
-        member([&] {
-          out += json_escape(key);
-          out += ": ";
-          const bool inline_object =
-              std::find(kOneLineObjects.begin(), kOneLineObjects.end(), key) != kOneLineObjects.end();
-          print(value, depth + 1, one_line || inline_object, out);
-        });
-      }
-    });
-  } else if (v.is_array()) {
-    print_container('[', ']', v.empty(), depth, one_line, out, [&](auto&& member) {
-      for (const Json& element : v) {
-        member([&] { print(element, depth + 1, /*one_line=*/true, out); });
-      }
-    });
-  } else {
-    print_scalar(v, out);
+// Objects: one member a line; arrays: one element a line, each element (and everything in a
+// one-line container) on one line with ", " between members. Iterative: an explicit stack of the
+// open containers.
+void print(const Json& root, std::string& out) {
+  if (!root.is_object() && !root.is_array()) {
+    print_scalar(root, out);
+    return;
+  }
+  std::vector<Open> stack;
+  stack.push_back(open_container(root, 0, false, out));
+  while (!stack.empty()) {
+    Open& top = stack.back();
+    if (top.next == top.members.size()) {
+      if (!top.one_line && !top.members.empty()) newline(top.depth, out);
+      out += top.object ? '}' : ']';
+      stack.pop_back();
+      continue;
+    }
+    if (top.next != 0) out += ',';
+    if (top.one_line) {
+      if (top.next != 0) out += ' ';
+    } else {
+      newline(top.depth + 1, out);
+    }
+    const auto& [key, value] = top.members[top.next++];
+    if (top.object) {
+      out += json_escape(key);
+      out += ": ";
+    }
+    if (!value->is_object() && !value->is_array()) {
+      print_scalar(*value, out);
+      continue;
+    }
+    const bool one_line = top.one_line || !top.object ||
+                          std::find(kOneLineObjects.begin(), kOneLineObjects.end(), key) != kOneLineObjects.end();
+    const std::size_t depth = top.depth + 1;
+    stack.push_back(open_container(*value, depth, one_line, out));  // `top` is not used after this
   }
 }
 
 std::string report_text(const RunRecord& run, bool with_timing) {
   std::string out;
-  print(document(run, with_timing), 0, false, out);
+  print(document(run, with_timing), out);
   out += '\n';
   return out;
 }

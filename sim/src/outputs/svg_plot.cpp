@@ -86,26 +86,26 @@ std::vector<std::array<double, 2>> decimate(const std::vector<std::array<double,
 std::string svg_open(int w, int h, std::string_view title) {
   return "<svg width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) +
          "\" viewBox=\"0 0 " + std::to_string(w) + " " + std::to_string(h) +
-         "\" role=\"img\" aria-label=\"" + html_escape(title) + "\">\n<title>" +
-         html_escape(title) + "</title>\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
+         R"(" role="img" aria-label=")" + html_escape(title) + "\">\n<title>" + html_escape(title) +
+         "</title>\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
 }
 
 
 std::string svg_axes(const Axes& a, std::string_view title, std::string_view xlabel,
                      std::string_view ylabel, bool x_ticks, double x_min_step) {
   std::string s;
-  s += "<text x=\"" + std::to_string(a.left) +
-       "\" y=\"18\" font-size=\"14\" font-weight=\"bold\">" + html_escape(title) + "</text>\n";
+  s += "<text x=\"" + std::to_string(a.left) + R"(" y="18" font-size="14" font-weight="bold">)" +
+       html_escape(title) + "</text>\n";
   const double ys = a.y.step > 0.0 ? a.y.step : tick_step(a.y.hi - a.y.lo, 5);
   const int yd = decimals_for(ys);
   const double y0 = std::ceil(a.y.lo / ys - 1e-9) * ys;
   for (int k = 0; k <= 100 && y0 + k * ys <= a.y.hi + ys * 1e-6; ++k) {
     const double v = y0 + k * ys;
     const std::string y = num(a.py(v));
-    s += "<line x1=\"" + std::to_string(a.left) + "\" x2=\"" + std::to_string(a.left + a.width) +
-         "\" y1=\"" + y + "\" y2=\"" + y + "\" stroke=\"#e4e4e4\"/>";
+    s += "<line x1=\"" + std::to_string(a.left) + "\" x2=\"" + std::to_string(a.left + a.width) + "\" y1=\"";
+    s.append(y).append("\" y2=\"").append(y).append(R"(" stroke="#e4e4e4"/>)");
     s += "<text x=\"" + std::to_string(a.left - 6) + "\" y=\"" + num(a.py(v) + 4) +
-         "\" font-size=\"11\" text-anchor=\"end\">" + num(v, yd) + "</text>\n";
+         R"(" font-size="11" text-anchor="end">)" + num(v, yd) + "</text>\n";
   }
   if (x_ticks) {
     const double xs = std::max(tick_step(a.x.hi - a.x.lo, 8), x_min_step);
@@ -114,7 +114,7 @@ std::string svg_axes(const Axes& a, std::string_view title, std::string_view xla
     for (int k = 0; k <= 100 && x0 + k * xs <= a.x.hi + xs * 1e-6; ++k) {
       const double v = x0 + k * xs;
       s += "<text x=\"" + num(a.px(v)) + "\" y=\"" + std::to_string(a.top + a.height + 16) +
-           "\" font-size=\"11\" text-anchor=\"middle\">" + num(v, xd) + "</text>";
+           R"(" font-size="11" text-anchor="middle">)" + num(v, xd) + "</text>";
     }
     s += "\n";
   }
@@ -122,7 +122,7 @@ std::string svg_axes(const Axes& a, std::string_view title, std::string_view xla
        std::to_string(a.width) + "\" height=\"" + std::to_string(a.height) +
        "\" fill=\"none\" stroke=\"#444\"/>\n";
   s += "<text x=\"" + std::to_string(a.left + a.width / 2) + "\" y=\"" +
-       std::to_string(a.top + a.height + 36) + "\" font-size=\"12\" text-anchor=\"middle\">" +
+       std::to_string(a.top + a.height + 36) + R"(" font-size="12" text-anchor="middle">)" +
        html_escape(xlabel) + "</text>\n";
   s += "<text transform=\"translate(14 " + std::to_string(a.top + a.height / 2) +
        ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">" + html_escape(ylabel) +
@@ -144,7 +144,7 @@ std::string svg_path(const Axes& a, const std::vector<std::array<double, 2>>& pt
     pen_down = true;
   }
   if (d.empty()) return "";
-  return "<path d=\"" + d + "\" fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1.5\"" +
+  return "<path d=\"" + d + R"(" fill="none" stroke=")" + colour + R"(" stroke-width="1.5")" +
          (dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
 }
 
@@ -180,10 +180,10 @@ std::string svg_legend(const LegendPlacement& legend, const std::vector<Series>&
     const int ly = legend.xy[i][1];
     s += "<line x1=\"" + std::to_string(lx) + "\" x2=\"" + std::to_string(lx + 18) + "\" y1=\"" +
          std::to_string(ly - 4) + "\" y2=\"" + std::to_string(ly - 4) + "\" stroke=\"" +
-         series[i].colour + "\" stroke-width=\"2\"" +
+         series[i].colour + R"(" stroke-width="2")" +
          (series[i].dashed ? " stroke-dasharray=\"4 2\"" : "") + "/>";
     s += "<text x=\"" + std::to_string(lx + 22) + "\" y=\"" + std::to_string(ly) +
-         "\" font-size=\"11\">" + html_escape(series[i].label) + "</text>\n";
+         R"(" font-size="11">)" + html_escape(series[i].label) + "</text>\n";
   }
   return s;
 }

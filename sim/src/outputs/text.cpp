@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "mer/sim/utf8.hpp"
+
 namespace mer::sim {
 
 namespace {
@@ -28,49 +30,14 @@ void append_utf8(std::string& out, std::uint32_t cp) {
   }
 }
 
-// Decodes UTF-8, calling emit(code_point) for each; an invalid or overlong sequence, a surrogate
-// or a code point above U+10FFFF becomes U+FFFD (one per offending lead byte).
+// Decodes UTF-8, calling emit(code_point) for each; an invalid sequence becomes U+FFFD (one per
+// offending lead byte; utf8.hpp).
 template <typename Emit>
 void for_each_code_point(std::string_view text, Emit&& emit) {
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto b0 = static_cast<std::uint8_t>(text[i]);
-    std::size_t len = 0;
-    std::uint32_t cp = 0;
-    std::uint32_t min_cp = 0;
-    if (b0 < 0x80U) {
-      len = 1;
-      cp = b0;
-    } else if ((b0 & 0xE0U) == 0xC0U) {
-      len = 2;
-      cp = b0 & 0x1FU;
-      min_cp = 0x80U;
-    } else if ((b0 & 0xF0U) == 0xE0U) {
-      len = 3;
-      cp = b0 & 0x0FU;
-      min_cp = 0x800U;
-    } else if ((b0 & 0xF8U) == 0xF0U) {
-      len = 4;
-      cp = b0 & 0x07U;
-      min_cp = 0x10000U;
-    }
-    bool ok = len != 0 && i + len <= text.size();
-    for (std::size_t k = 1; ok && k < len; ++k) {
-      const auto b = static_cast<std::uint8_t>(text[i + k]);
-      if ((b & 0xC0U) != 0x80U) {
-        ok = false;
-      } else {
-        cp = (cp << 6U) | (b & 0x3FU);
-      }
-    }
-    if (ok && (cp < min_cp || cp > 0x10FFFFU || (cp >= 0xD800U && cp <= 0xDFFFU))) ok = false;
-    if (ok) {
-      emit(cp);
-      i += len;
-    } else {
-      emit(0xFFFDU);
-      i += 1;
-    }
+  for (std::size_t i = 0; i < text.size();) {
+    const Utf8Char c = decode_utf8(text, i);
+    emit(c.code_point);
+    i += c.length;
   }
 }
 
@@ -118,7 +85,7 @@ std::string html_escape(std::string_view text) {
 }
 
 std::string csv_field(std::string_view text) {
-  const std::string clean = valid_utf8(text);
+  std::string clean = valid_utf8(text);
   if (clean.find_first_of(",\"\r\n") == std::string::npos) return clean;
   std::string out = "\"";
   for (const char c : clean) {

@@ -12,6 +12,8 @@
 #include <limits>
 #include <system_error>
 
+#include "mer/sim/utf8.hpp"
+
 namespace mer::sim::yaml {
 
 namespace {
@@ -44,45 +46,16 @@ int line_at(std::string_view text, std::size_t offset) {
 // than tab/LF/CR, or invalid UTF-8: overlong, surrogate, above U+10FFFF, truncated), with what is
 // wrong; npos if clean. DEL is allowed.
 std::pair<std::size_t, std::string> first_binary_byte(std::string_view text) {
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x80) {
-      if (c == 0) return {i, "a NUL byte"};
-      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-        std::array<char, 8> hex{};
-        std::snprintf(hex.data(), hex.size(), "0x%02x", static_cast<unsigned>(c));
-        return {i, std::string("control character ") + hex.data()};
-      }
-      ++i;
-      continue;
+  for (std::size_t i = 0; i < text.size();) {
+    const Utf8Char c = decode_utf8(text, i);
+    if (!c.valid) return {i, "invalid UTF-8"};
+    if (c.code_point == 0) return {i, "a NUL byte"};
+    if (c.code_point < 0x20 && c.code_point != '\t' && c.code_point != '\n' && c.code_point != '\r') {
+      std::array<char, 8> hex{};
+      std::snprintf(hex.data(), hex.size(), "0x%02x", static_cast<unsigned>(c.code_point));
+      return {i, std::string("control character ") + hex.data()};
     }
-    std::size_t len = 0;
-    std::uint32_t cp = 0;
-    std::uint32_t min = 0;
-    if ((c & 0xE0U) == 0xC0U) {
-      len = 2;
-      cp = c & 0x1FU;
-      min = 0x80;
-    } else if ((c & 0xF0U) == 0xE0U) {
-      len = 3;
-      cp = c & 0x0FU;
-      min = 0x800;
-    } else if ((c & 0xF8U) == 0xF0U) {
-      len = 4;
-      cp = c & 0x07U;
-      min = 0x10000;
-    } else {
-      return {i, "invalid UTF-8"};
-    }
-    if (i + len > text.size()) return {i, "invalid UTF-8"};
-    for (std::size_t k = 1; k < len; ++k) {
-      const auto cc = static_cast<unsigned char>(text[i + k]);
-      if ((cc & 0xC0U) != 0x80U) return {i, "invalid UTF-8"};
-      cp = (cp << 6U) | (cc & 0x3FU);
-    }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return {i, "invalid UTF-8"};
-    i += len;
+    i += c.length;
   }
   return {std::string_view::npos, {}};
 }
@@ -279,20 +252,20 @@ Mapping::Mapping(const Value& self) : self_(self) {
     if (!kv.first.IsScalar()) {
       key.fail(InputErrorKind::wrong_type, "a key must be a plain name, got " + key.describe());
     }
-    const std::string& name = kv.first.Scalar();
+    const std::string& key_text = kv.first.Scalar();
     for (const Entry& e : entries_) {
-      if (e.key == name) {
-        fail_at(InputErrorKind::duplicate_key, line_of(kv.first), child(self.path(), name),
+      if (e.key == key_text) {
+        fail_at(InputErrorKind::duplicate_key, line_of(kv.first), child(self.path(), key_text),
                 "duplicate key (first given on line " + std::to_string(line_of(e.key_node)) + ")");
       }
     }
     // No value position of a strict schema takes null, and yaml-cpp marks an empty value at the
     // next token (possibly lines later), so an empty value is reported at its key.
     if (kv.second.IsNull()) {
-      fail_at(InputErrorKind::empty_value, line_of(kv.first), child(self.path(), name),
+      fail_at(InputErrorKind::empty_value, line_of(kv.first), child(self.path(), key_text),
               "has no value (write [] or {} for an empty list or mapping)");
     }
-    entries_.push_back(Entry{name, kv.first, kv.second});
+    entries_.push_back(Entry{key_text, kv.first, kv.second});
   }
 }
 
@@ -324,7 +297,7 @@ Value Mapping::require(std::string_view key) const {
   if (e == nullptr) {
     self_.fail(InputErrorKind::missing_key, "missing required key '" + std::string(key) + "'");
   }
-  return Value(e->value, child(self_.path(), key));
+  return {e->value, child(self_.path(), key)};
 }
 
 int Mapping::key_line(std::string_view key) const {
@@ -354,9 +327,11 @@ int Mapping::one_of(std::string_view a, std::string_view b, bool neither_ok) con
   }
   if (ea != nullptr) return 0;
   if (eb != nullptr) return 1;
-  if (neither_ok) return -1;
-  self_.fail(InputErrorKind::missing_key,
-             "needs one of '" + std::string(a) + "' or '" + std::string(b) + "'");
+  if (!neither_ok) {
+    self_.fail(InputErrorKind::missing_key,
+               "needs one of '" + std::string(a) + "' or '" + std::string(b) + "'");
+  }
+  return -1;
 }
 
 // ---- documents and files ---------------------------------------------------------------------

@@ -68,7 +68,7 @@ class Mapping;
 // One node of the document and where it is: its key path and line.
 class Value {
  public:
-  Value(YAML::Node node, std::string path) : node_(std::move(node)), path_(std::move(path)) {}
+  Value(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {}
 
   [[nodiscard]] int line() const;
   [[nodiscard]] const std::string& path() const { return path_; }
@@ -194,7 +194,7 @@ T Value::name_in(std::string_view kind, std::span<const std::string_view> names,
   return *value;
 }
 
-int clamp_error_line(std::string_view text, int line);
+[[nodiscard]] int clamp_error_line(std::string_view text, int line);
 
 template <typename T, typename Schema>
 tl::expected<T, InputError> read_document(std::string_view text, const std::string& file,

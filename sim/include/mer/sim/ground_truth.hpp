@@ -89,10 +89,10 @@ class GroundTruth {
   // (and its terrain) must outlive this object. `keepouts`: the ground's zones with the intervals
   // they are in force (scenario.hpp ground_keepouts()).
   GroundTruth(const WorldIndex& world, const RoverModel& model, double margin_m,
-              std::vector<KeepoutInForce> keepouts = {});
+              const std::vector<KeepoutInForce>& keepouts = {});
   // The same with an index of its own over `terrain` (which must outlive this object).
   GroundTruth(const Terrain& terrain, const RoverModel& model, double margin_m,
-              std::vector<KeepoutInForce> keepouts = {});
+              const std::vector<KeepoutInForce>& keepouts = {});
   ~GroundTruth();
   GroundTruth(const GroundTruth&) = delete;
   GroundTruth& operator=(const GroundTruth&) = delete;
@@ -117,6 +117,8 @@ class GroundTruth {
 
  private:
   struct Impl;
+  static std::unique_ptr<Impl> owning_impl(const Terrain& terrain, const RoverModel& model,
+                                           double margin_m, const std::vector<KeepoutInForce>& keepouts);
   std::unique_ptr<Impl> impl_;
 };
 

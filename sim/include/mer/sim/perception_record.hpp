@@ -19,6 +19,6 @@ namespace mer::sim {
 
 // Records `entry` when it is a GoodnessMapLog or a VisodomLog; false (and nothing recorded) for
 // every other kind of entry.
-bool record_perception(const platform::LogEntry& entry, RunRecord& record);
+[[nodiscard]] bool record_perception(const platform::LogEntry& entry, RunRecord& record);
 
 }  // namespace mer::sim

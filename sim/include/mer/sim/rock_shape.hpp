@@ -42,6 +42,6 @@ struct RockFrame {
 
 // The faces of that hull, in fcl::Convex's layout ([n, i0 .. i(n-1)] per face, counter-clockwise
 // seen from outside), built from the vertex layout above. Returns the face count.
-int rock_hull_faces(RockShape shape, std::vector<int>& faces);
+[[nodiscard]] int rock_hull_faces(RockShape shape, std::vector<int>& faces);
 
 }  // namespace mer::sim

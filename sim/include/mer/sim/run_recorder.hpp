@@ -47,7 +47,7 @@ class RunRecorder {
   void log(const platform::LogEntry& entry);
   // After the cycle's log: the primitive in motion takes the true tilt into its max_tilt_deg.
   void end_cycle();
-  void telemetry(TelemetryRow row) { record_.telemetry.push_back(std::move(row)); }
+  void telemetry(const TelemetryRow& row) { record_.telemetry.push_back(row); }
   void message(std::string text) { record_.messages.push_back(std::move(text)); }
   std::vector<std::string>& messages() { return record_.messages; }
 
@@ -61,6 +61,9 @@ class RunRecorder {
 
  private:
   void on_action(double t_s, const kernel::Action& action);
+  void on_started(double ts, const platform::CommandStarted& cs);
+  void on_done(double ts, const platform::CommandDone& cd);
+  void on_primitive_end(double ts, const platform::PrimitiveEndLog& pe);
 
   RunRecord record_;
   std::map<kernel::CommandId, std::uint32_t> command_of_id_;

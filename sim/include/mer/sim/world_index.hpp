@@ -159,8 +159,10 @@ class WorldIndex {
  private:
   void build_tiles();
   void build_rock_grid();
-  void rock_cells(const Aabb& box, std::size_t& gx0, std::size_t& gx1, std::size_t& gy0,
-                  std::size_t& gy1) const noexcept;
+  struct GridRange {  // inclusive rock-grid cell ranges
+    std::size_t gx0 = 0, gx1 = 0, gy0 = 0, gy1 = 0;
+  };
+  [[nodiscard]] GridRange rock_cells(const Aabb& box) const noexcept;
 
   const Terrain* terrain_;
   double origin_x_ = 0.0, origin_y_ = 0.0, res_ = 1.0;
@@ -174,64 +176,80 @@ class WorldIndex {
 
 // ---- templates -------------------------------------------------------------------------------
 
+namespace detail {
+
+// [t0, t1]: the part of [0, t_max] where p(t) = origin + t dir lies in [lo, hi] along each of x and
+// y; nullopt when it never does.
+[[nodiscard]] inline std::optional<std::array<double, 2>> clip_to_rectangle(const math::Vec3& origin,
+                                                                          const math::Vec3& dir, double t_max,
+                                                                          const std::array<double, 2>& lo,
+                                                                          const std::array<double, 2>& hi) {
+  double t0 = 0.0;
+  double t1 = t_max;
+  for (std::size_t a = 0; a < 2; ++a) {
+    const auto axis = static_cast<Eigen::Index>(a);
+    if (dir[axis] == 0.0) {
+      if (origin[axis] < lo[a] || origin[axis] > hi[a]) return std::nullopt;
+      continue;
+    }
+    const double ta = (lo[a] - origin[axis]) / dir[axis];
+    const double tb = (hi[a] - origin[axis]) / dir[axis];
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  }
+  if (t0 > t1) return std::nullopt;
+  return std::array<double, 2>{t0, t1};
+}
+
+// One axis of a grid walk: the current cell, the ray parameter of the next cell boundary and the
+// parameter step between boundaries.
+struct WalkAxis {
+  std::size_t cell = 0;
+  double t_next = std::numeric_limits<double>::infinity();
+  double t_step = std::numeric_limits<double>::infinity();
+  bool forward = true;
+
+  WalkAxis(double p0, double p, double d, double base, double cell_m, std::size_t n) : forward(d > 0.0) {
+    const double f = std::floor((p - base) / cell_m);
+    cell = static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(n - 1)));
+    if (d != 0.0) {
+      const double boundary = base + cell_m * static_cast<double>(forward ? cell + 1 : cell);
+      t_next = (boundary - p0) / d;
+      t_step = cell_m / std::fabs(d);
+    }
+  }
+  // Moves to the next cell; false past the grid's edge.
+  [[nodiscard]] bool advance(std::size_t n) {
+    if (forward ? cell + 1 >= n : cell == 0) return false;
+    cell = forward ? cell + 1 : cell - 1;
+    t_next += t_step;
+    return true;
+  }
+};
+
+}  // namespace detail
+
 template <typename Visit>
 void WorldIndex::walk_grid(double x0_m, double y0_m, double cell_m, std::size_t nx, std::size_t ny,
                            const math::Vec3& origin, const math::Vec3& dir, double t_max,
                            Visit&& visit) {
   if (nx == 0 || ny == 0 || !(t_max >= 0.0) || !origin.allFinite() || !dir.allFinite()) return;
-  const double x1_m = x0_m + cell_m * static_cast<double>(nx);
-  const double y1_m = y0_m + cell_m * static_cast<double>(ny);
-  // Clip [0, t_max] to the grid's rectangle (slabs).
-  double t0 = 0.0;
-  double t1 = t_max;
-  const std::array<double, 2> lo = {x0_m, y0_m};
-  const std::array<double, 2> hi = {x1_m, y1_m};
-  for (int a = 0; a < 2; ++a) {
-    if (dir[a] == 0.0) {
-      if (origin[a] < lo[static_cast<std::size_t>(a)] || origin[a] > hi[static_cast<std::size_t>(a)]) return;
-      continue;
-    }
-    double ta = (lo[static_cast<std::size_t>(a)] - origin[a]) / dir[a];
-    double tb = (hi[static_cast<std::size_t>(a)] - origin[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  if (t0 > t1) return;
-  // The cell where the clipped track starts (the midpoint rule keeps a start on a cell boundary
-  // inside the grid).
-  auto cell_of = [&](double v, double base, std::size_t n) {
-    const double f = std::floor((v - base) / cell_m);
-    return static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(n - 1)));
-  };
-  std::size_t ix = cell_of(origin.x() + t0 * dir.x(), x0_m, nx);
-  std::size_t iy = cell_of(origin.y() + t0 * dir.y(), y0_m, ny);
-  // Ray parameter of the next x and y cell boundary, and the step between boundaries.
-  auto next_boundary = [&](double p, double d, std::size_t i, double base) {
-    if (d > 0.0) return (base + cell_m * static_cast<double>(i + 1) - p) / d;
-    if (d < 0.0) return (base + cell_m * static_cast<double>(i) - p) / d;
-    return std::numeric_limits<double>::infinity();
-  };
-  double tx_next = next_boundary(origin.x(), dir.x(), ix, x0_m);
-  double ty_next = next_boundary(origin.y(), dir.y(), iy, y0_m);
-  const double tx_step = dir.x() != 0.0 ? cell_m / std::fabs(dir.x()) : std::numeric_limits<double>::infinity();
-  const double ty_step = dir.y() != 0.0 ? cell_m / std::fabs(dir.y()) : std::numeric_limits<double>::infinity();
+  const auto span = detail::clip_to_rectangle(
+      origin, dir, t_max, {x0_m, y0_m},
+      {x0_m + cell_m * static_cast<double>(nx), y0_m + cell_m * static_cast<double>(ny)});
+  if (!span) return;
+  const auto [t0, t1] = *span;
+  // The cells where the clipped track starts (clamped: a start on the far boundary is in the last
+  // cell).
+  detail::WalkAxis x(origin.x(), origin.x() + t0 * dir.x(), dir.x(), x0_m, cell_m, nx);
+  detail::WalkAxis y(origin.y(), origin.y() + t0 * dir.y(), dir.y(), y0_m, cell_m, ny);
   double t = t0;
   // At most nx + ny cells: every step leaves one cell boundary behind.
   for (std::size_t steps = 0; steps <= nx + ny; ++steps) {
-    const double t_exit = std::min({tx_next, ty_next, t1});
-    if (!visit(ix, iy, t, t_exit)) return;
-    if (t_exit >= t1) return;
+    const double t_exit = std::min({x.t_next, y.t_next, t1});
+    if (!visit(x.cell, y.cell, t, t_exit) || t_exit >= t1) return;
     t = t_exit;
-    if (tx_next <= ty_next) {
-      if (dir.x() > 0.0 ? ix + 1 >= nx : ix == 0) return;
-      ix = dir.x() > 0.0 ? ix + 1 : ix - 1;
-      tx_next += tx_step;
-    } else {
-      if (dir.y() > 0.0 ? iy + 1 >= ny : iy == 0) return;
-      iy = dir.y() > 0.0 ? iy + 1 : iy - 1;
-      ty_next += ty_step;
-    }
+    if (!(x.t_next <= y.t_next ? x.advance(nx) : y.advance(ny))) return;
   }
 }
 
