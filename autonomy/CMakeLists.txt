@@ -1,6 +1,7 @@
-# autonomy/ — the untrusted intelligence (README.md). So far: NAV's path selection (arcs, point
-# turns, K-turn back-ups, waypoint + obstacle votes) and the Limit Cycle Check. Plain C++; no
-# OpenCV yet (stereo and GESTALT will add it through adapters).
+# autonomy/ — the untrusted intelligence (README.md). Built: NAV's path selection (arcs, point
+# turns, K-turn back-ups, waypoint + obstacle votes), the Limit Cycle Check and the
+# WaypointNavigator behind platform/navigator.hpp. Not built yet: stereo, GESTALT, visual
+# odometry (issues 9 and 10; they bring OpenCV through adapters).
 set(MER_AUTONOMY_PUBLIC_HEADERS
   include/mer/autonomy/path_selection.hpp
   include/mer/autonomy/navigator.hpp)

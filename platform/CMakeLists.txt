@@ -1,6 +1,8 @@
-# platform/ — the flight-software platform (README.md): the math vocabulary, DRIVE's mobility
-# geometry, Ackermann kinematics and drive look-up tables, the parameter registry, the bus and
-# scheduler, and the flight-software objects. Links mer_kernel for its vocabulary and Eigen.
+# platform/ — the flight-software platform (README.md): the math vocabulary, the rover's
+# dimensions and DRIVE's mobility geometry, Ackermann kinematics and drive look-up tables, the
+# layered parameter registry (the platform's tables), the hardware and camera seams, IMG's image
+# pool, the bus and scheduler, telemetry, and the flight-software objects (src/objects/, one file
+# pair each). Links mer_kernel for its vocabulary, Eigen and tl::expected.
 set(MER_PLATFORM_PUBLIC_HEADERS
   include/mer/platform/math.hpp
   include/mer/platform/rover_dimensions.hpp

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include "mer/platform/math.hpp"
 
 namespace mer::autonomy {
@@ -125,77 +126,104 @@ bool goal_reached(const kernel::Pose2& X_SR, const Point2& goal_S, double tolera
   return std::hypot(goal_S.x_m - X_SR.x_m, goal_S.y_m - X_SR.y_m) <= tolerance_m;
 }
 
-tl::expected<PathChoice, PathError> select_path(const PathQuery& query,
-                                                std::span<const double> obstacle_votes) {
+namespace {
+
+// Refusals of select_path's input, before any arithmetic.
+std::optional<PathError> check_query(const PathQuery& query, std::span<const double> obstacle_votes) {
   const NavParams& p = query.params;
-  if (!valid(p)) return tl::unexpected(PathError::bad_params);
+  if (!valid(p)) return PathError::bad_params;
   if (!finite(query.X_SR.x_m) || !finite(query.X_SR.y_m) || !finite(query.X_SR.heading_rad) ||
       !finite(query.goal_S.x_m) || !finite(query.goal_S.y_m)) {
-    return tl::unexpected(PathError::bad_query);
+    return PathError::bad_query;
   }
-  const int count = candidate_count(p);
-  if (!obstacle_votes.empty() && obstacle_votes.size() != static_cast<std::size_t>(count)) {
-    return tl::unexpected(PathError::obstacle_vote_count);
+  if (!obstacle_votes.empty() &&
+      obstacle_votes.size() != static_cast<std::size_t>(candidate_count(p))) {
+    return PathError::obstacle_vote_count;
   }
   for (const double v : obstacle_votes) {
-    if (!(v >= 0.0 && v <= 1.0)) return tl::unexpected(PathError::obstacle_vote_range);
+    if (!(v >= 0.0 && v <= 1.0)) return PathError::obstacle_vote_range;
   }
+  return std::nullopt;
+}
 
-  const Point2 g = goal_in_rover_frame(query.X_SR, query.goal_S);
+// What the waypoint votes of one query depend on (see the header for each rule).
+struct VoteGeometry {
+  Point2 g;               // the goal in the rover frame
+  double bearing = 0.0;   // β
+  bool inside = false;    // the goal is inside the tightest turning circle
+  double kappa_star = 0.0;
+  double arc_share = 0.0;
+  double turn_share = 0.0;
+  double curvature_unit = 0.0;
+};
+
+VoteGeometry vote_geometry(const PathQuery& query) noexcept {
+  const NavParams& p = query.params;
+  VoteGeometry v;
+  v.g = goal_in_rover_frame(query.X_SR, query.goal_S);
+  const Point2& g = v.g;
   const double d = std::hypot(g.x_m, g.y_m);
   const double kappa_max = max_curvature(p);
   const bool at_goal = d < 1e-9;
-  const double bearing = at_goal ? 0.0 : std::atan2(g.y_m, g.x_m);
-  const double abs_bearing = std::abs(bearing);
+  v.bearing = at_goal ? 0.0 : std::atan2(g.y_m, g.x_m);
+  const double abs_bearing = std::abs(v.bearing);
   // Curvature of the forward arc tangent to the heading through the goal: 2·sin β / d = 2 g_y/d².
   const double kappa_goal = at_goal ? 0.0 : 2.0 * g.y_m / (d * d);
-  const bool inside = std::abs(kappa_goal) > kappa_max;
+  v.inside = std::abs(kappa_goal) > kappa_max;
 
   // κ*: the arc through the goal within 45° of the heading; from 45° to 90° a linear blend to
   // the tightest turn toward the goal, and that turn beyond (left when the goal is dead behind).
   const double tightest = g.y_m >= 0.0 ? kappa_max : -kappa_max;
   const double blend = std::clamp((abs_bearing - kQuarterPi) / kQuarterPi, 0.0, 1.0);
   const double kappa_through = std::clamp(kappa_goal, -kappa_max, kappa_max);
-  const double kappa_star = kappa_through + (tightest - kappa_through) * blend;
+  v.kappa_star = kappa_through + (tightest - kappa_through) * blend;
 
-  const double arc_share =
-      std::max(kMinFamilyShare, inside ? 0.0 : 0.5 * (1.0 + std::cos(bearing)));
-  const double turn_share =
-      std::max(kMinFamilyShare, inside ? 1.0 : 0.5 * (1.0 - std::cos(bearing)));
-  const double curvature_unit = 2.0 * kappa_max / static_cast<double>(p.arc_count - 1);
+  v.arc_share = std::max(kMinFamilyShare, v.inside ? 0.0 : 0.5 * (1.0 + std::cos(v.bearing)));
+  v.turn_share = std::max(kMinFamilyShare, v.inside ? 1.0 : 0.5 * (1.0 - std::cos(v.bearing)));
+  v.curvature_unit = 2.0 * kappa_max / static_cast<double>(p.arc_count - 1);
+  return v;
+}
+
+double waypoint_vote(const NavParams& p, const Candidate& c, const VoteGeometry& v) noexcept {
+  switch (c.kind) {
+    case CandidateKind::arc:
+      return v.arc_share * gaussian((c.primitive.curvature_per_m - v.kappa_star) / v.curvature_unit,
+                                    p.arc_vote_sigma);
+    case CandidateKind::point_turn: {
+      const double residual_deg =
+          math::rad_to_deg(std::abs(math::wrap_pi(v.bearing - c.primitive.turn_rad)));
+      return v.turn_share * gaussian(residual_deg, p.point_turn_sigma_deg);
+    }
+    case CandidateKind::backup: {
+      // The tightest arc away from the goal: curving right (forward sense) for a goal on the left.
+      const bool away = (v.g.y_m > 0.0) == (c.primitive.curvature_per_m < 0.0);
+      return v.inside && away ? kBackupVoteHalving * 1.0 : 0.0;
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+tl::expected<PathChoice, PathError> select_path(const PathQuery& query,
+                                                std::span<const double> obstacle_votes) {
+  if (const auto bad = check_query(query, obstacle_votes)) return tl::unexpected(*bad);
+  const NavParams& p = query.params;
+  const int count = candidate_count(p);
+  const VoteGeometry v = vote_geometry(query);
+  const Point2& g = v.g;
 
   PathChoice out;
-  out.goal_inside_turning_circle = inside;
+  out.goal_inside_turning_circle = v.inside;
   out.waypoint_votes.resize(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
-    const Candidate c = candidate(p, i);
-    double vote = 0.0;
-    switch (c.kind) {
-      case CandidateKind::arc:
-        vote = arc_share * gaussian((c.primitive.curvature_per_m - kappa_star) / curvature_unit,
-                                    p.arc_vote_sigma);
-        break;
-      case CandidateKind::point_turn: {
-        const double residual_deg =
-            math::rad_to_deg(std::abs(math::wrap_pi(bearing - c.primitive.turn_rad)));
-        vote = turn_share * gaussian(residual_deg, p.point_turn_sigma_deg);
-        break;
-      }
-      case CandidateKind::backup: {
-        // The tightest arc away from the goal: curving right (forward sense) for a goal on the
-        // left.
-        const bool away = (g.y_m > 0.0) == (c.primitive.curvature_per_m < 0.0);
-        vote = inside && away ? kBackupVoteHalving * 1.0 : 0.0;
-        break;
-      }
-    }
-    out.waypoint_votes[static_cast<std::size_t>(i)] = vote;
+    out.waypoint_votes[static_cast<std::size_t>(i)] = waypoint_vote(p, candidate(p, i), v);
   }
 
   int best = -1;
   double best_vote = 0.0;
   for (int i = 0; i < count; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+    const auto k = static_cast<std::size_t>(i);
     const double merged =
         out.waypoint_votes[k] * (obstacle_votes.empty() ? 1.0 : obstacle_votes[k]);
     if (merged > best_vote) {
@@ -224,8 +252,8 @@ LimitCycleCheck::LimitCycleCheck(int steps, double min_progress_m) noexcept
     : steps_(std::clamp(steps, 1, kMaxSteps)), min_progress_m_(min_progress_m) {}
 
 LimitCycleCheck LimitCycleCheck::from(const platform::ParamSet& params) {
-  return LimitCycleCheck(static_cast<int>(params.get("nav.limit_cycle_steps")),
-                         params.get("nav.limit_cycle_min_progress_m"));
+  return {static_cast<int>(params.get("nav.limit_cycle_steps")),
+          params.get("nav.limit_cycle_min_progress_m")};
 }
 
 LimitCycleCheck::Status LimitCycleCheck::record(double distance_to_goal_m) noexcept {

@@ -15,7 +15,7 @@
 namespace mer::platform {
 
 struct FlightSoftware::Objects {
-  Objects(const FswConfig& c, kernel::KernelState k, Navigator& navigator, CameraDevice& camera)
+  Objects(const FswConfig& c, const kernel::KernelState& k, Navigator& navigator, CameraDevice& camera)
       : mot(log),
         imu(c.start_pose.heading_rad),
         sapp(c.params, c.geometry, c.start_pose, log),
@@ -56,7 +56,7 @@ struct FlightSoftware::Objects {
 };
 
 tl::expected<std::unique_ptr<FlightSoftware>, std::string> FlightSoftware::create(
-    FswConfig config, Navigator& navigator, CameraDevice& camera) {
+    const FswConfig& config, Navigator& navigator, CameraDevice& camera) {
   const kernel::KernelParams kp = config.params.kernel();
   const kernel::ParamCheck check = kernel::make_limits(kp);
   if (!check.ok) {
@@ -80,8 +80,8 @@ void FlightSoftware::uplink_realtime(const Uplink& command) {
 }
 
 ActuatorFrame FlightSoftware::cycle(double t_s, const HardwareFrame& readings) {
-  Bus& bus = objects_->scheduler.bus();
-  for (const ObjectId to : {ObjectId::mot, ObjectId::imu}) bus.post(ObjectId::hw, to, HwReadings{readings});
+  Bus& b = objects_->scheduler.bus();
+  for (const ObjectId to : {ObjectId::mot, ObjectId::imu}) b.post(ObjectId::hw, to, HwReadings{readings});
   objects_->scheduler.run_cycle(t_s);
   return objects_->mot.actuators();
 }

@@ -42,8 +42,10 @@ tl::expected<ImageHandle, PoolError> ImagePool::reserve() noexcept {
     const std::size_t i = (next_ + k) % slots_.size();
     Slot& s = slots_[i];
     if (s.live) continue;
-    s.generation = static_cast<std::uint16_t>(s.generation + 1U);
-    if (s.generation == 0) s.generation = 1;  // 0 is never issued
+    // The next generation, wrapping past 0 (never issued) to 1.
+    s.generation = s.generation == std::numeric_limits<std::uint16_t>::max()
+                       ? std::uint16_t{1}
+                       : static_cast<std::uint16_t>(s.generation + 1U);
     s.live = true;
     s.image.width_px = s.image.height_px = s.image.stride_px = 0;
     ++in_use_;

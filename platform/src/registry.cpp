@@ -2,6 +2,7 @@
 // assembly of layers' tables into one registry, and ParamSet.
 #include "mer/platform/registry.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -121,53 +122,62 @@ bool ParamInfo::accepts(double v, Profile p) const noexcept {
 
 // ---- Registry -------------------------------------------------------------------------------
 
-tl::expected<Registry, std::string> Registry::assemble(std::span<const ParamTable> tables) {
-  Registry r;
-  for (std::size_t t = 0; t < tables.size(); ++t) {
-    const ParamTable& table = tables[t];
-    const bool kernel_table = table.layer == ParamLayer::kernel;
-    if (kernel_table != (t == 0)) {
-      return tl::unexpected(std::string("the kernel's parameter table must be the first, and only it"));
+namespace {
+
+// What is wrong with table `t` (the `index`-th), given the rows already accepted; nullopt if
+// nothing.
+std::optional<std::string> table_error(const ParamTable& t, std::size_t index,
+                                       const Registry& so_far) {
+  const bool kernel_table = t.layer == ParamLayer::kernel;
+  if (kernel_table != (index == 0)) return "the kernel's parameter table must be the first, and only it";
+  if (kernel_table) {
+    bool same = t.rows.size() == kernel::kParamCount;
+    for (std::size_t i = 0; same && i < kernel::kParamCount; ++i) {
+      same = t.rows[i].name == kernel::kParamTable[i].name;
     }
-    if (kernel_table) {
-      bool same = table.rows.size() == kernel::kParamCount;
-      for (std::size_t i = 0; same && i < kernel::kParamCount; ++i) {
-        same = table.rows[i].name == kernel::kParamTable[i].name;
-      }
-      if (!same) {
-        return tl::unexpected(std::string("the kernel's parameter table is not kernel::kParamTable"));
-      }
+    if (!same) return "the kernel's parameter table is not kernel::kParamTable";
+  }
+  for (std::size_t j = 0; j < t.rows.size(); ++j) {
+    const ParamInfo& p = t.rows[j];
+    const auto earlier = t.rows.first(j);
+    const bool twice = so_far.find(p.name) != nullptr ||
+                       std::any_of(earlier.begin(), earlier.end(),
+                                   [&](const ParamInfo& q) { return q.name == p.name; });
+    if (twice) return "parameter " + quoted(p.name) + " is registered twice";
+    if (p.layer != t.layer) {
+      return "parameter " + quoted(p.name) + " is in the " + std::string(name(t.layer)) +
+             " table but says layer " + std::string(name(p.layer));
     }
-    for (const ParamInfo& p : table.rows) {
-      if (p.layer != table.layer) {
-        return tl::unexpected("parameter " + quoted(p.name) + " is in the " +
-                              std::string(name(table.layer)) + " table but says layer " +
-                              std::string(name(p.layer)));
+    for (const Profile profile : kProfiles) {
+      if (!p.accepts(p.value(profile), profile) || !p.accepts(p.default_value, Profile::spirit)) {
+        return "parameter " + quoted(p.name) + ": a default or " + std::string(name(profile)) +
+               " value outside its own range";
       }
-      if (r.find(p.name) != nullptr) {
-        return tl::unexpected("parameter " + quoted(p.name) + " is registered twice");
-      }
-      for (const Profile profile : kProfiles) {
-        if (!p.accepts(p.value(profile), profile) || !p.accepts(p.default_value, Profile::spirit)) {
-          return tl::unexpected("parameter " + quoted(p.name) + ": a default or " +
-                                std::string(name(profile)) + " value outside its own range");
-        }
-      }
-      r.rows_.push_back(p);
     }
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+tl::expected<Registry, std::string> Registry::assemble(std::span<const ParamTable> tables) {
   if (tables.empty()) return tl::unexpected(std::string("no parameter tables"));
+  Registry r;
+  for (std::size_t t = 0; t < tables.size(); ++t) {
+    if (auto why = table_error(tables[t], t, r)) return tl::unexpected(*why);
+    r.rows_.insert(r.rows_.end(), tables[t].rows.begin(), tables[t].rows.end());
+  }
   return r;
 }
 
-const ParamInfo* Registry::find(std::string_view n) const noexcept {
-  const auto i = index_of(n);
+const ParamInfo* Registry::find(std::string_view name) const noexcept {
+  const auto i = index_of(name);
   return i ? &rows_[*i] : nullptr;
 }
 
-std::optional<std::size_t> Registry::index_of(std::string_view n) const noexcept {
+std::optional<std::size_t> Registry::index_of(std::string_view name) const noexcept {
   for (std::size_t i = 0; i < rows_.size(); ++i) {
-    if (rows_[i].name == n) return i;
+    if (rows_[i].name == name) return i;
   }
   return std::nullopt;
 }
@@ -205,25 +215,25 @@ ParamSet ParamSet::for_profile(const Registry& registry, Profile p) {
   return s;
 }
 
-std::optional<ParamError> ParamSet::set(std::string_view n, double value) {
-  const auto i = registry_->index_of(n);
+std::optional<ParamError> ParamSet::set(std::string_view param_name, double value) {
+  const auto i = registry_->index_of(param_name);
   if (!i) {
     return ParamError{ParamErrorKind::unknown_name,
-                      "unknown parameter " + quoted(n) + " (see `rover params`)"};
+                      "unknown parameter " + quoted(param_name) + " (see `rover params`)"};
   }
   const ParamInfo& info = registry_->params()[*i];
   if (!info.accepts(value, profile_)) {
     const Range r = info.range_for(profile_);
-    ParamError e{ParamErrorKind::out_of_range, "parameter " + quoted(n) + " = " + format(value) +
+    ParamError e{ParamErrorKind::out_of_range, "parameter " + quoted(param_name) + " = " + format(value) +
                                                    " is outside [" + format(r.min) + ", " +
                                                    format(r.max) + "]"};
     if (std::isfinite(value) && value >= r.min && value <= r.max) {
       const bool flag = info.type == ParamType::flag;
       e = {flag ? ParamErrorKind::not_a_flag : ParamErrorKind::not_integral,
-           "parameter " + quoted(n) + " = " + format(value) + " must be " +
+           "parameter " + quoted(param_name) + " = " + format(value) + " must be " +
                (flag ? "0 or 1" : "an integer")};
     } else if (!std::isfinite(value)) {
-      e = {ParamErrorKind::not_finite, "parameter " + quoted(n) + " must be a finite number"};
+      e = {ParamErrorKind::not_finite, "parameter " + quoted(param_name) + " must be a finite number"};
     }
     if (r.min != info.range.min || r.max != info.range.max) {
       e.message += " for " + std::string(name(profile_));
@@ -234,8 +244,8 @@ std::optional<ParamError> ParamSet::set(std::string_view n, double value) {
   return std::nullopt;
 }
 
-std::optional<ParamError> ParamSet::set_at_run_time(std::string_view n, double value) {
-  const ParamInfo* info = registry_->find(n);
+std::optional<ParamError> ParamSet::set_at_run_time(std::string_view param_name, double value) {
+  const ParamInfo* info = registry_->find(param_name);
   if (info != nullptr && !info->settable_at_run_time()) {
     const std::string why = info->layer == ParamLayer::sim
                                 ? "a simulator parameter (the world), fixed for the sol: set it in "
@@ -243,14 +253,14 @@ std::optional<ParamError> ParamSet::set_at_run_time(std::string_view n, double v
                                 : "read once at start-up, fixed for the sol: set it in the "
                                   "scenario's params: or with --param";
     return ParamError{ParamErrorKind::fixed_for_the_sol,
-                      "parameter " + quoted(n) + " cannot change during the sol: " + why};
+                      "parameter " + quoted(param_name) + " cannot change during the sol: " + why};
   }
-  return set(n, value);
+  return set(param_name, value);
 }
 
-double ParamSet::get(std::string_view n) const {
-  const auto i = registry_->index_of(n);
-  if (!i) die("unregistered parameter '" + std::string(n) + "'");
+double ParamSet::get(std::string_view param_name) const {
+  const auto i = registry_->index_of(param_name);
+  if (!i) die("unregistered parameter '" + std::string(param_name) + "'");
   return values_[*i];
 }
 

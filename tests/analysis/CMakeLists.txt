@@ -6,13 +6,16 @@ find_program(MER_CPPCHECK NAMES cppcheck)
 find_program(MER_BASH NAMES bash REQUIRED)
 set(_mer_analysis ${CMAKE_CURRENT_SOURCE_DIR})
 
-# A translation unit for tests/kernel/support/kernel_harness.hpp, so clang-tidy sees that header
-# with the project's flags (it is only ever included).
+# A translation unit for the test-support headers (tests/kernel/support/kernel_harness.hpp, the
+# component harness and test devices of tests/platform/support/), so clang-tidy sees them with the
+# project's flags (they are only ever included).
 add_library(mer_analysis_headers OBJECT header_check.cpp)
-target_link_libraries(mer_analysis_headers PRIVATE mer_kernel_test_support)
+target_link_libraries(mer_analysis_headers PRIVATE mer_kernel_test_support mer_platform)
+target_include_directories(mer_analysis_headers PRIVATE ${PROJECT_SOURCE_DIR}/tests/platform)
 mer_strict_flags(mer_analysis_headers)
 
-# 1. clang-tidy: kernel/.clang-tidy for kernel/, the root profile for apps/ and the test support.
+# 1. clang-tidy: kernel/.clang-tidy for kernel/, the root profile for platform/, autonomy/, apps/
+#    and the test support.
 if(MER_CLANG_TIDY)
   add_test(NAME analysis_clang_tidy
     COMMAND ${MER_BASH} ${_mer_analysis}/clang_tidy.sh ${MER_CLANG_TIDY} ${CMAKE_BINARY_DIR}
@@ -23,7 +26,7 @@ else()
   message(WARNING "clang-tidy not found: the analysis_clang_tidy test is not registered")
 endif()
 
-# 2. cppcheck on kernel/ and apps/.
+# 2. cppcheck on kernel/, platform/, autonomy/ and apps/.
 if(MER_CPPCHECK)
   add_test(NAME analysis_cppcheck
     COMMAND ${MER_BASH} ${_mer_analysis}/cppcheck.sh ${MER_CPPCHECK} ${PROJECT_SOURCE_DIR}

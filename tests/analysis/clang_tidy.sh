@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR — runs clang-tidy with -p BUILD_DIR (its
-# compile_commands.json) on every kernel source, apps/ and tests/analysis/header_check.cpp (which
-# includes tests/kernel/support/). kernel/ is checked against kernel/.clang-tidy (the strict
-# profile), the rest against the root .clang-tidy; headers are checked through the sources that
-# include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default 2) files at
-# a time.
+# compile_commands.json) on every kernel, platform (objects included) and autonomy source, apps/
+# and tests/analysis/header_check.cpp (which includes tests/kernel/support/ and
+# tests/platform/support/). kernel/ is checked against kernel/.clang-tidy (the strict profile),
+# the rest against the root .clang-tidy; headers are checked through the sources that include them
+# (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default 2) files at a time.
 set -euo pipefail
 tidy=$1
 build=$(cd "$2" && pwd)
@@ -15,7 +15,8 @@ db="$build/compile_commands.json"
 
 cd "$src"
 files=()
-for f in kernel/src/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
+for f in kernel/src/*.cpp platform/src/*.cpp platform/src/objects/*.cpp autonomy/src/*.cpp \
+         apps/*/*.cpp tests/analysis/header_check.cpp; do
   [ -f "$f" ] || continue
   if ! grep -qF "\"file\": \"$src/$f\"" "$db"; then
     echo "clang_tidy: $f is not in $db: is it part of a target?" >&2

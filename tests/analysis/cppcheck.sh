@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # cppcheck.sh CPPCHECK SOURCE_DIR BUILD_DIR — cppcheck (the F´ recipe, research notes §4.4) on
-# kernel/ and apps/ with the project's include paths; suppressions, each with its reason, in
+# kernel/, platform/, autonomy/ and apps/ with the project's include paths; suppressions, each
+# with its reason, in
 # tests/analysis/cppcheck-suppressions.txt. Checks the flight configuration only
 # (-DMER_KERNEL_MUTANT=0: no seeded mutant, see tests/mutation/). Fails on any finding.
 set -euo pipefail
@@ -8,11 +9,12 @@ cppcheck=$1
 src=$(cd "$2" && pwd)
 build=$(cd "$3" && pwd)
 cd "$src"
-echo "cppcheck: $("$cppcheck" --version) on kernel/ apps/"
+echo "cppcheck: $("$cppcheck" --version) on kernel/ platform/ autonomy/ apps/"
 "$cppcheck" --enable=warning,style,performance,portability --inconclusive --inline-suppr \
   --std=c++20 --language=c++ --error-exitcode=1 --quiet \
   --suppressions-list=tests/analysis/cppcheck-suppressions.txt \
-  -I kernel/include -I "$build/generated" -DMER_KERNEL_MUTANT=0 \
+  -I kernel/include -I platform/include -I platform/src -I autonomy/include -I "$build/generated" \
+  -DMER_KERNEL_MUTANT=0 \
   --template='{file}:{line}:{column}: {severity}:{inconclusive:inconclusive:} {message} [{id}]' \
-  kernel/src apps
+  kernel/src platform/src autonomy/src apps
 echo "cppcheck: no findings"

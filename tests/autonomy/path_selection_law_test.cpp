@@ -225,7 +225,7 @@ RC_GTEST_PROP(PathSelectionLaw, GoalInsideTurningCirclePointTurnOrBackupAway, ()
 int closed_loop(const NavParams& p, kernel::Pose2 X, const Point2& goal, double tolerance_m,
                 int max_steps) {
   LimitCycleCheck check(8, 0.5);  // the registry's defaults
-  check.record(std::hypot(goal.x_m - X.x_m, goal.y_m - X.y_m));
+  RC_ASSERT(check.record(std::hypot(goal.x_m - X.x_m, goal.y_m - X.y_m)) == LimitCycleCheck::Status::ok);
   for (int step = 0; step < max_steps; ++step) {
     if (goal_reached(X, goal, tolerance_m)) return step;
     const auto c = select_path({.X_SR = X, .goal_S = goal, .params = p});

@@ -1,4 +1,6 @@
-# Platform tests: DRIVE's kinematics and look-up tables (unit), and their laws (property).
+# Platform tests: the math vocabulary, kinematics, drive tables, the parameter registry, the image
+# pool and checksums (unit), their laws (property), and every flight-software object on the
+# component harness (objects/, unit).
 mer_add_gtest(platform_unit_test LABELS unit
   SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp registry_test.cpp image_pool_test.cpp
   LIBS mer_platform)

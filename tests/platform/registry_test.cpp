@@ -60,6 +60,8 @@ TEST(Registry, RefusesDuplicatesWrongLayersAndAMisplacedKernelTable) {
   EXPECT_FALSE(Registry::assemble(flight_plus({{ParamLayer::platform, kTestRows},
                                                {ParamLayer::platform, kTestRows}})));
   EXPECT_FALSE(Registry::assemble(flight_plus({{ParamLayer::sim, kTestRows}})));  // rows say platform
+  const std::array twice = {kTestRows[0], kTestRows[0]};  // the same name twice in one table
+  EXPECT_FALSE(Registry::assemble(flight_plus({{ParamLayer::platform, twice}})));
   const std::array<ParamTable, 1> no_kernel = {{{ParamLayer::platform, kTestRows}}};
   EXPECT_FALSE(Registry::assemble(no_kernel));
   const std::array<ParamTable, 0> none{};

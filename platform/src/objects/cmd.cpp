@@ -9,9 +9,15 @@
 
 namespace mer::platform {
 
-void Cmd::broadcast(const ParamChanged& change, Bus& bus) {
+namespace {
+// Every object that holds a ParamSet copy (KRN gets kernel limits as SetParamsCmd; IMG reads only
+// img.*, fixed for the sol).
+constexpr std::array<ObjectId, 4> kParamReaders = {ObjectId::drive, ObjectId::sapp, ObjectId::mobm,
+                                                   ObjectId::nav};
+void broadcast(const ParamChanged& change, Bus& bus) {
   for (const ObjectId to : kParamReaders) bus.post(ObjectId::cmd, to, change);
 }
+}  // namespace
 
 void Cmd::complete_local(const Uplink& u, kernel::CommandId id, kernel::Outcome outcome,
                          std::optional<ParamErrorKind> param_error, Bus& bus) {
@@ -20,8 +26,14 @@ void Cmd::complete_local(const Uplink& u, kernel::CommandId id, kernel::Outcome 
   if (!u.realtime) {
     waiting_.reset();
     ++next_;
-    if (next_ < sequence_.size()) dispatch(sequence_[next_], bus);  // bounded by the sequence
   }
+}
+
+void Cmd::advance(Bus& bus) {
+  // Dispatches sequence commands while the previous one has completed: a command that completes
+  // on the spot (SET_PARAM) lets the next go at once; one that waits (a mobility command, WAIT)
+  // stops the loop until its completion. Bounded by the sequence's length.
+  while (!waiting_ && next_ < sequence_.size()) dispatch(sequence_[next_], bus);
 }
 
 void Cmd::dispatch(const Uplink& u, Bus& bus) {
@@ -95,7 +107,7 @@ void Cmd::receive(const Envelope& e, Bus& bus) {
   if (!d->realtime && waiting_ == d->id) {
     waiting_.reset();
     ++next_;
-    if (next_ < sequence_.size()) dispatch(sequence_[next_], bus);  // the next, only now
+    advance(bus);  // the next, only now
   }
 }
 
@@ -104,12 +116,13 @@ void Cmd::tick(double t_s, Bus& bus) {
   for (const Uplink& u : std::exchange(realtime_queue_, {})) dispatch(u, bus);
   if (!started_) {
     started_ = true;
-    if (!sequence_.empty()) dispatch(sequence_[0], bus);
+    advance(bus);
   }
   if (wait_until_s_ && t_s + 1e-9 >= *wait_until_s_ && next_ < sequence_.size()) {
     wait_until_s_.reset();
     const Uplink u = sequence_[next_];
     complete_local(u, waiting_.value_or(0), kernel::Outcome::success, std::nullopt, bus);
+    advance(bus);
   }
 }
 

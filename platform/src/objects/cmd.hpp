@@ -6,10 +6,12 @@
 // img.* — or a bad value is refused: outcome vetoed, CommandDone::param_error says why, a note
 // gives the text). A kernel limit goes to the kernel first (SetParamsCmd: the kernel may refuse,
 // e.g. BUSY while a mobility command runs, and CMD then restores its copy). Once the change is in
-// force, CMD sends ParamChanged to every object that keeps a parameter copy (kParamReaders), and
+// force, CMD sends ParamChanged to every object that keeps a parameter copy (DRIVE, SAPP, MOBM,
+// NAV: kParamReaders in cmd.cpp), and
 // NAV re-configures the autonomy Navigator.
 #pragma once
 
+#include <utility>
 #include <array>
 #include <optional>
 #include <vector>
@@ -22,8 +24,8 @@ namespace mer::platform {
 
 class Cmd final : public Object {
  public:
-  Cmd(const ParamSet& params, std::optional<kernel::SolTimeMs> tod_limit, TelemetryLog& log)
-      : params_(params), tod_limit_(tod_limit), log_(log) {}
+  Cmd(ParamSet params, std::optional<kernel::SolTimeMs> tod_limit, TelemetryLog& log)
+      : params_(std::move(params)), tod_limit_(tod_limit), log_(log) {}
   void receive(const Envelope& e, Bus& bus) override;
   void tick(double t_s, Bus& bus) override;
   void load(std::vector<Uplink> sequence) { sequence_ = std::move(sequence); }
@@ -31,17 +33,13 @@ class Cmd final : public Object {
   [[nodiscard]] bool done() const noexcept { return started_ && next_ >= sequence_.size() && !waiting_; }
 
  private:
-  // Every object that holds a ParamSet copy (KRN gets kernel limits as SetParamsCmd; IMG reads
-  // only img.*, fixed for the sol).
-  static constexpr std::array<ObjectId, 4> kParamReaders = {ObjectId::drive, ObjectId::sapp,
-                                                            ObjectId::mobm, ObjectId::nav};
   struct PendingParam {
     kernel::CommandId id = 0;
     ParamChanged change;
     double previous = 0.0;
   };
   void dispatch(const Uplink& u, Bus& bus);
-  void broadcast(const ParamChanged& change, Bus& bus);
+  void advance(Bus& bus);
   void complete_local(const Uplink& u, kernel::CommandId id, kernel::Outcome outcome,
                       std::optional<ParamErrorKind> param_error, Bus& bus);
   ParamSet params_;

@@ -32,9 +32,9 @@ void Drive::receive(const Envelope& e, Bus& bus) {
 }
 
 void Drive::corrupt_tables() noexcept {
-  // A single-event upset: one bit of the first steering table's first knot.
-  auto* bytes = reinterpret_cast<unsigned char*>(&tables_.steer_vs_curvature[0]);
-  bytes[0] ^= 0x10U;
+  // A single-event upset: one bit of the first steering table's knot count (bit 4 of its first
+  // byte, little-endian: the same bit earlier versions flipped through a byte pointer).
+  tables_.steer_vs_curvature[0].count ^= 0x10U;
 }
 
 std::uint16_t Drive::wheel_group(std::uint16_t& free_mask) const {
@@ -191,49 +191,51 @@ bool Drive::sapp_attitude_valid() const noexcept { return imu_.valid || pose_.va
 
 void Drive::progress(double /*t_s*/, Bus& bus) {
   if (!grant_) return;
-  const kernel::Primitive& p = grant_->primitive();
   switch (phase_) {
     case Phase::idle: return;
-    case Phase::steering: {
-      if (!steering_reached()) return;
-      if (p.kind == kernel::PrimitiveKind::steer) return finish(bus);
-      start_wheels(bus);
-      return;
-    }
-    case Phase::driving: {
-      if (p.kind == kernel::PrimitiveKind::arc) {
-        PerWheel rotated{};
-        for (std::size_t w = 0; w < kWheelCount; ++w) rotated[w] = (motors_.position_rad[w] - wheel_start_[w]) / kTwoPi;
-        if (arc_terminated(arc_, rotated)) return finish(bus);
-      } else {
-        const double turned = imu_.yaw_rad - yaw_at_start_;
-        if (turn_terminated(turn_, turned, deg_to_rad(params_.get("drive.turn_tolerance_deg")))) return finish(bus);
-        if (!motors_.group_active && bus.now_s() - phase_started_s_ > 2 * kCycle_s) return finish(bus);
-      }
-      return;
-    }
-    case Phase::calibrating: {
-      if (!steering_reached() && !(motors_.fault_bits & kSteerMask)) {
-        // A pot that disagrees with its encoder never reaches: judged when MOT's group is done.
-        if (motors_.group_active || bus.now_s() - phase_started_s_ < 4 * kCycle_s) return;
-      }
-      // At a sweep point: every pot must read valid and agree with its motor's encoder.
-      for (std::size_t c = 0; c < kCornerCount; ++c) {
-        if (!motors_.steer_pot_valid || std::fabs(motors_.steer_pot_rad[c] - motors_.position_rad[6 + c]) > deg_to_rad(2.0)) {
-          cal_bad_ = true;
-        }
-      }
-      if (cal_bad_) {
-        bus.post(ObjectId::drive, ObjectId::krn, KernelInput{kernel::SubsystemReport{kernel::Report::pot_bad}});
-        log_.add(bus.now_s(), NoteLog{"DRIVE: CAL_STEERING found a bad potentiometer"});
-        return stop(bus, false);
-      }
-      if (++cal_index_ >= 3) return finish(bus);
-      command_steering(cal_target(cal_index_), bus);
-      phase_ = Phase::calibrating;
-      return;
+    case Phase::steering: return progress_steering(bus);
+    case Phase::driving: return progress_driving(bus);
+    case Phase::calibrating: return progress_calibrating(bus);
+  }
+}
+
+void Drive::progress_steering(Bus& bus) {
+  if (!steering_reached()) return;
+  if (grant_->primitive().kind == kernel::PrimitiveKind::steer) return finish(bus);
+  start_wheels(bus);
+}
+
+void Drive::progress_driving(Bus& bus) {
+  if (grant_->primitive().kind == kernel::PrimitiveKind::arc) {
+    PerWheel rotated{};
+    for (std::size_t w = 0; w < kWheelCount; ++w) rotated[w] = (motors_.position_rad[w] - wheel_start_[w]) / kTwoPi;
+    if (arc_terminated(arc_, rotated)) finish(bus);
+    return;
+  }
+  const double turned = imu_.yaw_rad - yaw_at_start_;
+  if (turn_terminated(turn_, turned, deg_to_rad(params_.get("drive.turn_tolerance_deg")))) return finish(bus);
+  if (!motors_.group_active && bus.now_s() - phase_started_s_ > 2 * kCycle_s) finish(bus);
+}
+
+void Drive::progress_calibrating(Bus& bus) {
+  if (!steering_reached() && (motors_.fault_bits & kSteerMask) == 0) {
+    // A pot that disagrees with its encoder never reaches: judged when MOT's group is done.
+    if (motors_.group_active || bus.now_s() - phase_started_s_ < 4 * kCycle_s) return;
+  }
+  // At a sweep point: every pot must read valid and agree with its motor's encoder.
+  for (std::size_t c = 0; c < kCornerCount; ++c) {
+    if (!motors_.steer_pot_valid || std::fabs(motors_.steer_pot_rad[c] - motors_.position_rad[6 + c]) > deg_to_rad(2.0)) {
+      cal_bad_ = true;
     }
   }
+  if (cal_bad_) {
+    bus.post(ObjectId::drive, ObjectId::krn, KernelInput{kernel::SubsystemReport{kernel::Report::pot_bad}});
+    log_.add(bus.now_s(), NoteLog{"DRIVE: CAL_STEERING found a bad potentiometer"});
+    return stop(bus, false);
+  }
+  if (++cal_index_ >= 3) return finish(bus);
+  command_steering(cal_target(cal_index_), bus);
+  phase_ = Phase::calibrating;
 }
 
 }  // namespace mer::platform

@@ -3,6 +3,7 @@
 // dragging and CAL_STEERING; sends the kernel its 8 Hz monitoring sample.
 #pragma once
 
+#include <utility>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -18,8 +19,8 @@ namespace mer::platform {
 
 class Drive final : public Object {
  public:
-  Drive(const ParamSet& params, const MobilityGeometry& geometry, TelemetryLog& log)
-      : params_(params), geometry_(geometry), tables_(make_default_tables(geometry)), log_(log) {}
+  Drive(ParamSet params, const MobilityGeometry& geometry, TelemetryLog& log)
+      : params_(std::move(params)), geometry_(geometry), tables_(make_default_tables(geometry)), log_(log) {}
   void receive(const Envelope& e, Bus& bus) override;
   void tick(double t_s, Bus& bus) override;
   void corrupt_tables() noexcept;
@@ -30,6 +31,9 @@ class Drive final : public Object {
   void command_steering(const CornerAngles& target, Bus& bus);
   void start_wheels(Bus& bus);
   void progress(double t_s, Bus& bus);
+  void progress_steering(Bus& bus);
+  void progress_driving(Bus& bus);
+  void progress_calibrating(Bus& bus);
   void finish(Bus& bus);
   void stop(Bus& bus, bool nominal);
   void fail(Bus& bus, const char* why);

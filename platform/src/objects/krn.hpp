@@ -18,7 +18,7 @@ namespace mer::platform {
 
 class Krn final : public Object {
  public:
-  Krn(kernel::KernelState s, kernel::SolTimeMs sol_start_ms, TelemetryLog& log)
+  Krn(const kernel::KernelState& s, kernel::SolTimeMs sol_start_ms, TelemetryLog& log)
       : state_(s), sol_start_ms_(sol_start_ms), log_(log) {}
   void receive(const Envelope& e, Bus& bus) override;
   void tick(double t_s, Bus& bus) override;

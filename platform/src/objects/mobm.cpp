@@ -10,16 +10,18 @@
 
 namespace mer::platform {
 
+namespace {
+void post_report(kernel::Report r, Bus& bus) {
+  bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::SubsystemReport{r}});
+}
+}  // namespace
+
 
 Mobm::Active* Mobm::find(kernel::CommandId id) noexcept {
   for (Active& a : commands_) {
     if (a.id == id) return &a;
   }
   return nullptr;
-}
-
-void Mobm::report(kernel::Report r, Bus& bus) {
-  bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::SubsystemReport{r}});
 }
 
 void Mobm::receive(const Envelope& e, Bus& bus) {
@@ -40,9 +42,9 @@ void Mobm::receive(const Envelope& e, Bus& bus) {
         log_.add(bus.now_s(), ProposalLog{r->primitive, a->index, r->candidate});
         bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::Proposal{r->primitive, r->map}});
         return;
-      case PlanVerdict::goal_reached: return report(kernel::Report::goal_reached, bus);
-      case PlanVerdict::no_path: return report(kernel::Report::nav_no_path, bus);
-      case PlanVerdict::no_progress: return report(kernel::Report::no_progress, bus);
+      case PlanVerdict::goal_reached: return post_report(kernel::Report::goal_reached, bus);
+      case PlanVerdict::no_path: return post_report(kernel::Report::nav_no_path, bus);
+      case PlanVerdict::no_progress: return post_report(kernel::Report::no_progress, bus);
     }
   } else if (const auto* end = std::get_if<PrimitiveEnded>(&e.body)) {
     Active* a = driving_ ? find(*driving_) : nullptr;
@@ -126,7 +128,7 @@ void Mobm::on_kernel(const kernel::Action& action, Bus& bus) {
     if (v->command || a == nullptr) return;
     // A vetoed proposal: NAV blocks that candidate and tries another; a stepped directed arc has
     // no other, so its step cannot be driven.
-    if (!a->goal || ++a->attempt > kMaxPlanAttempts) return report(kernel::Report::nav_no_path, bus);
+    if (!a->goal || ++a->attempt > kMaxPlanAttempts) return post_report(kernel::Report::nav_no_path, bus);
     plan(bus);
   }
 }
@@ -147,7 +149,7 @@ void Mobm::next_step(Bus& bus) {
   a->attempt = 0;
   if (a->turn_to_rock) {
     log_.add(bus.now_s(), NoteLog{"MOBM: TURN_TO_A_ROCK needs rock detection (perception), not built yet"});
-    return report(kernel::Report::nav_no_path, bus);
+    return post_report(kernel::Report::nav_no_path, bus);
   }
   const kernel::ModeTraits t = kernel::traits(a->mode);
   if (t.terrain_assessment || t.visual_odometry) {

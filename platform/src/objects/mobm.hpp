@@ -6,6 +6,7 @@
 // it), any other pair straight back to IMG.
 #pragma once
 
+#include <utility>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -18,7 +19,7 @@ namespace mer::platform {
 
 class Mobm final : public Object {
  public:
-  Mobm(const ParamSet& params, TelemetryLog& log) : params_(params), log_(log) {}
+  Mobm(ParamSet params, TelemetryLog& log) : params_(std::move(params)), log_(log) {}
   void receive(const Envelope& e, Bus& bus) override;
 
  private:
@@ -40,10 +41,9 @@ class Mobm final : public Object {
   };
   static constexpr std::uint32_t kMaxPlanAttempts = 32;
   void on_command(const MobilityCommand& m, Bus& bus);
-  void on_kernel(const kernel::Action& a, Bus& bus);
+  void on_kernel(const kernel::Action& action, Bus& bus);
   void next_step(Bus& bus);
   void plan(Bus& bus);
-  void report(kernel::Report r, Bus& bus);
   void on_images(const ImageReady& img, Bus& bus);
   [[nodiscard]] CameraId step_camera(kernel::DrivingMode mode) const;
   Active* find(kernel::CommandId id) noexcept;

@@ -71,13 +71,13 @@ void Mot::on_group(const MotorGroupCommand& g, ObjectId from, double now_s) {
   }
   // Motors of a group still finishing keep their goal as the position they hold.
   for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
-    if (active_ && ((group_ >> i) & 1U) && !((g.mask >> i) & 1U)) hold_[i] = goal_[i];
+    if (active_ && in_mask(group_, i) && !in_mask(g.mask, i)) hold_[i] = goal_[i];
   }
   group_ = g.mask;
   active_ = group_ != 0;
   const double duration = std::max(g.duration_s, kCycle_s);
   for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
-    if ((group_ >> i) & 1U) {
+    if (in_mask(group_, i)) {
       goal_[i] = g.goal_rad[i];
       // Paper §4: maximum velocities scaled so that all motors complete simultaneously.
       rate_[i] = std::max(std::fabs(goal_[i] - status_.position_rad[i]) / duration, 1e-3);
@@ -95,7 +95,7 @@ void Mot::on_readings(const HardwareFrame& f, Bus& bus) {
     status_.current_a[i] = m.current_a;
     status_.at_goal[i] = m.at_goal;
     if (m.stalled || m.overheated || m.encoder_fault) faults = static_cast<std::uint16_t>(faults | (1U << i));
-    if (((group_ >> i) & 1U) && !m.at_goal) group_done = false;
+    if (in_mask(group_, i) && !m.at_goal) group_done = false;
   }
   status_.fault_bits = faults;
   // Paper §4: should any motor of the group fault, all motors of the group are shut down.
@@ -105,7 +105,7 @@ void Mot::on_readings(const HardwareFrame& f, Bus& bus) {
   } else if (active_ && group_done) {
     active_ = false;
     for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
-      if ((group_ >> i) & 1U) hold_[i] = goal_[i];
+      if (in_mask(group_, i)) hold_[i] = goal_[i];
     }
     group_ = 0;
   }
@@ -129,9 +129,9 @@ ActuatorFrame Mot::actuators() const noexcept {
   ActuatorFrame out;
   for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
     MotorCommand& c = out.motors[i];
-    if (active_ && ((group_ >> i) & 1U)) {
+    if (active_ && in_mask(group_, i)) {
       c = {true, goal_[i], rate_[i]};
-    } else if ((free_ >> i) & 1U) {
+    } else if (in_mask(free_, i)) {
       c = {false, hold_[i], 0.0};  // unpowered: the wheel is dragged
     } else {
       c = {true, hold_[i], 0.5};   // hold position (brake)

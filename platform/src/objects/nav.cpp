@@ -8,8 +8,8 @@
 
 namespace mer::platform {
 
-Nav::Nav(Navigator& navigator, const ParamSet& params, const ImagePool& images, TelemetryLog& log)
-    : navigator_(navigator), params_(params), images_(images), log_(log) {
+Nav::Nav(Navigator& navigator, ParamSet params, const ImagePool& images, TelemetryLog& log)
+    : navigator_(navigator), params_(std::move(params)), images_(images), log_(log) {
   navigator_.configure(params_);
 }
 

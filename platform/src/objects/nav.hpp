@@ -5,6 +5,7 @@
 // parameter copy and re-configures the Navigator on every ParamChanged.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "mer/platform/image_pool.hpp"
@@ -18,7 +19,7 @@ namespace mer::platform {
 class Nav final : public Object {
  public:
   // Configures `navigator` with `params` (the parameters in force at start-up).
-  Nav(Navigator& navigator, const ParamSet& params, const ImagePool& images, TelemetryLog& log);
+  Nav(Navigator& navigator, ParamSet params, const ImagePool& images, TelemetryLog& log);
   void receive(const Envelope& e, Bus& bus) override;
 
  private:

@@ -10,6 +10,7 @@
 // (heading_correction_rad_), so the next tick's gyro reading does not undo it.
 #pragma once
 
+#include <utility>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -23,9 +24,9 @@ namespace mer::platform {
 
 class Sapp final : public Object {
  public:
-  Sapp(const ParamSet& params, const MobilityGeometry& geometry, const kernel::Pose2& start,
+  Sapp(ParamSet params, const MobilityGeometry& geometry, const kernel::Pose2& start,
        TelemetryLog& log)
-      : params_(params), geometry_(geometry), log_(log), heading_(start.heading_rad) {
+      : params_(std::move(params)), geometry_(geometry), log_(log), heading_(start.heading_rad) {
     estimate_.pose = start;
     estimate_.valid = true;
   }

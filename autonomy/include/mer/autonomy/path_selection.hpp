@@ -81,7 +81,7 @@ struct NavParams {
   double point_turn_sigma_deg = 97.0;  // nav.point_turn_sigma_deg
   double min_turn_radius_m = 1.0;      // kernel min_turn_radius_m
 
-  static NavParams from(const platform::ParamSet& params);
+  [[nodiscard]] static NavParams from(const platform::ParamSet& params);
 };
 
 inline constexpr int kMaxArcs = 61;
@@ -123,26 +123,26 @@ enum class PathError : std::uint8_t {
   obstacle_vote_range,  // an obstacle vote is NaN or outside [0, 1]
   bad_query,            // pose or goal not finite
 };
-std::string_view name(PathError e) noexcept;
+[[nodiscard]] std::string_view name(PathError e) noexcept;
 
 // nav.arc_count + nav.point_turns + 2. Precondition: params valid (see select_path).
-int candidate_count(const NavParams& params) noexcept;
+[[nodiscard]] int candidate_count(const NavParams& params) noexcept;
 // Candidate i (0 <= i < candidate_count). Arc curvatures are exactly mirror-symmetric:
 // candidate(arc_count − 1 − i) is candidate(i) mirrored; likewise the point turns (except an
 // exact 180° turn, its own mirror) and the two back-ups.
-Candidate candidate(const NavParams& params, int index) noexcept;
+[[nodiscard]] Candidate candidate(const NavParams& params, int index) noexcept;
 
 // Selects a path. obstacle_votes: empty (blind mode: all clear) or one per candidate in
 // candidate order, each in [0 = blocked, 1 = clear]. Callers test goal_reached first: a goal at
 // the rover's own position gives a straight minimum-length arc.
-tl::expected<PathChoice, PathError> select_path(const PathQuery& query,
+[[nodiscard]] tl::expected<PathChoice, PathError> select_path(const PathQuery& query,
                                                 std::span<const double> obstacle_votes = {});
 
 // The goal in the rover frame R (x forward, y left).
-Point2 goal_in_rover_frame(const kernel::Pose2& X_SR, const Point2& goal_S) noexcept;
+[[nodiscard]] Point2 goal_in_rover_frame(const kernel::Pose2& X_SR, const Point2& goal_S) noexcept;
 
 // Distance from the rover's turn-in-place point to the goal is at most tolerance_m.
-bool goal_reached(const kernel::Pose2& X_SR, const Point2& goal_S, double tolerance_m) noexcept;
+[[nodiscard]] bool goal_reached(const kernel::Pose2& X_SR, const Point2& goal_S, double tolerance_m) noexcept;
 
 // The Limit Cycle Check (paper §5): record the distance to the goal before the first step and
 // after every step; once `steps` steps have been recorded, fewer than min_progress_m of progress
@@ -159,15 +159,15 @@ class LimitCycleCheck {
 
   // steps is clamped to [1, kMaxSteps].
   LimitCycleCheck(int steps, double min_progress_m) noexcept;
-  static LimitCycleCheck from(const platform::ParamSet& params);
+  [[nodiscard]] static LimitCycleCheck from(const platform::ParamSet& params);
 
-  Status record(double distance_to_goal_m) noexcept;
+  [[nodiscard]] Status record(double distance_to_goal_m) noexcept;
   void reset() noexcept { count_ = 0; }
   [[nodiscard]] int steps() const noexcept { return steps_; }
   [[nodiscard]] double min_progress_m() const noexcept { return min_progress_m_; }
   // Progress over the last `steps` steps; 0 until that many have been recorded.
-  double progress_m() const noexcept;
-  int recorded() const noexcept { return count_; }
+  [[nodiscard]] double progress_m() const noexcept;
+  [[nodiscard]] int recorded() const noexcept { return count_; }
 
  private:
   std::array<double, kMaxSteps + 1> ring_{};

@@ -43,7 +43,7 @@ enum class KinematicsError : std::uint8_t {
   not_an_arc,                   // steering is in turn-in-place pose: no finite κ fits
 };
 
-std::string_view to_string(KinematicsError error) noexcept;
+[[nodiscard]] std::string_view to_string(KinematicsError error) noexcept;
 
 using CornerAngles = std::array<double, kCornerCount>;  // lf, lr, rf, rr (kernel::Primitive order)
 using PerWheel = std::array<double, kWheelCount>;       // lf, lm, lr, rf, rm, rr
@@ -73,34 +73,34 @@ struct ArcEstimate {
 };
 
 // Checks the geometry's invariants (see KinematicsError::invalid_geometry).
-bool geometry_valid(const MobilityGeometry& geometry) noexcept;
+[[nodiscard]] bool geometry_valid(const MobilityGeometry& geometry) noexcept;
 
-tl::expected<ArcPlan, KinematicsError> plan_arc(const MobilityGeometry& geometry,
+[[nodiscard]] tl::expected<ArcPlan, KinematicsError> plan_arc(const MobilityGeometry& geometry,
                                                 double curvature_per_m, double length_m) noexcept;
 
-tl::expected<TurnPlan, KinematicsError> plan_turn_in_place(const MobilityGeometry& geometry,
+[[nodiscard]] tl::expected<TurnPlan, KinematicsError> plan_turn_in_place(const MobilityGeometry& geometry,
                                                            double turn_rad) noexcept;
 
 // Paper §4: an arc ends nominally when at least half the wheels have rotated (in the commanded
 // direction) at least their precomputed amount. Non-finite measurements never count.
-bool arc_terminated(const ArcPlan& plan, const PerWheel& rotated_revolutions) noexcept;
+[[nodiscard]] bool arc_terminated(const ArcPlan& plan, const PerWheel& rotated_revolutions) noexcept;
 
 // Paper §4: a turn in place ends when the heading change is reached, within tolerance_rad ≥ 0.
 // turned_rad is the heading change since the start (e.g. from the IMU gyro), unwrapped.
-bool turn_terminated(const TurnPlan& plan, double turned_rad, double tolerance_rad) noexcept;
+[[nodiscard]] bool turn_terminated(const TurnPlan& plan, double turned_rad, double tolerance_rad) noexcept;
 
 // Inverse: the curvature whose Ackermann angles best fit the measured corner angles (least
 // squares on tan δ = κ·(x + y·tan δ)).
-tl::expected<double, KinematicsError> curvature_from_steering(const MobilityGeometry& geometry,
+[[nodiscard]] tl::expected<double, KinematicsError> curvature_from_steering(const MobilityGeometry& geometry,
                                                               const CornerAngles& steer_rad) noexcept;
 
 // Inverse: κ from the steering, then L as the least-squares fit of the wheels' rotations.
-tl::expected<ArcEstimate, KinematicsError> arc_from_wheels(const MobilityGeometry& geometry,
+[[nodiscard]] tl::expected<ArcEstimate, KinematicsError> arc_from_wheels(const MobilityGeometry& geometry,
                                                            const CornerAngles& steer_rad,
                                                            const PerWheel& revolutions) noexcept;
 
 // Inverse: Δθ as the least-squares fit of the wheels' rotations with the measured steering.
-tl::expected<double, KinematicsError> turn_from_wheels(const MobilityGeometry& geometry,
+[[nodiscard]] tl::expected<double, KinematicsError> turn_from_wheels(const MobilityGeometry& geometry,
                                                        const CornerAngles& steer_rad,
                                                        const PerWheel& revolutions) noexcept;
 

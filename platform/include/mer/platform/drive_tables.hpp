@@ -47,28 +47,28 @@ inline constexpr std::size_t kDriveTablesImageBytes = (kCornerCount + 1) * kTabl
 
 // The canonical byte image the checksum covers (every field but `checksum`, little-endian,
 // doubles by their IEEE-754 bit patterns, so any changed bit changes the image).
-std::array<std::uint8_t, kDriveTablesImageBytes> table_image(const DriveTables& tables) noexcept;
+[[nodiscard]] std::array<std::uint8_t, kDriveTablesImageBytes> table_image(const DriveTables& tables) noexcept;
 
-std::uint32_t compute_checksum(const DriveTables& tables) noexcept;
+[[nodiscard]] std::uint32_t compute_checksum(const DriveTables& tables) noexcept;
 void seal(DriveTables& tables) noexcept;            // stores compute_checksum(tables)
-bool verify(const DriveTables& tables) noexcept;    // checksum matches the contents
-kernel::Report tables_report(const DriveTables& tables) noexcept;  // tables_ok / tables_bad
+[[nodiscard]] bool verify(const DriveTables& tables) noexcept;    // checksum matches the contents
+[[nodiscard]] kernel::Report tables_report(const DriveTables& tables) noexcept;  // tables_ok / tables_bad
 
 // Structural validity: count in [1, kMaxTableKnots], x strictly increasing, all used knots finite.
-bool table_valid(const LookupTable& table) noexcept;
+[[nodiscard]] bool table_valid(const LookupTable& table) noexcept;
 
 // Linear interpolation, clamped to the end knots; nullopt for an invalid table or non-finite x.
 // Bounded: at most kMaxTableKnots iterations.
-std::optional<double> interpolate(const LookupTable& table, double x) noexcept;
+[[nodiscard]] std::optional<double> interpolate(const LookupTable& table, double x) noexcept;
 
 // Steering angles of the four corners for a commanded curvature, from the tables; nullopt when
 // any table is invalid, the checksum fails, or the curvature is not finite.
-std::optional<std::array<double, kCornerCount>> table_steering(const DriveTables& tables,
+[[nodiscard]] std::optional<std::array<double, kCornerCount>> table_steering(const DriveTables& tables,
                                                                double curvature_per_m) noexcept;
 
 // Sealed tables that reproduce the Ackermann angles of `geometry` at 9 curvature knots over
 // [−1/R_min, 1/R_min] (linear between them), and a slip table rising from 0 on the flat to
 // 0.2 at 30° tilt, the paper's practical slope limit (an illustrative default, not flight data).
-DriveTables make_default_tables(const MobilityGeometry& geometry) noexcept;
+[[nodiscard]] DriveTables make_default_tables(const MobilityGeometry& geometry) noexcept;
 
 }  // namespace mer::platform

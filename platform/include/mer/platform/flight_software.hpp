@@ -60,7 +60,7 @@ class FlightSoftware {
   // Errors: the parameters do not make a valid kernel state (names the parameter).
   // `navigator` and `camera` must outlive the flight software.
   [[nodiscard]] static tl::expected<std::unique_ptr<FlightSoftware>, std::string> create(
-      FswConfig config, Navigator& navigator, CameraDevice& camera);
+      const FswConfig& config, Navigator& navigator, CameraDevice& camera);
   ~FlightSoftware();
   FlightSoftware(const FlightSoftware&) = delete;
   FlightSoftware& operator=(const FlightSoftware&) = delete;
@@ -71,13 +71,13 @@ class FlightSoftware {
   // One 8 Hz cycle: the readings taken at t_s in, the actuator settings for the next cycle out.
   ActuatorFrame cycle(double t_s, const HardwareFrame& readings);
 
-  bool sequence_done() const noexcept;  // every sequence command has completed
-  const kernel::KernelState& kernel_state() const noexcept;
-  std::optional<kernel::Primitive> active_primitive() const noexcept;
-  const PoseEstimate& pose() const noexcept;
-  const ImuState& imu() const noexcept;
-  std::vector<LogEntry> drain_log();
-  Bus& bus() noexcept;
+  [[nodiscard]] bool sequence_done() const noexcept;  // every sequence command has completed
+  [[nodiscard]] const kernel::KernelState& kernel_state() const noexcept;
+  [[nodiscard]] std::optional<kernel::Primitive> active_primitive() const noexcept;
+  [[nodiscard]] const PoseEstimate& pose() const noexcept;
+  [[nodiscard]] const ImuState& imu() const noexcept;
+  [[nodiscard]] std::vector<LogEntry> drain_log();
+  [[nodiscard]] Bus& bus() noexcept;
 
   // Fault hooks for the simulator's injector: an upset flips one bit of DRIVE's tables; the
   // outside world rescinds a resource (ARB: comm pass; ACM: not OK to drive; the software enable).

@@ -29,11 +29,11 @@ inline constexpr std::size_t kWheelCount = 6;
 enum class Corner : std::uint8_t { lf, lr, rf, rr };
 inline constexpr std::size_t kCornerCount = 4;
 
-constexpr std::size_t index(Wheel wheel) noexcept { return static_cast<std::size_t>(wheel); }
-constexpr std::size_t index(Corner corner) noexcept { return static_cast<std::size_t>(corner); }
+[[nodiscard]] constexpr std::size_t index(Wheel wheel) noexcept { return static_cast<std::size_t>(wheel); }
+[[nodiscard]] constexpr std::size_t index(Corner corner) noexcept { return static_cast<std::size_t>(corner); }
 
 // The wheel each corner steers.
-constexpr Wheel wheel_of(Corner corner) noexcept {
+[[nodiscard]] constexpr Wheel wheel_of(Corner corner) noexcept {
   switch (corner) {
     case Corner::lf: return Wheel::lf;
     case Corner::lr: return Wheel::lr;
@@ -64,8 +64,8 @@ struct MobilityGeometry {
   double nominal_speed_m_per_s = 0.0375;      // straight-line driving speed (3.75 cm/s)
   double turn_rate_rad_per_s = math::deg_to_rad(2.1);  // turn in place, ~2.1 deg/s
 
-  constexpr const WheelMount& mount(Wheel wheel) const noexcept { return wheels[index(wheel)]; }
-  constexpr const WheelMount& mount(Corner corner) const noexcept {
+  [[nodiscard]] constexpr const WheelMount& mount(Wheel wheel) const noexcept { return wheels[index(wheel)]; }
+  [[nodiscard]] constexpr const WheelMount& mount(Corner corner) const noexcept {
     return wheels[index(wheel_of(corner))];
   }
 };

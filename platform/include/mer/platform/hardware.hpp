@@ -21,7 +21,7 @@
 
 namespace mer::platform {
 
-constexpr std::size_t index(kernel::Motor m) noexcept { return static_cast<std::size_t>(m); }
+[[nodiscard]] constexpr std::size_t index(kernel::Motor m) noexcept { return static_cast<std::size_t>(m); }
 
 // The rover's stereo camera pairs (paper §5, Table 3): the mast-mounted NAVCAMs (45° field of
 // view, pointable) and the body-mounted front and rear HAZCAMs (about 120°, fish-eye). The camera
@@ -29,7 +29,7 @@ constexpr std::size_t index(kernel::Motor m) noexcept { return static_cast<std::
 // keyed by it too.
 enum class CameraId : std::uint8_t { navcam, front_hazcam, rear_hazcam };
 inline constexpr std::size_t kCameraCount = 3;
-constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_t>(c); }
+[[nodiscard]] constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_t>(c); }
 
 struct MotorCommand {
   bool enabled = false;      // false: the controller holds no torque (brake off, motor idle)

@@ -59,7 +59,10 @@ struct HeadingPitchRoll {
 };
 
 [[nodiscard]] inline HeadingPitchRoll heading_pitch_roll(const Quat& q) noexcept {
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double w = q.w();
+  const double x = q.x();
+  const double y = q.y();
+  const double z = q.z();
   HeadingPitchRoll e;
   e.heading_rad = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
   e.pitch_rad = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
@@ -78,7 +81,10 @@ struct HeadingPitchRoll {
 // atan2 of the horizontal and vertical parts of the body's z axis: accurate at small angles,
 // where acos of the vertical part alone loses half the digits.
 [[nodiscard]] inline double tilt_rad(const Quat& q_WB) noexcept {
-  const double w = q_WB.w(), x = q_WB.x(), y = q_WB.y(), z = q_WB.z();
+  const double w = q_WB.w();
+  const double x = q_WB.x();
+  const double y = q_WB.y();
+  const double z = q_WB.z();
   const double zx = 2.0 * (x * z + w * y);       // R(0, 2)
   const double zy = 2.0 * (y * z - w * x);       // R(1, 2)
   const double zz = 1.0 - 2.0 * (x * x + y * y);  // R(2, 2)
@@ -91,7 +97,7 @@ struct HeadingPitchRoll {
   return kernel::Quaternion{q.w(), q.x(), q.y(), q.z()};
 }
 [[nodiscard]] inline Quat from_kernel(const kernel::Quaternion& q) noexcept {
-  return Quat(q.w, q.x, q.y, q.z);
+  return {q.w, q.x, q.y, q.z};
 }
 
 // The ground-plane pose the kernel reasons in, from a position and an attitude.

@@ -43,8 +43,8 @@ namespace mer::platform {
 // The objects, highest scheduling priority first (the scheduler runs a lower value first).
 enum class ObjectId : std::uint8_t { hw, mot, imu, drive, krn, sapp, arb, acm, cmd, mobm, img, nav };
 inline constexpr std::size_t kObjectCount = 12;
-std::string_view name(ObjectId id) noexcept;
-constexpr std::size_t index(ObjectId id) noexcept { return static_cast<std::size_t>(id); }
+[[nodiscard]] std::string_view name(ObjectId id) noexcept;
+[[nodiscard]] constexpr std::size_t index(ObjectId id) noexcept { return static_cast<std::size_t>(id); }
 
 // ---- hardware and estimation ----------------------------------------------------------------
 
@@ -84,6 +84,10 @@ struct PoseEstimate {
 
 inline constexpr std::uint16_t kWheelMotorMask = 0x3F;   // motors 0..5 (kernel::Motor order)
 inline constexpr std::uint16_t kSteerMotorMask = 0x3C0;  // motors 6..9
+// Bit `motor` of a motor mask (kernel::Motor order) is set.
+[[nodiscard]] constexpr bool in_mask(std::uint16_t mask, std::size_t motor) noexcept {
+  return ((static_cast<unsigned>(mask) >> motor) & 1U) != 0U;
+}
 
 // DRIVE -> MOT: run this group of motors to these goals so that all finish together in
 // duration_s (MOT scales each motor's rate), or stop everything. A start is executed only from

@@ -160,13 +160,13 @@ class ParamSet {
   [[nodiscard]] const Registry& registry() const noexcept { return *registry_; }
 
   // Empty on success; else what is wrong (the value is left unchanged).
-  [[nodiscard]] std::optional<ParamError> set(std::string_view name, double value);
+  [[nodiscard]] std::optional<ParamError> set(std::string_view param_name, double value);
   // set() for a change during the sol (SET_PARAM): a parameter fixed for the sol (every
   // sim-layer one) is refused with fixed_for_the_sol, before its value is looked at.
-  [[nodiscard]] std::optional<ParamError> set_at_run_time(std::string_view name, double value);
+  [[nodiscard]] std::optional<ParamError> set_at_run_time(std::string_view param_name, double value);
   // The value of a registered parameter. Precondition: registry().find(name) != nullptr
   // (checked: an unknown name is a programming error and aborts with its name).
-  [[nodiscard]] double get(std::string_view name) const;
+  [[nodiscard]] double get(std::string_view param_name) const;
   [[nodiscard]] kernel::KernelParams kernel() const;
 
  private:

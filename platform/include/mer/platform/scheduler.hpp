@@ -43,12 +43,12 @@ struct RouteFault {
 class Bus {
  public:
   void post(ObjectId from, ObjectId to, Message body);
-  double now_s() const noexcept { return now_s_; }
+  [[nodiscard]] double now_s() const noexcept { return now_s_; }
   void set_route_fault(ObjectId from, ObjectId to, RouteFault fault) noexcept;
   void clear_route_fault(ObjectId from, ObjectId to) noexcept;
-  std::uint64_t dropped() const noexcept { return dropped_; }
-  std::uint64_t delayed() const noexcept { return delayed_; }
-  std::uint64_t delivered() const noexcept { return delivered_; }
+  [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_; }
+  [[nodiscard]] std::uint64_t delayed() const noexcept { return delayed_; }
+  [[nodiscard]] std::uint64_t delivered() const noexcept { return delivered_; }
 
  private:
   friend class Scheduler;
@@ -69,7 +69,7 @@ class Bus {
 class Scheduler {
  public:
   void attach(ObjectId id, Object& object) noexcept { objects_[index(id)] = &object; }
-  Bus& bus() noexcept { return bus_; }
+  [[nodiscard]] Bus& bus() noexcept { return bus_; }
   // One 8 Hz cycle at time t_s: release delayed messages that are due, deliver everything
   // pending, then tick every object in tick order, delivering after each tick.
   void run_cycle(double t_s);
@@ -79,7 +79,7 @@ class Scheduler {
   // Sets the bus clock without running a cycle (component tests drive one object's receive and
   // tick separately: tests/platform/support/component_harness.hpp).
   void set_time(double t_s) noexcept { bus_.now_s_ = t_s; }
-  bool overflowed() const noexcept { return overflowed_; }
+  [[nodiscard]] bool overflowed() const noexcept { return overflowed_; }
 
   // The order objects tick in: estimation before the monitors that use it, NAV last.
   static constexpr std::array<ObjectId, kObjectCount> kTickOrder = {
