@@ -29,3 +29,8 @@ target_compile_definitions(drive_runner_test PRIVATE
 mer_add_gtest(drive_runtime_params_test LABELS scenario
   SOURCES runtime_params_test.cpp
   LIBS mer_sim_runner)
+
+# 4. The imaging seam in whole sols: pairs go back to IMG's pool every step; camera_fail → IMG.
+mer_add_gtest(drive_imaging_test LABELS scenario
+  SOURCES imaging_test.cpp
+  LIBS mer_sim_runner)
