@@ -10,12 +10,7 @@ namespace {
 
 using kernel::ParamType;
 
-constexpr ParamInfo row(ParamGroup group, std::string_view name, ParamType type,
-                        std::string_view unit, Range range, double def, double spirit,
-                        double opportunity, std::string_view doc) noexcept {
-  return make_param(name, ParamLayer::platform, group, type, unit, range, def, spirit, opportunity,
-                    doc);
-}
+constexpr ParamRow<ParamLayer::platform> row;
 
 // clang-format off
 // DRIVE — the only code that knows the mobility geometry (paper §4).

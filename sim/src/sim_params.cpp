@@ -12,17 +12,10 @@ namespace mer::sim {
 namespace {
 
 using platform::ParamGroup;
-using platform::ParamInfo;
 using platform::ParamLayer;
-using platform::Range;
 using kernel::ParamType;
 
-constexpr ParamInfo row(ParamGroup group, std::string_view name, ParamType type,
-                        std::string_view unit, Range range, double def, double spirit,
-                        double opportunity, std::string_view doc) noexcept {
-  return platform::make_param(name, ParamLayer::sim, group, type, unit, range, def, spirit,
-                              opportunity, doc);
-}
+constexpr platform::ParamRow<ParamLayer::sim> row;
 
 // clang-format off
 constexpr std::array kSimParams = {

@@ -97,6 +97,19 @@ struct ParamInfo {
                    spirit, opportunity, range, range, doc, layer == ParamLayer::sim};
 }
 
+// The rows of one layer's table: `constexpr ParamRow<ParamLayer::sim> row;` then
+// `row(ParamGroup::sim, "sim.dt_s", ParamType::real, "s", {0.001, 0.0625}, 0.0125, 0.0125, 0.0125, "…")`.
+template <ParamLayer Layer>
+struct ParamRow {
+  [[nodiscard]] constexpr ParamInfo operator()(ParamGroup group, std::string_view name,
+                                               kernel::ParamType type, std::string_view unit,
+                                               Range range, double default_value, double spirit,
+                                               double opportunity,
+                                               std::string_view doc) const noexcept {
+    return make_param(name, Layer, group, type, unit, range, default_value, spirit, opportunity, doc);
+  }
+};
+
 // `p`, readable only at start-up (see ParamInfo::fixed_for_sol).
 [[nodiscard]] constexpr ParamInfo fixed_for_sol(ParamInfo p) noexcept {
   p.fixed_for_sol = true;
