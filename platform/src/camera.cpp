@@ -5,9 +5,10 @@
 
 namespace mer::platform {
 
-std::uint32_t frame_crc32(const ImageView& image) noexcept {
+std::uint32_t frame_crc32(const GrayView& image) noexcept {
   std::uint32_t crc = 0;
-  for (std::uint32_t r = 0; r < image.height_px; ++r) crc = crc32_extend(crc, image.row(r));
+  const auto width = static_cast<std::size_t>(image.width);
+  for (int r = 0; r < image.height; ++r) crc = crc32_extend(crc, std::span(image.row(r), width));
   return crc;
 }
 

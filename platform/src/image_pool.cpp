@@ -23,16 +23,16 @@ std::size_t slot_count(std::size_t buffers) noexcept {
 }
 }  // namespace
 
-ImagePool::ImagePool(std::size_t buffers, std::uint32_t width_px, std::uint32_t height_px)
-    : width_px_(width_px),
-      height_px_(height_px),
-      memory_(slot_count(buffers) * width_px * height_px),
+ImagePool::ImagePool(std::size_t buffers, int width, int height)
+    : width_(std::max(width, 0)),
+      height_(std::max(height, 0)),
+      memory_(slot_count(buffers) * static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_)),
       slots_(slot_count(buffers)) {
-  const std::size_t bytes = std::size_t{width_px} * height_px;
+  const std::size_t bytes = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     ImageBuffer& b = slots_[i].image;
-    b.capacity_width_px = width_px;
-    b.capacity_height_px = height_px;
+    b.capacity_width = width_;
+    b.capacity_height = height_;
     b.pixels = std::span<std::uint8_t>(memory_).subspan(i * bytes, bytes);
   }
 }
@@ -47,7 +47,9 @@ tl::expected<ImageHandle, PoolError> ImagePool::reserve() noexcept {
                        ? std::uint16_t{1}
                        : static_cast<std::uint16_t>(s.generation + 1U);
     s.live = true;
-    s.image.width_px = s.image.height_px = s.image.stride_px = 0;
+    s.image.width = 0;
+    s.image.height = 0;
+    s.image.stride = 0;
     ++in_use_;
     next_ = (i + 1) % slots_.size();
     return ImageHandle{static_cast<std::uint16_t>(i), s.generation};
@@ -67,7 +69,7 @@ ImageBuffer* ImagePool::writable(ImageHandle h) noexcept {
   return check(h) ? nullptr : &slots_[h.slot].image;
 }
 
-tl::expected<ImageView, PoolError> ImagePool::view(ImageHandle h) const noexcept {
+tl::expected<GrayView, PoolError> ImagePool::view(ImageHandle h) const noexcept {
   if (const auto e = check(h)) {
     // Reading a released buffer is a stale read, whatever its generation says.
     return tl::unexpected(*e == PoolError::double_release ? PoolError::stale_handle : *e);

@@ -7,29 +7,32 @@ namespace mer::sim {
 
 namespace {
 
+std::size_t area(const platform::StereoRequest& r) noexcept {
+  return static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height);
+}
+
 bool fits(const platform::StereoRequest& r, const platform::ImageBuffer& b) noexcept {
-  return r.width_px > 0 && r.height_px > 0 && r.width_px <= b.capacity_width_px &&
-         r.height_px <= b.capacity_height_px &&
-         b.pixels.size() >= std::size_t{r.width_px} * r.height_px;
+  return r.width > 0 && r.height > 0 && r.width <= b.capacity_width && r.height <= b.capacity_height &&
+         b.pixels.size() >= area(r);
 }
 
 void expose(const platform::StereoRequest& r, platform::ImageBuffer& b) noexcept {
-  b.width_px = r.width_px;
-  b.height_px = r.height_px;
-  b.stride_px = r.width_px;
-  std::fill_n(b.pixels.begin(), std::size_t{r.width_px} * r.height_px, SimCameraDevice::kGrey);
+  b.width = r.width;
+  b.height = r.height;
+  b.stride = r.width;
+  std::fill_n(b.pixels.begin(), area(r), SimCameraDevice::kGrey);
 }
 
 }  // namespace
 
-tl::expected<platform::StereoFrame, platform::CameraError> SimCameraDevice::acquire(
+tl::expected<platform::StereoFrame, platform::CameraDeviceError> SimCameraDevice::acquire(
     const platform::StereoRequest& request, platform::ImageBuffer& left, platform::ImageBuffer& right) {
   const std::size_t cam = platform::index(request.camera);
   if (cam >= platform::kCameraCount || faults_.no_response[cam]) {
-    return tl::unexpected(platform::CameraError::no_response);
+    return tl::unexpected(platform::CameraDeviceError::no_response);
   }
   if (!fits(request, left) || !fits(request, right)) {
-    return tl::unexpected(platform::CameraError::bad_request);
+    return tl::unexpected(platform::CameraDeviceError::bad_request);
   }
   expose(request, left);
   expose(request, right);

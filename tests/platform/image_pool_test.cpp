@@ -23,7 +23,7 @@ TEST(ImagePool, ReservesEveryBufferOnceThenRefusesAndNeverAllocatesAgain) {
     ImageBuffer* b = pool.writable(x);
     ASSERT_NE(b, nullptr);
     EXPECT_EQ(b->pixels.size(), 16U * 8U);
-    EXPECT_EQ(b->capacity_width_px, 16U);
+    EXPECT_EQ(b->capacity_width, 16);
   }
   // Distinct buffers.
   pool.writable(h[0])->pixels[0] = 1;
@@ -68,7 +68,7 @@ TEST(Checksum, Crc32KnownValueAndExtension) {
 TEST(Checksum, AFramesCrcCoversItsRowsNotTheStridePadding) {
   std::array<std::uint8_t, 12> a{1, 2, 3, 0xAA, 4, 5, 6, 0xBB, 7, 8, 9, 0xCC};  // 3×3, stride 4
   std::array<std::uint8_t, 9> packed{1, 2, 3, 4, 5, 6, 7, 8, 9};
-  const ImageView padded{3, 3, 4, a};
+  const GrayView padded{a.data(), 3, 3, 4};
   EXPECT_EQ(frame_crc32(padded), crc32(packed));
   a[3] = 0x00;  // padding: no change
   EXPECT_EQ(frame_crc32(padded), crc32(packed));

@@ -48,8 +48,8 @@ Img::Img(const ParamSet& params, CameraDevice& camera, TelemetryLog& log)
     : camera_(camera),
       log_(log),
       pool_(static_cast<std::size_t>(params.get("img.pool_buffers")),
-            static_cast<std::uint32_t>(params.get("img.width_px")),
-            static_cast<std::uint32_t>(params.get("img.height_px"))) {}
+            static_cast<int>(params.get("img.width_px")),
+            static_cast<int>(params.get("img.height_px"))) {}
 
 void Img::receive(const Envelope& e, Bus& bus) {
   if (const auto* p = std::get_if<PoseEstimate>(&e.body)) {
@@ -87,12 +87,12 @@ void Img::acquire(const ImageRequest& request, Bus& bus) {
     give_back();
     return fail(ImgError::pool_exhausted);
   }
-  const StereoRequest sr{request.camera, bus.now_s(), pool_.width_px(), pool_.height_px()};
+  const StereoRequest sr{request.camera, bus.now_s(), pool_.width(), pool_.height()};
   const auto frame = camera_.acquire(sr, *pool_.writable(*left), *pool_.writable(*right));
   if (!frame) {
     give_back();
-    return fail(frame.error() == CameraError::no_response ? ImgError::camera_no_response
-                                                          : ImgError::camera_bad_request);
+    return fail(frame.error() == CameraDeviceError::no_response ? ImgError::camera_no_response
+                                                                : ImgError::camera_bad_request);
   }
   const auto lv = pool_.view(*left);
   const auto rv = pool_.view(*right);

@@ -30,9 +30,9 @@ class NavTest : public ::testing::Test {
     p.right = *pool.reserve();
     for (const ImageHandle handle : {p.left, p.right}) {
       ImageBuffer* b = pool.writable(handle);
-      b->width_px = 8;
-      b->height_px = 6;
-      b->stride_px = 8;
+      b->width = 8;
+      b->height = 6;
+      b->stride = 8;
       for (std::size_t i = 0; i < 48; ++i) b->pixels[i] = static_cast<std::uint8_t>(i + (handle == p.right ? 100 : 0));
     }
     p.acquired.pose = {1.0, 2.0, 0.3};

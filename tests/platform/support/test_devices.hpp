@@ -21,17 +21,17 @@ class PatternCamera final : public CameraDevice {
   std::vector<StereoRequest> requests;
 
   // Pixel (r, c) of the left frame is (r + 3c) mod 256, the right frame's one more.
-  [[nodiscard]] static std::uint8_t pixel(std::uint32_t r, std::uint32_t c, bool right) noexcept {
-    return static_cast<std::uint8_t>((r + 3U * c + (right ? 1U : 0U)) & 0xFFU);
+  [[nodiscard]] static std::uint8_t pixel(int r, int c, bool right) noexcept {
+    return static_cast<std::uint8_t>((r + 3 * c + (right ? 1 : 0)) & 0xFF);
   }
 
-  tl::expected<StereoFrame, CameraError> acquire(const StereoRequest& request, ImageBuffer& left,
-                                                 ImageBuffer& right) override {
+  tl::expected<StereoFrame, CameraDeviceError> acquire(const StereoRequest& request,
+                                                       ImageBuffer& left, ImageBuffer& right) override {
     requests.push_back(request);
-    if (!answer) return tl::unexpected(CameraError::no_response);
-    for (ImageBuffer* b : {&left, &right}) {
-      if (request.width_px > b->capacity_width_px || request.height_px > b->capacity_height_px) {
-        return tl::unexpected(CameraError::bad_request);
+    if (!answer) return tl::unexpected(CameraDeviceError::no_response);
+    for (const ImageBuffer* b : {&left, &right}) {
+      if (request.width > b->capacity_width || request.height > b->capacity_height) {
+        return tl::unexpected(CameraDeviceError::bad_request);
       }
     }
     fill(request, left, false);
@@ -48,11 +48,11 @@ class PatternCamera final : public CameraDevice {
 
  private:
   static void fill(const StereoRequest& q, ImageBuffer& b, bool right) {
-    b.width_px = q.width_px;
-    b.height_px = q.height_px;
-    b.stride_px = q.width_px;
-    for (std::uint32_t r = 0; r < q.height_px; ++r) {
-      for (std::uint32_t c = 0; c < q.width_px; ++c) b.pixels[r * b.stride_px + c] = pixel(r, c, right);
+    b.width = q.width;
+    b.height = q.height;
+    b.stride = q.width;
+    for (int r = 0; r < q.height; ++r) {
+      for (int c = 0; c < q.width; ++c) b.pixels[static_cast<std::size_t>(r * b.stride + c)] = pixel(r, c, right);
     }
   }
 };
@@ -81,11 +81,8 @@ class RecordingNavigator final : public Navigator {
                   std::span<const int> blocked) override {
     Call c{request, {blocked.begin(), blocked.end()}, {images.begin(), images.end()}, {}};
     if (!images.empty()) {
-      const ImageView& v = images.front().left;
-      for (std::uint32_t r = 0; r < v.height_px; ++r) {
-        const auto row = v.row(r);
-        c.first_left_pixels.insert(c.first_left_pixels.end(), row.begin(), row.end());
-      }
+      const GrayView& v = images.front().left;
+      for (int r = 0; r < v.height; ++r) c.first_left_pixels.insert(c.first_left_pixels.end(), v.row(r), v.row(r) + v.width);
     }
     calls.push_back(c);
     PlanResult r = answer;

@@ -16,15 +16,15 @@
 // Camera models and mounts (CAHV/CAHVOR/CAHVORE, where each camera sits on the rover) are not
 // here: issue 9 adds them under platform/ and refers to a camera by its CameraId.
 //
-//   StereoRequest req{.camera = CameraId::navcam, .t_s = bus.now_s(), .width_px = 256,
-//                     .height_px = 256};
+//   StereoRequest req{.camera = CameraId::navcam, .t_s = bus.now_s(), .width = 256, .height = 256};
 //   auto frame = device.acquire(req, left_buffer, right_buffer);
-//   if (!frame) report(frame.error());                       // CameraError
-//   else if (crc32(left_pixels) != frame->left_crc32) ...    // corrupted readout
+//   if (!frame) report(frame.error());                                  // CameraDeviceError
+//   else if (frame_crc32(left_buffer.view()) != frame->left_crc32) ...  // corrupted readout
 #pragma once
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include <tl/expected.hpp>
@@ -34,11 +34,25 @@
 
 namespace mer::platform {
 
+// A writable 8-bit frame in memory someone else owns (a buffer of IMG's pool): what a camera
+// device reads a frame out into. The writer sets width, height and stride (stride ≥ width,
+// within the capacity); view() is the frame as the image vocabulary (image.hpp) reads it.
+struct ImageBuffer {
+  std::span<std::uint8_t> pixels;  // capacity_width × capacity_height bytes
+  int capacity_width = 0;
+  int capacity_height = 0;
+  int width = 0;
+  int height = 0;
+  int stride = 0;
+
+  [[nodiscard]] GrayView view() const noexcept { return GrayView{pixels.data(), width, height, stride}; }
+};
+
 struct StereoRequest {
   CameraId camera = CameraId::navcam;
-  double t_s = 0.0;              // when to expose (the device clock, as HardwareFrame::t_s)
-  std::uint32_t width_px = 256;  // the frame IMG wants (Table 3: stereo processed at 256×256);
-  std::uint32_t height_px = 256; // at most the buffers' capacity
+  double t_s = 0.0;  // when to expose (the device clock, as HardwareFrame::t_s)
+  int width = 256;   // the frame IMG wants (Table 3: stereo processed at 256×256), at most the
+  int height = 256;  // buffers' capacity
 };
 
 // The NAVCAM's pointing, as the mast's encoders read it at the exposure.
@@ -61,14 +75,15 @@ struct StereoFrame {
   std::uint32_t right_crc32 = 0;  // each, top to bottom) as the readout electronics saw them
 };
 
-enum class CameraError : std::uint8_t {
+// (Not camera_model.hpp's CameraError, which is about the models' arithmetic.)
+enum class CameraDeviceError : std::uint8_t {
   no_response,  // the camera electronics do not answer
   bad_request,  // a frame larger than the buffers, or a zero size
 };
-[[nodiscard]] constexpr std::string_view name(CameraError e) noexcept {
+[[nodiscard]] constexpr std::string_view name(CameraDeviceError e) noexcept {
   switch (e) {
-    case CameraError::no_response: return "no_response";
-    case CameraError::bad_request: return "bad_request";
+    case CameraDeviceError::no_response: return "no_response";
+    case CameraDeviceError::bad_request: return "bad_request";
   }
   return "?";
 }
@@ -78,14 +93,13 @@ class CameraDevice {
   virtual ~CameraDevice() = default;
   // Exposes `request.camera`'s pair at request.t_s and reads the frames out into `left` and
   // `right` (setting their width, height and stride). Each buffer must hold at least
-  // request.width_px × request.height_px; otherwise bad_request and nothing is written.
-  [[nodiscard]] virtual tl::expected<StereoFrame, CameraError> acquire(const StereoRequest& request,
-                                                                       ImageBuffer& left,
-                                                                       ImageBuffer& right) = 0;
+  // request.width × request.height; otherwise bad_request and nothing is written.
+  [[nodiscard]] virtual tl::expected<StereoFrame, CameraDeviceError> acquire(
+      const StereoRequest& request, ImageBuffer& left, ImageBuffer& right) = 0;
 };
 
-// The CRC-32 a readout computes over a frame: its rows, `width_px` bytes each, top to bottom
-// (so a stride's padding never counts). Precondition: image.valid().
-[[nodiscard]] std::uint32_t frame_crc32(const ImageView& image) noexcept;
+// The CRC-32 a readout computes over a frame: its rows, `width` bytes each, top to bottom (so a
+// stride's padding never counts). Precondition: image.valid().
+[[nodiscard]] std::uint32_t frame_crc32(const GrayView& image) noexcept;
 
 }  // namespace mer::platform

@@ -15,7 +15,7 @@
 //   ImagePool pool(/*buffers=*/8, /*width=*/256, /*height=*/256);
 //   auto h = pool.reserve();                       // tl::expected<ImageHandle, PoolError>
 //   ImageBuffer* b = pool.writable(*h);            // camera reads a frame out into it
-//   auto v = pool.view(*h);                        // tl::expected<ImageView, PoolError>
+//   auto v = pool.view(*h);                        // tl::expected<GrayView, PoolError>
 //   if (auto err = pool.release(*h)) report(*err);
 #pragma once
 
@@ -27,6 +27,7 @@
 
 #include <tl/expected.hpp>
 
+#include "mer/platform/camera.hpp"
 #include "mer/platform/image.hpp"
 
 namespace mer::platform {
@@ -48,20 +49,20 @@ enum class PoolError : std::uint8_t {
 
 class ImagePool {
  public:
-  // `buffers` buffers of width_px × height_px bytes each (one allocation, here).
-  ImagePool(std::size_t buffers, std::uint32_t width_px, std::uint32_t height_px);
+  // `buffers` buffers of width × height bytes each (one allocation, here); sizes below 0 are 0.
+  ImagePool(std::size_t buffers, int width, int height);
 
   [[nodiscard]] tl::expected<ImageHandle, PoolError> reserve() noexcept;
   // The reserved buffer, to write into (full capacity; the writer sets width/height/stride).
   // nullptr when `h` is not a live reservation.
   [[nodiscard]] ImageBuffer* writable(ImageHandle h) noexcept;
-  [[nodiscard]] tl::expected<ImageView, PoolError> view(ImageHandle h) const noexcept;
+  [[nodiscard]] tl::expected<GrayView, PoolError> view(ImageHandle h) const noexcept;
   [[nodiscard]] std::optional<PoolError> release(ImageHandle h) noexcept;
 
   [[nodiscard]] std::size_t capacity() const noexcept { return slots_.size(); }
   [[nodiscard]] std::size_t in_use() const noexcept { return in_use_; }
-  [[nodiscard]] std::uint32_t width_px() const noexcept { return width_px_; }
-  [[nodiscard]] std::uint32_t height_px() const noexcept { return height_px_; }
+  [[nodiscard]] int width() const noexcept { return width_; }
+  [[nodiscard]] int height() const noexcept { return height_; }
 
  private:
   struct Slot {
@@ -71,8 +72,8 @@ class ImagePool {
   };
   [[nodiscard]] std::optional<PoolError> check(ImageHandle h) const noexcept;
 
-  std::uint32_t width_px_;
-  std::uint32_t height_px_;
+  int width_;
+  int height_;
   std::vector<std::uint8_t> memory_;
   std::vector<Slot> slots_;
   std::size_t in_use_ = 0;

@@ -233,8 +233,8 @@ struct PlanResult {
 
 // Why IMG could not deliver (each one an IMG error, Table 1, reported by IMG to the kernel).
 enum class ImgError : std::uint8_t {
-  camera_no_response,  // the camera device did not answer (CameraError::no_response)
-  camera_bad_request,  // the device refused the request (CameraError::bad_request)
+  camera_no_response,  // the camera device did not answer (CameraDeviceError::no_response)
+  camera_bad_request,  // the device refused the request (CameraDeviceError::bad_request)
   checksum,            // a frame's CRC-32 differs from the readout's: corrupted on the way
   pool_exhausted,      // no free buffer for the pair
   stale_handle,        // a release of a handle whose buffer was reserved again since

@@ -26,8 +26,8 @@ namespace mer::platform {
 // A stereo pair as the navigator reads it.
 struct StereoPairView {
   CameraId camera = CameraId::navcam;
-  ImageView left;
-  ImageView right;
+  GrayView left;
+  GrayView right;
   double exposure_s = 0.0;
   AcquisitionPose acquired;
 };

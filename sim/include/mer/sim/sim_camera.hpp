@@ -30,7 +30,7 @@ class SimCameraDevice final : public platform::CameraDevice {
   static constexpr double kExposure_s = 0.01;
   static constexpr std::uint8_t kGrey = 128;
 
-  [[nodiscard]] tl::expected<platform::StereoFrame, platform::CameraError> acquire(
+  [[nodiscard]] tl::expected<platform::StereoFrame, platform::CameraDeviceError> acquire(
       const platform::StereoRequest& request, platform::ImageBuffer& left,
       platform::ImageBuffer& right) override;
 
