@@ -95,6 +95,7 @@ std::string_view name(ParamGroup g) noexcept {
     case ParamGroup::sapp: return "sapp";
     case ParamGroup::nav: return "nav";
     case ParamGroup::img: return "img";
+    case ParamGroup::camera: return "camera";
     case ParamGroup::sim: return "sim";
   }
   return "?";

@@ -49,8 +49,9 @@ inline constexpr std::array<Profile, 2> kProfiles = {Profile::spirit, Profile::o
 enum class ParamLayer : std::uint8_t { kernel, platform, sim };
 [[nodiscard]] std::string_view name(ParamLayer l) noexcept;
 
-// The name prefix (and the `rover params` group column).
-enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, img, sim };
+// The name prefix (and the `rover params` group column). `camera` is issue 9's (camera models
+// and mounts, camera.*): no rows on this branch yet.
+enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, img, camera, sim };
 [[nodiscard]] std::string_view name(ParamGroup g) noexcept;
 
 struct Range {
