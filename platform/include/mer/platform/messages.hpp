@@ -43,8 +43,8 @@ namespace mer::platform {
 // The objects, highest scheduling priority first (the scheduler runs a lower value first).
 enum class ObjectId : std::uint8_t { hw, mot, imu, drive, krn, sapp, arb, acm, cmd, mobm, img, nav };
 inline constexpr std::size_t kObjectCount = 12;
-std::string_view name(ObjectId id) noexcept;
-constexpr std::size_t index(ObjectId id) noexcept { return static_cast<std::size_t>(id); }
+[[nodiscard]] std::string_view name(ObjectId id) noexcept;
+[[nodiscard]] constexpr std::size_t index(ObjectId id) noexcept { return static_cast<std::size_t>(id); }
 
 // ---- hardware and estimation ----------------------------------------------------------------
 
@@ -84,6 +84,10 @@ struct PoseEstimate {
 
 inline constexpr std::uint16_t kWheelMotorMask = 0x3F;   // motors 0..5 (kernel::Motor order)
 inline constexpr std::uint16_t kSteerMotorMask = 0x3C0;  // motors 6..9
+// Bit `motor` of a motor mask (kernel::Motor order) is set.
+[[nodiscard]] constexpr bool in_mask(std::uint16_t mask, std::size_t motor) noexcept {
+  return ((static_cast<unsigned>(mask) >> motor) & 1U) != 0U;
+}
 
 // DRIVE -> MOT: run this group of motors to these goals so that all finish together in
 // duration_s (MOT scales each motor's rate), or stop everything. A start is executed only from
@@ -229,8 +233,8 @@ struct PlanResult {
 
 // Why IMG could not deliver (each one an IMG error, Table 1, reported by IMG to the kernel).
 enum class ImgError : std::uint8_t {
-  camera_no_response,  // the camera device did not answer (CameraError::no_response)
-  camera_bad_request,  // the device refused the request (CameraError::bad_request)
+  camera_no_response,  // the camera device did not answer (CameraDeviceError::no_response)
+  camera_bad_request,  // the device refused the request (CameraDeviceError::bad_request)
   checksum,            // a frame's CRC-32 differs from the readout's: corrupted on the way
   pool_exhausted,      // no free buffer for the pair
   stale_handle,        // a release of a handle whose buffer was reserved again since

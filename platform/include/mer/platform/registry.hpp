@@ -49,8 +49,9 @@ inline constexpr std::array<Profile, 2> kProfiles = {Profile::spirit, Profile::o
 enum class ParamLayer : std::uint8_t { kernel, platform, sim };
 [[nodiscard]] std::string_view name(ParamLayer l) noexcept;
 
-// The name prefix (and the `rover params` group column).
-enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, img, sim };
+// The name prefix (and the `rover params` group column). `camera` is issue 9's (camera models
+// and mounts, camera.*): no rows on this branch yet.
+enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, img, camera, sim };
 [[nodiscard]] std::string_view name(ParamGroup g) noexcept;
 
 struct Range {
@@ -96,6 +97,19 @@ struct ParamInfo {
   return ParamInfo{name,   layer,       group, type,  unit, range, default_value,
                    spirit, opportunity, range, range, doc, layer == ParamLayer::sim};
 }
+
+// The rows of one layer's table: `constexpr ParamRow<ParamLayer::sim> row;` then
+// `row(ParamGroup::sim, "sim.dt_s", ParamType::real, "s", {0.001, 0.0625}, 0.0125, 0.0125, 0.0125, "…")`.
+template <ParamLayer Layer>
+struct ParamRow {
+  [[nodiscard]] constexpr ParamInfo operator()(ParamGroup group, std::string_view name,
+                                               kernel::ParamType type, std::string_view unit,
+                                               Range range, double default_value, double spirit,
+                                               double opportunity,
+                                               std::string_view doc) const noexcept {
+    return make_param(name, Layer, group, type, unit, range, default_value, spirit, opportunity, doc);
+  }
+};
 
 // `p`, readable only at start-up (see ParamInfo::fixed_for_sol).
 [[nodiscard]] constexpr ParamInfo fixed_for_sol(ParamInfo p) noexcept {
@@ -160,13 +174,13 @@ class ParamSet {
   [[nodiscard]] const Registry& registry() const noexcept { return *registry_; }
 
   // Empty on success; else what is wrong (the value is left unchanged).
-  [[nodiscard]] std::optional<ParamError> set(std::string_view name, double value);
+  [[nodiscard]] std::optional<ParamError> set(std::string_view param_name, double value);
   // set() for a change during the sol (SET_PARAM): a parameter fixed for the sol (every
   // sim-layer one) is refused with fixed_for_the_sol, before its value is looked at.
-  [[nodiscard]] std::optional<ParamError> set_at_run_time(std::string_view name, double value);
+  [[nodiscard]] std::optional<ParamError> set_at_run_time(std::string_view param_name, double value);
   // The value of a registered parameter. Precondition: registry().find(name) != nullptr
   // (checked: an unknown name is a programming error and aborts with its name).
-  [[nodiscard]] double get(std::string_view name) const;
+  [[nodiscard]] double get(std::string_view param_name) const;
   [[nodiscard]] kernel::KernelParams kernel() const;
 
  private:
