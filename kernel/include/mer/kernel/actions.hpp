@@ -22,10 +22,10 @@ struct Transitions;
 
 class MotionGrant {
  public:
-  CommandId command() const noexcept { return command_; }
-  std::uint32_t serial() const noexcept { return serial_; }
-  const Primitive& primitive() const noexcept { return primitive_; }
-  std::uint32_t step_timeout_ms() const noexcept { return step_timeout_ms_; }
+  [[nodiscard]] CommandId command() const noexcept { return command_; }
+  [[nodiscard]] std::uint32_t serial() const noexcept { return serial_; }
+  [[nodiscard]] const Primitive& primitive() const noexcept { return primitive_; }
+  [[nodiscard]] std::uint32_t step_timeout_ms() const noexcept { return step_timeout_ms_; }
 
  private:
   friend struct detail::Transitions;
@@ -78,20 +78,20 @@ class ActionList {
       overflowed_ = true;
     }
   }
-  std::size_t size() const noexcept { return size_; }
-  bool overflowed() const noexcept { return overflowed_; }
-  const Action& operator[](std::size_t i) const noexcept { return items_[i]; }
-  const Action* begin() const noexcept { return items_.data(); }
-  const Action* end() const noexcept { return items_.data() + size_; }
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] bool overflowed() const noexcept { return overflowed_; }
+  [[nodiscard]] const Action& operator[](std::size_t i) const noexcept { return items_[i]; }
+  [[nodiscard]] const Action* begin() const noexcept { return items_.data(); }
+  [[nodiscard]] const Action* end() const noexcept { return items_.data() + size_; }
 
   template <class T>
-  std::size_t count() const noexcept {
+  [[nodiscard]] std::size_t count() const noexcept {
     std::size_t n = 0;
     for (const Action& a : *this) n += std::holds_alternative<T>(a) ? 1U : 0U;
     return n;
   }
   template <class T>
-  const T* find() const noexcept {
+  [[nodiscard]] const T* find() const noexcept {
     for (const Action& a : *this) {
       if (const T* t = std::get_if<T>(&a)) return t;
     }

@@ -43,7 +43,7 @@ inline constexpr std::size_t kFaultTypeCount = 20;
 
 enum class FaultClass : std::uint8_t { goal, motion };
 
-constexpr FaultClass class_of(FaultType f) noexcept {
+[[nodiscard]] constexpr FaultClass class_of(FaultType f) noexcept {
   switch (f) {
     case FaultType::ARB:
     case FaultType::ACM:
@@ -69,7 +69,7 @@ constexpr FaultClass class_of(FaultType f) noexcept {
   return FaultClass::motion;  // unreachable for valid enumerators; the safe answer
 }
 
-constexpr std::string_view name(FaultType f) noexcept {
+[[nodiscard]] constexpr std::string_view name(FaultType f) noexcept {
   switch (f) {
     case FaultType::ARB: return "ARB";
     case FaultType::ACM: return "ACM";
@@ -95,7 +95,7 @@ constexpr std::string_view name(FaultType f) noexcept {
   return "?";
 }
 
-constexpr std::string_view name(FaultClass c) noexcept {
+[[nodiscard]] constexpr std::string_view name(FaultClass c) noexcept {
   switch (c) {
     case FaultClass::goal: return "goal";
     case FaultClass::motion: return "motion";
@@ -116,7 +116,7 @@ inline constexpr std::array<FaultType, kFaultTypeCount> kFaultPriority = {
     FaultType::VISODOM, FaultType::BUSY,
 };
 
-constexpr std::size_t priority_rank(FaultType f) noexcept {
+[[nodiscard]] constexpr std::size_t priority_rank(FaultType f) noexcept {
   for (std::size_t i = 0; i < kFaultPriority.size(); ++i) {
     if (kFaultPriority[i] == f) return i;
   }
@@ -127,11 +127,11 @@ constexpr std::size_t priority_rank(FaultType f) noexcept {
 class FaultSet {
  public:
   constexpr void add(FaultType f) noexcept { bits_ |= bit(f); }
-  constexpr bool empty() const noexcept { return bits_ == 0U; }
-  constexpr bool contains(FaultType f) const noexcept { return (bits_ & bit(f)) != 0U; }
-  constexpr std::uint32_t bits() const noexcept { return bits_; }
+  [[nodiscard]] constexpr bool empty() const noexcept { return bits_ == 0U; }
+  [[nodiscard]] constexpr bool contains(FaultType f) const noexcept { return (bits_ & bit(f)) != 0U; }
+  [[nodiscard]] constexpr std::uint32_t bits() const noexcept { return bits_; }
   // Precondition: !empty().
-  constexpr FaultType first() const noexcept {
+  [[nodiscard]] constexpr FaultType first() const noexcept {
     for (const FaultType f : kFaultPriority) {
       if (contains(f)) return f;
     }
@@ -139,7 +139,7 @@ class FaultSet {
   }
 
  private:
-  static constexpr std::uint32_t bit(FaultType f) noexcept {
+  [[nodiscard]] static constexpr std::uint32_t bit(FaultType f) noexcept {
     return std::uint32_t{1} << static_cast<std::uint32_t>(f);
   }
   std::uint32_t bits_ = 0;
@@ -162,7 +162,7 @@ enum class VetoReason : std::uint8_t {
 };
 inline constexpr std::size_t kVetoReasonCount = 12;
 
-constexpr std::string_view name(VetoReason v) noexcept {
+[[nodiscard]] constexpr std::string_view name(VetoReason v) noexcept {
   switch (v) {
     case VetoReason::nonfinite: return "nonfinite";
     case VetoReason::envelope: return "envelope";
@@ -183,7 +183,7 @@ constexpr std::string_view name(VetoReason v) noexcept {
 // How a command ended (SPEC.md's `outcome`, minus `not_run`, which only the sequencer knows).
 enum class Outcome : std::uint8_t { success, goal_error, motion_error, vetoed };
 
-constexpr std::string_view name(Outcome o) noexcept {
+[[nodiscard]] constexpr std::string_view name(Outcome o) noexcept {
   switch (o) {
     case Outcome::success: return "success";
     case Outcome::goal_error: return "goal_error";
@@ -193,14 +193,14 @@ constexpr std::string_view name(Outcome o) noexcept {
   return "?";
 }
 
-constexpr Outcome outcome_of(FaultType f) noexcept {
+[[nodiscard]] constexpr Outcome outcome_of(FaultType f) noexcept {
   return class_of(f) == FaultClass::motion ? Outcome::motion_error : Outcome::goal_error;
 }
 
 // Table 1, checked at compile time: ten of each class, and the priority is a permutation
 // with every Motion fault ahead of every Goal fault.
 namespace detail {
-constexpr bool table1_well_formed() noexcept {
+[[nodiscard]] constexpr bool table1_well_formed() noexcept {
   std::size_t goal = 0;
   std::size_t motion = 0;
   std::array<bool, kFaultTypeCount> seen{};

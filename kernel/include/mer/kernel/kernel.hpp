@@ -23,11 +23,11 @@ struct StepResult {
   ActionList actions;
 };
 
-StepResult step(const KernelState& state, const Event& event) noexcept;
+[[nodiscard]] StepResult step(const KernelState& state, const Event& event) noexcept;
 
 // The step timeout the kernel grants a primitive: factor × expected duration + margin,
 // saturated at 2^31 ms. It is independent of the command's own timeout: that one ends the
 // command with WAYPT_TIMEOUT (a Goal error), this one with DRIVE_TIMEOUT (a Motion error).
-std::uint32_t step_timeout_ms(const Primitive& p, const Limits& limits) noexcept;
+[[nodiscard]] std::uint32_t step_timeout_ms(const Primitive& p, const Limits& limits) noexcept;
 
 }  // namespace mer::kernel

@@ -6,7 +6,7 @@
 // precomputes what the guards need (cosines, radians), so the step itself never sees a bad limit.
 //
 //   KernelParams p = KernelParams::defaults();
-//   p.set("tilt_limit_deg", 25.0);                 // false when out of range or unknown
+//   bool ok = p.set("tilt_limit_deg", 25.0);       // false when out of range or unknown
 //   ParamCheck c = make_limits(p);                 // c.ok, or c.bad names the parameter
 #pragma once
 
@@ -18,7 +18,7 @@ namespace mer::kernel {
 
 enum class ParamType : std::uint8_t { real, count, flag };
 
-constexpr std::string_view name(ParamType t) noexcept {
+[[nodiscard]] constexpr std::string_view name(ParamType t) noexcept {
   switch (t) {
     case ParamType::real: return "real";
     case ParamType::count: return "count";
@@ -72,12 +72,12 @@ struct KernelParams {
   double goodness_threshold;
   double unknown_vetoes;
 
-  static KernelParams defaults() noexcept;
+  [[nodiscard]] static KernelParams defaults() noexcept;
   // Sets a parameter by name; false (and no change) when the name is unknown or the value is
   // outside the parameter's range.
-  bool set(std::string_view param_name, double value) noexcept;
+  [[nodiscard]] bool set(std::string_view param_name, double value) noexcept;
   // nullptr when the name is unknown.
-  static const ParamDesc* find(std::string_view param_name) noexcept;
+  [[nodiscard]] static const ParamDesc* find(std::string_view param_name) noexcept;
 };
 
 inline constexpr std::size_t kParamCount = 25;
@@ -87,7 +87,7 @@ extern const std::array<ParamDesc, kParamCount> kParamTable;
 
 // True when `value` is inside `d`'s range and of its type (finite; integral for counts; 0 or 1
 // for flags).
-bool in_range(const ParamDesc& d, double value) noexcept;
+[[nodiscard]] bool in_range(const ParamDesc& d, double value) noexcept;
 
 // Limits precomputed from a validated parameter set; the only form the step consumes.
 struct Limits {
@@ -124,6 +124,6 @@ struct ParamCheck {
   Limits limits{};
 };
 
-ParamCheck make_limits(const KernelParams& params) noexcept;
+[[nodiscard]] ParamCheck make_limits(const KernelParams& params) noexcept;
 
 }  // namespace mer::kernel

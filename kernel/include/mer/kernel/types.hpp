@@ -79,7 +79,7 @@ struct ModeTraits {
 };
 
 // Table 2's columns for each row.
-constexpr ModeTraits traits(DrivingMode mode) noexcept {
+[[nodiscard]] constexpr ModeTraits traits(DrivingMode mode) noexcept {
   switch (mode) {
     case DrivingMode::directed: return {false, false, false};
     case DrivingMode::visodom: return {false, false, true};
@@ -95,7 +95,7 @@ constexpr ModeTraits traits(DrivingMode mode) noexcept {
 
 // A mode "steps" when the rover stops between bounded steps to take images (terrain assessment
 // or visodom); its steps are then bounded by the maximum distance between image acquisitions.
-constexpr bool steps_between_images(DrivingMode mode) noexcept {
+[[nodiscard]] constexpr bool steps_between_images(DrivingMode mode) noexcept {
   const ModeTraits t = traits(mode);
   return t.terrain_assessment || t.visual_odometry;
 }
@@ -115,26 +115,26 @@ struct Primitive {
   double turn_rad = 0.0;         // turn_in_place: signed heading change, + = left
   std::array<double, kSteerMotorCount> steer_rad{};  // steer: lf, lr, rf, rr
 
-  static constexpr Primitive arc(double curvature_per_m, double length_m) noexcept {
+  [[nodiscard]] static constexpr Primitive arc(double curvature_per_m, double length_m) noexcept {
     Primitive p;
     p.kind = PrimitiveKind::arc;
     p.curvature_per_m = curvature_per_m;
     p.length_m = length_m;
     return p;
   }
-  static constexpr Primitive turn(double turn_rad) noexcept {
+  [[nodiscard]] static constexpr Primitive turn(double turn_rad) noexcept {
     Primitive p;
     p.kind = PrimitiveKind::turn_in_place;
     p.turn_rad = turn_rad;
     return p;
   }
-  static constexpr Primitive steer(std::array<double, kSteerMotorCount> angles_rad) noexcept {
+  [[nodiscard]] static constexpr Primitive steer(std::array<double, kSteerMotorCount> angles_rad) noexcept {
     Primitive p;
     p.kind = PrimitiveKind::steer;
     p.steer_rad = angles_rad;
     return p;
   }
-  static constexpr Primitive cal_steering() noexcept {
+  [[nodiscard]] static constexpr Primitive cal_steering() noexcept {
     Primitive p;
     p.kind = PrimitiveKind::cal_steering;
     return p;
