@@ -193,8 +193,9 @@ CellRange cell_range(const Box& box, double reach, const GoodnessMap& map) noexc
   const double c_hi = std::floor((box.max_x + reach - map.origin_x_m) * inv_cell) + 1.0;
   const double r_lo = std::floor((box.min_y - reach - map.origin_y_m) * inv_cell) - 1.0;
   const double r_hi = std::floor((box.max_y + reach - map.origin_y_m) * inv_cell) + 1.0;
-  const auto cols = static_cast<double>(map.cols);
-  const auto rows = static_cast<double>(map.rows);
+  // Columns run along x, rows along y (mutant 20 swaps them: invisible on a square map).
+  const auto cols = static_cast<double>(MER_MUTANT(20) ? map.rows : map.cols);
+  const auto rows = static_cast<double>(MER_MUTANT(20) ? map.cols : map.rows);
   // The ±1 cell pad only matters when the true reach does leave the map, so the unpadded box
   // decides whether it does.
   const bool leaves = box.min_x - reach < map.origin_x_m || box.min_y - reach < map.origin_y_m ||
@@ -319,17 +320,31 @@ double distance_lower_bound(const SweptPath& path, double qx, double qy) noexcep
   return 0.0;
 }
 
+bool keepout_reached(const SweptPath& path, const Keepout& z, const Limits& limits) noexcept {
+  // Mutant 9 forgets the rover's own disc.
+  const double disc = MER_MUTANT(9) ? 0.0 : limits.rover_disc_radius_m;
+  const double reach = disc + z.radius_m + limits.keepout_margin_m;
+  return path_within(path, Vec{z.x_m, z.y_m}, reach);
+}
+
 GateResult check_keepouts(const SweptPath& path, const std::array<Keepout, kMaxKeepouts>& zones,
                           std::size_t zone_count, const Limits& limits) noexcept {
   const std::size_t n = std::min(zone_count, zones.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Keepout& z = zones[i];
-    // Mutant 9 forgets the rover's own disc.
-    const double disc = MER_MUTANT(9) ? 0.0 : limits.rover_disc_radius_m;
-    const double reach = disc + z.radius_m + limits.keepout_margin_m;
-    if (path_within(path, Vec{z.x_m, z.y_m}, reach)) return GateResult::keepout;
+  for (std::size_t i = 0; i < n; ++i) {  // bounded: ≤ kMaxKeepouts zones
+    if (keepout_reached(path, zones[i], limits)) return GateResult::keepout;
   }
   return GateResult::clear;
+}
+
+Primitive remaining_primitive(const Primitive& p, const Pose2& X_start,
+                              const Pose2& X_now) noexcept {
+  if (p.kind != PrimitiveKind::arc) return p;  // the centre stays put: the rest is the whole
+  const double dx = X_now.x_m - X_start.x_m;
+  const double dy = X_now.y_m - X_start.y_m;
+  const double moved = std::sqrt(dx * dx + dy * dy);  // ≤ the distance driven (see gate.hpp)
+  Primitive rest = p;
+  rest.length_m = std::copysign(std::max(0.0, std::fabs(p.length_m) - moved), p.length_m);
+  return rest;
 }
 
 bool map_well_formed(const GoodnessMap& map) noexcept {

@@ -102,9 +102,14 @@ struct Transitions {
 #else
     out.push(StopAllMotors{});
 #endif
-    out.push(FaultRaised{f, class_of(f)});
-    complete(cmd.id, outcome_of(f), f);
-    if (class_of(f) == FaultClass::motion && !MER_MUTANT(2)) return Latched{f};  // 2: no latch
+#if MER_MUTANT(18)  // mutant 18: NORTH typed as a Goal error (raised, completed and not latched)
+    const FaultClass cls = f == FaultType::NORTH ? FaultClass::goal : class_of(f);
+#else
+    const FaultClass cls = class_of(f);
+#endif
+    out.push(FaultRaised{f, cls});
+    complete(cmd.id, cls == FaultClass::motion ? Outcome::motion_error : Outcome::goal_error, f);
+    if (cls == FaultClass::motion && !MER_MUTANT(2)) return Latched{f};  // 2: no latch
     return Idle{};
   }
 
@@ -122,7 +127,7 @@ struct Transitions {
     const std::uint32_t timeout = step_timeout_ms(p, s.limits);
     s.grants += 1U;
     out.push(AdmitMotion{MotionGrant{cmd.id, s.grants, p, timeout}});
-    return Moving{cmd, p, at.t_ms, timeout};
+    return Moving{cmd, p, at.t_ms, timeout, s.pose.value_or(Pose2{})};
   }
 
   // ---- predicates ---------------------------------------------------------------------------
@@ -163,8 +168,10 @@ struct Transitions {
     FaultSet f;
     if (x.contact_switch) f.add(FaultType::CSW);
     bool motors_ok = x.motor_fault_bits == 0U;
-    for (std::size_t i = 0; i < kMotorCount; ++i) {
-      const double limit = i < kDriveMotorCount ? l.drive_current_limit_a : l.steer_current_limit_a;
+    for (std::size_t i = 0; i < kMotorCount; ++i) {  // each motor against its own limit
+      // Mutant 21 holds the steering motors to the drive motors' limit.
+      const bool drive = i < kDriveMotorCount || MER_MUTANT(21);
+      const double limit = drive ? l.drive_current_limit_a : l.steer_current_limit_a;
       motors_ok = motors_ok && current_ok<Concrete>(x.current_a[i], limit);
     }
     if (!motors_ok) f.add(FaultType::MOT);
@@ -211,6 +218,18 @@ struct Transitions {
   bool enters_keepout(const Primitive& p) const noexcept {
     const SweptPath path = swept_path(*s.pose, p);
     return check_keepouts(path, s.keepouts, s.keepout_count, s.limits) != GateResult::clear;
+  }
+
+  // KRN-GAT-005: does zone `z` meet the rest of the running primitive, swept from the latest
+  // pose with the admission gate's disc? Arcs and turns only, as at admission: STEER and
+  // CAL_STEERING keep the footprint where it is and are not keep-out gated.
+  bool zone_meets_rest(const Moving& m, const Keepout& z) const noexcept {
+    const PrimitiveKind k = m.primitive.kind;
+    if (k != PrimitiveKind::arc && k != PrimitiveKind::turn_in_place) return false;
+    const Pose2 now = s.pose.value_or(m.start_pose);
+    const Primitive rest = remaining_primitive(m.primitive, m.start_pose, now);
+    // Mutant 16 sweeps the (shortened) rest from the admission pose instead of the latest one.
+    return keepout_reached(swept_path(MER_MUTANT(16) ? m.start_pose : now, rest), z, s.limits);
   }
 
   // ---- starting a mobility command from Idle ------------------------------------------------
@@ -326,18 +345,31 @@ struct Transitions {
 
   // ---- commands that are not motion ---------------------------------------------------------
 
-  Mode keepout_add(const Mode& current, const GroundCommand& c, const Keepout& z) noexcept {
+  // A zone uplinked while a primitive runs (`moving`) that meets the rest of it stops the
+  // motors in this step and ends the command with NO_PATH — a Goal error: the rover is safe, the
+  // commanded path no longer is (kernel/README.md "Decisions"); a Motion error due in the same
+  // step outranks it. The zone is then stored as usual — or refused when the table is full,
+  // which never lets the primitive run on into it (KRN-GAT-005, KRN-GAT-006).
+  Mode keepout_add(const Mode& current, const GroundCommand& c, const Keepout& z,
+                   const Moving* moving) noexcept {
     if (!std::isfinite(z.x_m) || !std::isfinite(z.y_m) || !std::isfinite(z.radius_m)) {
       return refuse(current, c.id, VetoReason::nonfinite);
     }
     if (!(z.radius_m > 0.0) || !(z.radius_m <= 1000.0)) {
       return refuse(current, c.id, VetoReason::envelope);
     }
-    if (s.keepout_count >= kMaxKeepouts) return refuse(current, c.id, VetoReason::capacity);
+    Mode next = current;
+    // Mutant 15 skips the check of the running primitive.
+    if (moving != nullptr && !MER_MUTANT(15) && zone_meets_rest(*moving, z)) {
+      FaultSet f = merge(resource_faults(), timing_faults(moving->cmd, moving));
+      f.add(FaultType::NO_PATH);
+      next = end_with(moving->cmd, f.first());
+    }
+    if (s.keepout_count >= kMaxKeepouts) return refuse(next, c.id, VetoReason::capacity);
     s.keepouts[s.keepout_count] = z;
     s.keepout_count = static_cast<std::uint8_t>(s.keepout_count + 1U);
     complete(c.id, Outcome::success);
-    return current;
+    return next;
   }
 
   Mode keepout_clear(const Mode& current, const GroundCommand& c) noexcept {
@@ -391,7 +423,9 @@ struct Transitions {
       t.complete(c.id, Outcome::success);
       return Idle{};
     }
-    Mode operator()(const KeepoutAddCmd& x) const noexcept { return t.keepout_add(current, c, x.zone); }
+    Mode operator()(const KeepoutAddCmd& x) const noexcept {
+      return t.keepout_add(current, c, x.zone, nullptr);
+    }
     Mode operator()(const KeepoutClearCmd& /*x*/) const noexcept { return t.keepout_clear(current, c); }
     Mode operator()(const SetParamsCmd& x) const noexcept {
       const ParamCheck check = make_limits(x.params);
@@ -430,7 +464,11 @@ struct Transitions {
       t.complete(c.id, Outcome::success);
       return next;
     }
-    Mode operator()(const KeepoutAddCmd& x) const noexcept { return t.keepout_add(current, c, x.zone); }
+    // A real-time KEEPOUT: while Moving it is checked against the rest of the primitive; while
+    // Stationary the next proposal is gated against it like every other zone.
+    Mode operator()(const KeepoutAddCmd& x) const noexcept {
+      return t.keepout_add(current, c, x.zone, std::get_if<Moving>(&current));
+    }
     Mode operator()(const KeepoutClearCmd& /*x*/) const noexcept { return t.keepout_clear(current, c); }
   };
 
@@ -470,7 +508,8 @@ struct Transitions {
         return prim.kind == PrimitiveKind::arc || prim.kind == PrimitiveKind::turn_in_place;
       case CommandKind::turn_to_rock: {
         // Its turns, added up, stay inside the commanded yaw wedge.
-        const double heading = cmd.turned_rad + prim.turn_rad;
+        // Mutant 19 forgets the turns already admitted.
+        const double heading = (MER_MUTANT(19) ? 0.0 : cmd.turned_rad) + prim.turn_rad;
         return prim.kind == PrimitiveKind::turn_in_place && heading >= cmd.wedge_min_rad &&
                heading <= cmd.wedge_max_rad;
       }
@@ -548,13 +587,21 @@ struct Transitions {
     note_pose(x);
     return m;
   }
+  // A reactive breach and a deadline due in the same sample: one fault by the fixed priority,
+  // so every reactive (Motion) fault outranks every deadline (mutant 17 lets the deadline win).
+  static FaultSet sample_faults(const FaultSet& reactive, const FaultSet& timing) noexcept {
+#if MER_MUTANT(17)
+    if (!timing.empty()) return timing;
+#endif
+    return merge(reactive, timing);
+  }
   Mode on(const Stationary& m, const SensorSample& x) noexcept {
     note_pose(x);
-    return end_if(m, m.cmd, merge(reactive_faults(x), timing_faults(m.cmd, nullptr)));
+    return end_if(m, m.cmd, sample_faults(reactive_faults(x), timing_faults(m.cmd, nullptr)));
   }
   Mode on(const Moving& m, const SensorSample& x) noexcept {
     note_pose(x);
-    return end_if(m, m.cmd, merge(reactive_faults(x), timing_faults(m.cmd, &m)));
+    return end_if(m, m.cmd, sample_faults(reactive_faults(x), timing_faults(m.cmd, &m)));
   }
 
   // ResourceChange: recorded in every mode; a loss ends a running command.

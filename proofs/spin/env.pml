@@ -2,13 +2,14 @@
  *
  * kernel_to_promela copies this file verbatim after the generated transition relation (the
  * constants C_*, M_*, O_*, FC_*, F_*, the label variables and KSTEP(class) come from there).
- * Six processes deliver events; each delivery is one atomic step: the kernel takes one
+ * Seven processes deliver events; each delivery is one atomic step: the kernel takes one
  * transition of that event class, the sequencer's bookkeeping follows, and the per-step safety
  * assertions are checked on the labels of that transition.
  *
  *   sequencer  CMD: sends a sequenced ground command and, when it starts a mobility command,
  *              sends nothing more until that command's completion (paper §2)
  *   realtime   STOP_DRIVING at any time
+ *   uplink     real-time KEEPOUT (add, clear) at any time, whatever runs
  *   ground     CLEAR_MOTION_ERROR at any time
  *   autonomy   proposes anything at any time (untrusted)
  *   world      sensor samples, resource changes, subsystem reports: faults strike at any time
@@ -34,8 +35,8 @@ inline observe() {
   /* printed only when a trail is replayed (pan -r); kernel_states.txt names the state */
   printf("KERNEL class=%d -> state %d mode %d->%d admit=%d stop=%d veto=%d fault=%d/%d ",
          cls, ks, pmode, kmode, admit, stop_all, vetoed, fault, fclass);
-  printf("cmp_new=%d cmp_act=%d nonfinite=%d progress=%d\n", cmp_new, cmp_act, nonfinite,
-         progress);
+  printf("cmp_new=%d cmp_act=%d nonfinite=%d progress=%d zone_ahead=%d breach=%d due=%d\n",
+         cmp_new, cmp_act, nonfinite, progress, zone_ahead, breach, due);
   /* the sequencer learns that its command ended */
   if
   :: cmp_act != O_NONE -> waiting = false
@@ -89,6 +90,7 @@ active proctype sequencer() {
 }
 
 active proctype realtime() { do :: atomic { DELIVER(C_STOP) } od }
+active proctype uplink()   { do :: atomic { DELIVER(C_UPLINK) } od }
 active proctype ground()   { do :: atomic { DELIVER(C_CLEAR) } od }
 active proctype autonomy() { do :: atomic { DELIVER(C_PROPOSAL) } od }
 active proctype world()    { do :: atomic { DELIVER(C_WORLD) } od }

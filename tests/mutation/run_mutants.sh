@@ -6,9 +6,15 @@
 # Configures BUILD_DIR with -DMER_MUTATION_BUILD=ON: the kernel is a shared library and every
 # mutant of mutants.txt a drop-in copy of it in BUILD_DIR/mutants/<k>/. Each check is built once
 # and run against the real kernel (all must pass: the baseline), then against every mutant by
-# LD_LIBRARY_PATH; guard mutants are also proved against by guard_proofs_m<k> (the Z3 proofs
-# compiled with that mutant's guards.hpp). Prints which checks killed each mutant and
+# LD_LIBRARY_PATH. Guard mutants (guards.hpp is header templates, which a check compiled once
+# inlines unmutated) also get the guard unit tests compiled with the mutant (part of `unit`) and
+# the Z3 proofs compiled with it (`z3`). Prints which checks killed each mutant and
 # `mutants killed: K/N`; exits 1 unless K = N and the baseline passes.
+#
+# Environment:
+#   MER_MUTATION_FULL=1   every check on every mutant (the kill matrix of README.md); by default
+#                         (CI) a mutant's checks stop at the first that kills it, cheapest first
+#   MER_MUTANTS="15 16"   only these mutants (the baseline still runs every check)
 set -uo pipefail
 
 src=${1:?usage: run_mutants.sh SOURCE_DIR BUILD_DIR [CXX]}
@@ -19,6 +25,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 start=$(date +%s)
 
 mutants=$(sed -n 's/^\([0-9][0-9]*\) |.*/\1/p' "$catalogue" | tr '\n' ' ')
+if [ -n "${MER_MUTANTS:-}" ]; then mutants=$MER_MUTANTS; fi
 guard_mutants=$(sed -n 's/^\([0-9][0-9]*\) |.*| guards\.hpp.*/\1/p' "$catalogue" | tr '\n' ' ')
 n=$(echo "$mutants" | wc -w)
 
@@ -29,7 +36,7 @@ cmake -S "$src" -B "$bld" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPIL
   { cat "$bld.configure.log"; echo "mutation: configure failed"; exit 1; }
 targets="mer_kernel kernel_unit_test kernel_state_test kernel_exhaustive_test kernel_fcl_test kernel_to_promela"
 for k in $mutants; do targets="$targets mer_kernel_m$k"; done
-for k in $guard_mutants; do targets="$targets guard_proofs_m$k"; done
+for k in $guard_mutants; do targets="$targets guard_proofs_m$k kernel_guards_test_m$k"; done
 echo "== mutation: building the checks once and $n mutant kernels"
 # shellcheck disable=SC2086
 cmake --build "$bld" --target $targets -j"$jobs" >"$bld.build.log" 2>&1 ||
@@ -46,6 +53,9 @@ check() {
   mkdir -p "$work"
   case "$name" in
     unit) LD_LIBRARY_PATH="$lib" timeout 300 "$bld/tests/kernel/kernel_unit_test" --gtest_brief=1 ;;
+    unit:*)  # unit:<k> — the step-level unit tests, then the guard tests compiled with mutant k
+      LD_LIBRARY_PATH="$lib" timeout 300 "$bld/tests/kernel/kernel_unit_test" --gtest_brief=1 &&
+        timeout 300 "$bld/tests/kernel/kernel_guards_test_m${name#unit:}" --gtest_brief=1 ;;
     property) LD_LIBRARY_PATH="$lib" RC_PARAMS="seed=2006 max_success=300" timeout 300 \
                 "$bld/tests/kernel/property/kernel_state_test" --gtest_brief=1 ;;
     exhaustive) LD_LIBRARY_PATH="$lib" timeout 300 \
@@ -72,8 +82,8 @@ check() {
 }
 
 # Check order: cheapest first. MER_MUTATION_FULL=1 runs every check on every mutant (for the
-# per-layer figures); by default fcl and spin run only on a mutant the others left alive.
-checks="unit exhaustive property fcl spin"
+# per-layer figures); by default a mutant's checks stop at the first one that kills it.
+checks="unit property exhaustive fcl spin"
 full=${MER_MUTATION_FULL:-0}
 echo "== mutation: baseline (the real kernel) must pass every check"
 for c in $checks; do
@@ -93,11 +103,13 @@ for k in $mutants; do
   lib="$bld/mutants/$k"
   [ -f "$lib/libmer_kernel.so" ] || { echo "mutation: no $lib/libmer_kernel.so"; exit 1; }
   mine=$checks
-  if echo " $guard_mutants " | grep -q " $k "; then mine="$mine z3:$k"; fi
+  if echo " $guard_mutants " | grep -q " $k "; then
+    mine="unit:$k property exhaustive z3:$k fcl spin"
+  fi
   killers=""
   for c in $mine; do
-    # Fast mode (the default, as in CI): the slower checks run only for a mutant still alive.
-    case "$c" in fcl|spin) [ -z "$killers" ] || [ "$full" = 1 ] || continue ;; esac
+    # Fast mode (the default, as in CI): stop at the first check that kills the mutant.
+    [ -z "$killers" ] || [ "$full" = 1 ] || break
     if ! check "$c" "$lib" "$bld/runs/m$k/${c%%:*}" >"$bld/m$k.${c%%:*}.log" 2>&1; then
       killers="$killers ${c%%:*}"
       by_check[${c%%:*}]=$(( ${by_check[${c%%:*}]:-0} + 1 ))

@@ -1,5 +1,5 @@
-# Every requirement ID in specs/requirements.md is cited by at least one check in tests/ or
-# proofs/ (besides this folder). Run: cmake -DROOT=<repo> -P traceability.cmake
+# Every requirement ID in specs/requirements.md is cited, written out, by at least one check in
+# tests/ or proofs/ (besides this folder). Run: cmake -DROOT=<repo> -P traceability.cmake
 file(READ "${ROOT}/specs/requirements.md" reqs)
 string(REGEX MATCHALL "\\| (KRN-[A-Z]+-[0-9]+) \\|" rows "${reqs}")
 set(ids "")
@@ -23,24 +23,10 @@ foreach(f IN LISTS sources)
 endforeach()
 set(missing "")
 foreach(id IN LISTS ids)
-  # A citation is the ID itself or a range that starts at the same prefix (KRN-GAT-001..004).
-  string(REGEX REPLACE "-[0-9]+$" "" prefix "${id}")
-  string(REGEX REPLACE "^.*-0*([0-9]+)$" "\\1" num "${id}")
+  # A citation is the ID itself, written out: no ranges (a range hides which ID a check covers).
   string(FIND "${corpus}" "${id}" pos)
   if(pos EQUAL -1)
-    set(found FALSE)
-    string(REGEX MATCHALL "${prefix}-([0-9]+)\\.\\.([0-9]+)" ranges "${corpus}")
-    foreach(r IN LISTS ranges)
-      string(REGEX REPLACE "^.*-0*([0-9]+)\\.\\.0*([0-9]+)$" "\\1;\\2" lohi "${r}")
-      list(GET lohi 0 lo)
-      list(GET lohi 1 hi)
-      if(num GREATER_EQUAL lo AND num LESS_EQUAL hi)
-        set(found TRUE)
-      endif()
-    endforeach()
-    if(NOT found)
-      list(APPEND missing "${id}")
-    endif()
+    list(APPEND missing "${id}")
   endif()
 endforeach()
 if(missing)

@@ -189,6 +189,61 @@ struct Builder {
     ground(name, cls, nonfinite, body, Limit{"", false, Tod::none, TimeSel::same});
   }
 
+  // Real-time zones placed relative to the running primitive (KRN-GAT-005), realisable only while
+  // one runs. The truth is by construction, with the alphabet's own arc formula (not the gate's)
+  // and the rule restated: the rest is the primitive from the latest pose, an arc shortened by the
+  // straight-line distance the estimate moved since admission (never below zero).
+  //   past the end  1.2 m beyond the end of that rest, along the direction of travel there:
+  //                 within the 1.45 m reach (radius 0.05) — and, once the estimate has come
+  //                 half-way, beyond reach of the same rest swept from where the primitive started;
+  //   at the rover  on the latest pose: the rover stands in it;
+  //   behind        1.6 m behind the latest pose, against the direction of travel: beyond reach
+  //                 of the rest (the arcs here turn less than a quarter turn).
+  // STEER and CAL_STEERING are not keep-out gated: the truth is "clear" for them.
+  void realtime_zones() {
+    enum class Where : std::uint8_t { past_end, at_rover, behind };
+    for (const auto& [where, zname] : std::array<std::pair<Where, const char*>, 3>{{
+             {Where::past_end, "KEEPOUT(rt, past the end)"},
+             {Where::at_rover, "KEEPOUT(rt, at the rover)"},
+             {Where::behind, "KEEPOUT(rt, behind)"},
+         }}) {
+      EventMeta meta;
+      meta.cls = EventClass::uplink;
+      meta.zone_on_rest = where != Where::behind;
+      add(zname, meta, [where = where](const Node& n, const Stamp& /*at*/, EventBody& b) {
+        const auto* m = std::get_if<Moving>(&n.state.mode);
+        if (m == nullptr || !n.state.pose) return false;
+        const Pose2 now = *n.state.pose;
+        const Primitive& p = m->primitive;
+        const double dir = p.kind == PrimitiveKind::arc && p.length_m < 0.0 ? -1.0 : 1.0;
+        Keepout z{now.x_m, now.y_m, 0.05};
+        switch (where) {
+          case Where::past_end: {
+            Pose2 end = now;
+            if (p.kind == PrimitiveKind::arc) {
+              const double moved = std::hypot(now.x_m - m->start_pose.x_m, now.y_m - m->start_pose.y_m);
+              const double rest = std::copysign(std::max(0.0, std::fabs(p.length_m) - moved), p.length_m);
+              end = along_arc(now, p.curvature_per_m, rest);
+            }
+            z.x_m = end.x_m + dir * 1.2 * std::cos(end.heading_rad);
+            z.y_m = end.y_m + dir * 1.2 * std::sin(end.heading_rad);
+            break;
+          }
+          case Where::at_rover: break;
+          case Where::behind:
+            z.x_m = now.x_m - dir * 1.6 * std::cos(now.heading_rad);
+            z.y_m = now.y_m - dir * 1.6 * std::sin(now.heading_rad);
+            break;
+        }
+        GroundCommand c;
+        c.id = next_id(n);
+        c.body = KeepoutAddCmd{z};
+        b = c;
+        return true;
+      });
+    }
+  }
+
   void ground_commands() {
     const std::array<std::pair<const char*, DrivingMode>, 4> arc_modes = {{
         {"directed", DrivingMode::directed},
@@ -256,16 +311,18 @@ struct Builder {
     // Not motion.
     once("STOP_DRIVING", StopDrivingCmd{}, false, EventClass::stop);
     once("CLEAR_MOTION_ERROR", ClearMotionErrorCmd{}, false, EventClass::clear);
-    once("KEEPOUT(add near)", KeepoutAddCmd{kNearZone});
-    once("KEEPOUT(add far)", KeepoutAddCmd{kFarZone});
-    once("KEEPOUT(add NaN)", KeepoutAddCmd{Keepout{kNaN, 0.0, 1.0}}, true);
-    once("KEEPOUT(add r=0)", KeepoutAddCmd{Keepout{5.0, 5.0, 0.0}});
-    once("KEEPOUT(clear)", KeepoutClearCmd{});
+    // KEEPOUT is a real-time command (SPEC.md): delivered at any time, whatever runs.
+    once("KEEPOUT(add near)", KeepoutAddCmd{kNearZone}, false, EventClass::uplink);
+    once("KEEPOUT(add far)", KeepoutAddCmd{kFarZone}, false, EventClass::uplink);
+    once("KEEPOUT(add NaN)", KeepoutAddCmd{Keepout{kNaN, 0.0, 1.0}}, true, EventClass::uplink);
+    once("KEEPOUT(add r=0)", KeepoutAddCmd{Keepout{5.0, 5.0, 0.0}}, false, EventClass::uplink);
+    once("KEEPOUT(clear)", KeepoutClearCmd{}, false, EventClass::uplink);
+    realtime_zones();
     // The add that fills the table: delivered to the member of the node's class whose table
     // has exactly one free slot (the extra zones are far ones, so the class is unchanged).
     {
       EventMeta meta;
-      meta.cls = EventClass::seq_bounded;
+      meta.cls = EventClass::uplink;
       add(
           "KEEPOUT(add far, last slot)", meta,
           [](const Node& n, const Stamp& /*at*/, EventBody& b) {
@@ -306,6 +363,9 @@ struct Builder {
     double remaining = kArcLength_m;
     double step_limit = 20.0;
     bool arc_command = false;
+    double turned = 0.0;  // TURN_TO_A_ROCK: the turns admitted so far and the commanded wedge
+    double wedge_min = 0.0;
+    double wedge_max = 0.0;
   };
   static ArcContext context(const Node& n) {
     ArcContext c;
@@ -320,6 +380,9 @@ struct Builder {
     } else {
       c.remaining = kGotoStep_m;
     }
+    c.turned = a->turned_rad;
+    c.wedge_min = a->wedge_min_rad;
+    c.wedge_max = a->wedge_max_rad;
     return c;
   }
 
@@ -427,6 +490,31 @@ struct Builder {
     for (const auto& [mname, m, nan] : maps) {
       proposal(std::string("PROP(arc rest, map ") + mname + ")", false, nan, full, *m);
       proposal(std::string("PROP(turn 0.5, map ") + mname + ")", false, nan, turn, *m);
+    }
+    // Snapshots that are not square (rows run along y, columns along x). Wide: 3 rows × 20
+    // columns from (−0.3, −0.3), a bad column at x ∈ [0.3, 0.5) that every forward step crosses
+    // (a gate reading the column range from the row count never scans it). Tall: 20 rows × 3
+    // columns: every forward step leaves it through its east edge.
+    GoodnessMap wide = uniform_map(255, -0.3, -0.3, 20, 3, 0.2);
+    for (std::size_t r = 0; r < 3; ++r) wide.set(r, 3, 0);
+    const GoodnessMap tall = uniform_map(255, -0.3, -0.3, 3, 20, 0.2);
+    proposal("PROP(arc rest, map wide, obstacle past col 2)", false, false, full, wide);
+    proposal("PROP(arc rest, map tall)", false, false, full, tall);
+
+    // TURN_TO_A_ROCK against what is left of its wedge (KRN-ADM-004): exactly to either edge,
+    // and 1e-9 rad past it (inside the wedge on its own once something has been turned).
+    for (const bool upper : {true, false}) {
+      for (const double past : {0.0, 1e-9}) {
+        const std::string nm = std::string("PROP(turn ") + (past > 0.0 ? "past" : "to") + " the " +
+                               (upper ? "upper" : "lower") + " wedge edge)";
+        proposal(
+            nm, false, false,
+            [upper, past](const ArcContext& c) {
+              const double edge = upper ? c.wedge_max : c.wedge_min;
+              return Primitive::turn(edge - c.turned + (upper ? past : -past));
+            },
+            good);
+      }
     }
   }
 
@@ -662,6 +750,23 @@ struct Builder {
       s.contact = true;
       sample(s);
     }
+    // The pose estimate half-way along a running arc (on the arc, heading along it), so that the
+    // rest of the primitive is shorter than the whole (KRN-GAT-005). Only while an arc runs.
+    {
+      EventMeta meta;
+      meta.cls = EventClass::world;
+      meta.truth = SampleTruth{};
+      add("SAMPLE(nominal, half-way along)", meta, [](const Node& n, const Stamp&, EventBody& b) {
+        const auto* m = std::get_if<Moving>(&n.state.mode);
+        if (m == nullptr || m->primitive.kind != PrimitiveKind::arc || m->primitive.length_m == 0.0) {
+          return false;
+        }
+        SensorSample x = nominal_sample(
+            along_arc(m->start_pose, m->primitive.curvature_per_m, m->primitive.length_m / 2.0));
+        b = x;
+        return true;
+      });
+    }
     // Samples exactly at a deadline: reactive faults against timing faults.
     for (const auto& [time, tag] : std::array<std::pair<TimeSel, const char*>, 3>{{
              {TimeSel::cmd_0, "@cmd_deadline"},
@@ -775,6 +880,7 @@ std::string_view name(EventClass c) noexcept {
     case EventClass::seq_unbounded: return "seq_unbounded";
     case EventClass::stop: return "stop";
     case EventClass::clear: return "clear";
+    case EventClass::uplink: return "uplink";
     case EventClass::proposal: return "proposal";
     case EventClass::world: return "world";
     case EventClass::tick: return "tick";

@@ -147,6 +147,92 @@ TEST(ExhaustiveChecker, FlagsATickThatMissesItsDeadline) {  // I14, modular acro
   EXPECT_FALSE(flags(check_transition(pre, early, EventMeta{}, pre, nothing), "I14"));
 }
 
+TEST(ExhaustiveChecker, FlagsARunningPrimitiveThatIgnoresAZoneOnItsRest) {  // I17
+  KernelState pre = ready_state();
+  ActiveCommand cmd;
+  cmd.id = 3;
+  pre.mode = Moving{cmd, Primitive::arc(0.0, 3.0), 1000, 600'000, Pose2{}};
+  const Event e = at(ground(4, KeepoutAddCmd{Keepout{4.0, 0.0, 0.3}}));
+  KernelState post = pre;
+  post.keepouts[0] = Keepout{4.0, 0.0, 0.3};
+  post.keepout_count = 1;
+  ActionList acts;  // accepted, and the arc drives on
+  acts.push(Completion{4, Outcome::success, std::nullopt, std::nullopt});
+  EventMeta meta;
+  meta.cls = EventClass::uplink;
+  meta.zone_on_rest = true;
+  EXPECT_TRUE(flags(check_transition(pre, e, meta, post, acts), "I17"));
+  // ... and the real kernel does stop it.
+  const StepResult r = step(pre, e);
+  EXPECT_FALSE(flags(check_transition(pre, e, meta, r.state, r.actions), "I17"));
+}
+
+TEST(ExhaustiveChecker, FlagsATurnPastWhatIsLeftOfTheWedge) {  // I18, I20
+  KernelState pre = ready_state();
+  ActiveCommand cmd;
+  cmd.id = 5;
+  cmd.kind = CommandKind::turn_to_rock;
+  cmd.mode = DrivingMode::autonav;
+  cmd.wedge_min_rad = -1.0;
+  cmd.wedge_max_rad = 1.0;
+  cmd.turned_rad = 0.75;
+  pre.mode = Stationary{cmd};
+  Proposal p;
+  p.primitive = Primitive::turn(0.5);
+  p.map = testing::uniform_map(255);
+  const Event e = at(p);
+  // A kernel that forgot the 0.75 rad already turned: it admits 0.5 more.
+  const StepResult r = step(pre, e);
+  ASSERT_EQ(r.actions.count<AdmitMotion>(), 0U) << "the real kernel refuses it";
+  ActiveCommand moved = cmd;
+  moved.turned_rad = 0.5;
+  KernelState post = pre;
+  post.mode = Moving{moved, p.primitive, 1000, 60'000, Pose2{}};
+  ActionList forged;  // an AdmitMotion (a grant can only come from the kernel: take a real one)
+  const StepResult ok = step(KernelDriver::ready(Options::default_profile_a()).state(),
+                             at(ground(9, ArcCmd{0.0, 0.5})));
+  for (const Action& x : ok.actions) {
+    if (std::holds_alternative<AdmitMotion>(x)) forged.push(x);
+  }
+  EXPECT_TRUE(flags(check_transition(pre, e, EventMeta{}, post, forged), "I18"));
+  // A stepped arc admitting a step of another curvature.
+  KernelState arc_pre = ready_state();
+  ActiveCommand arc;
+  arc.id = 6;
+  arc.kind = CommandKind::arc;
+  arc.mode = DrivingMode::visodom;
+  arc.curvature_per_m = 0.5;
+  arc.remaining_m = 1.5;
+  arc_pre.mode = Stationary{arc};
+  Proposal q;
+  q.primitive = Primitive::arc(0.25, 1.0);
+  EXPECT_TRUE(flags(check_transition(arc_pre, at(q), EventMeta{}, post, forged), "I20"));
+}
+
+TEST(ExhaustiveChecker, FlagsAnAdmittedPathOverABadCellOfAWideMap) {  // I19
+  KernelState pre = ready_state();
+  ActiveCommand cmd;
+  cmd.id = 7;
+  cmd.kind = CommandKind::go_to_waypoint;
+  cmd.mode = DrivingMode::autonav;
+  pre.mode = Stationary{cmd};
+  Proposal p;
+  p.primitive = Primitive::arc(0.0, 0.5);
+  p.map = testing::uniform_map(255, -0.3, -0.3, 20, 3, 0.2);
+  for (std::size_t r = 0; r < 3; ++r) p.map.set(r, 3, 0);
+  const Event e = at(p);
+  const StepResult real = step(pre, e);
+  ASSERT_EQ(real.actions.count<AdmitMotion>(), 0U) << "the real kernel vetoes it";
+  ActionList forged;
+  const StepResult ok = step(ready_state(), at(ground(9, ArcCmd{0.0, 0.5})));
+  for (const Action& x : ok.actions) {
+    if (std::holds_alternative<AdmitMotion>(x)) forged.push(x);
+  }
+  KernelState post = pre;
+  post.mode = Moving{cmd, p.primitive, 1000, 60'000, Pose2{}};
+  EXPECT_TRUE(flags(check_transition(pre, e, EventMeta{}, post, forged), "I19"));
+}
+
 TEST(ExhaustiveChecker, FlagsAModeChangeNotReported) {  // I12
   const Admitted a = admitted_arc();
   ActionList without;

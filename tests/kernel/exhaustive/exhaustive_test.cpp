@@ -3,9 +3,13 @@
 // checked on every transition (explorer.hpp, invariants.hpp).
 //
 // Requirements established here (specs/requirements.md): KRN-ADM-001 (I1), KRN-ADM-002 (I7),
-// KRN-ADM-003 (I13), KRN-LIM-001 (I14), KRN-LIM-004 and KRN-LIM-005 (I6, I2), KRN-LIM-006 (I2
-// BUSY), KRN-REA-001 (I11), KRN-FLT-001 (I2, I9), KRN-FLT-002 (I11), KRN-FLT-003 (I2),
-// KRN-FLT-004 (I2, I3), KRN-STP-001 (I4), KRN-CMP-001 (I5), KRN-LIV-001 (I10).
+// KRN-ADM-003 (I13), KRN-ADM-004 (I18), KRN-ADM-005 and KRN-ADM-006 (I20), KRN-ADM-007 (I1),
+// KRN-LIM-001 (I14), KRN-LIM-004 and KRN-LIM-005 (I6, I2), KRN-LIM-006 (I2 BUSY), KRN-LIM-008
+// (I5, I16), KRN-REA-001 and KRN-REA-003 (I11), KRN-FLT-001 (I2, I9), KRN-FLT-002 (I11),
+// KRN-FLT-003 (I2), KRN-FLT-004 (I2, I3), KRN-FLT-005 (I15), KRN-FLT-006 (I11), KRN-STP-001 (I4),
+// KRN-CMP-001 and KRN-CMP-002 (I5), KRN-LIV-001 (I10), KRN-GAT-002 and KRN-GAT-003 (I19),
+// KRN-GAT-004 (bad_map reached), KRN-GAT-005 and KRN-GAT-006 (I17), KRN-GAT-007 (capacity,
+// nonfinite and envelope vetoes reached).
 #include <gtest/gtest.h>
 
 #include <iostream>

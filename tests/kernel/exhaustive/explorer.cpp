@@ -19,12 +19,14 @@ namespace {
 //
 // Fields, in packing order (width in bits):
 //   mode 2 | latched fault 5 | NORTH on 1 | tables on 1 | unknown vetoes 1 | max Visodom 5 |
-//   sw, ARB, ACM, IDD, tables OK 1 each | keep-outs: bucket 2 (0 none, 1 some, 2 full) + near 1 |
-//   pose known 1 |
+//   sw, ARB, ACM, IDD, tables OK 1 each | keep-outs: bucket 2 (0 none, 1 some, 2 full) + near 1
+//   + rover disc at the origin within reach of one 1 | pose known 1 |
 //   active: kind 3 | driving mode 3 | timeout 1 | TOD-limited 1 | TOD window across midnight 1 |
 //           deadline wraps 2^32 1 | timed out 1 | outside TOD window 1 | Visodom failures 3 |
 //           arc forward 1 | stepped-arc progress 2 (0 no step driven before, 1 some, 2 n/a) |
-//   moving: primitive kind 2 | step deadline wraps 1 | step timed out 1 | arc done after it 1
+//           TURN_TO_A_ROCK turned some 1 |
+//   moving: primitive kind 2 | step deadline wraps 1 | step timed out 1 | arc done after it 1 |
+//           pose moved since admission 1
 struct Packer {
   AbstractKey key = 0;
   unsigned shift = 0;
@@ -98,11 +100,16 @@ AbstractKey abstract_key(const Node& n) noexcept {
   p.put(r.tables_ok, 1);
   const unsigned bucket = s.keepout_count == 0U ? 0U : s.keepout_count >= kMaxKeepouts ? 2U : 1U;
   bool near = false;
+  bool stands_in = false;
   for (std::size_t i = 0; i < s.keepout_count && i < kMaxKeepouts; ++i) {
-    near = near || std::hypot(s.keepouts[i].x_m, s.keepouts[i].y_m) <= kNearRadius_m;
+    const double d = std::hypot(s.keepouts[i].x_m, s.keepouts[i].y_m);
+    near = near || d <= kNearRadius_m;
+    stands_in = stands_in ||
+                d <= s.limits.rover_disc_radius_m + s.keepouts[i].radius_m + s.limits.keepout_margin_m;
   }
   p.put(bucket, 2);
   p.put(near, 1);
+  p.put(stands_in, 1);
   p.put(s.pose.has_value(), 1);
   const ActiveCommand* cmd = active_command(s.mode);
   if (cmd != nullptr) {
@@ -124,8 +131,9 @@ AbstractKey abstract_key(const Node& n) noexcept {
     // admitted ones, this one included)?
     const std::uint32_t driven = std::holds_alternative<Moving>(s.mode) ? 1U : 0U;
     p.put(!stepped_arc ? 2U : cmd->steps <= driven ? 0U : 1U, 2);
+    p.put(cmd->kind == CommandKind::turn_to_rock && cmd->turned_rad != 0.0, 1);
   } else {
-    p.put(0, 3 + 3 + 1 + 1 + 1 + 1 + 1 + 1 + 3 + 1 + 2);
+    p.put(0, 3 + 3 + 1 + 1 + 1 + 1 + 1 + 1 + 3 + 1 + 2 + 1);
   }
   if (const auto* m = std::get_if<Moving>(&s.mode)) {
     p.put(static_cast<unsigned>(m->primitive.kind), 2);
@@ -135,6 +143,9 @@ AbstractKey abstract_key(const Node& n) noexcept {
         m->cmd.kind == CommandKind::arc &&
         std::fabs(m->cmd.remaining_m - m->primitive.length_m) <= kStepTolerance_m;
     p.put(done_after, 1);
+    const bool moved = s.pose.has_value() &&
+                       (s.pose->x_m != m->start_pose.x_m || s.pose->y_m != m->start_pose.y_m);
+    p.put(moved, 1);
   }
   return p.key;
 }
@@ -157,6 +168,7 @@ KeyFields decode(AbstractKey key) noexcept {
   k.tables_ok = u.get(1) != 0U;
   k.keepouts = static_cast<std::uint8_t>(u.get(2));
   k.near_keepout = u.get(1) != 0U;
+  k.stands_in = u.get(1) != 0U;
   k.pose_known = u.get(1) != 0U;
   k.kind = static_cast<CommandKind>(u.get(3));
   k.driving_mode = static_cast<DrivingMode>(u.get(3));
@@ -169,10 +181,12 @@ KeyFields decode(AbstractKey key) noexcept {
   k.visodom_failures = static_cast<std::uint8_t>(u.get(3));
   k.arc_forward = u.get(1) != 0U;
   k.arc_progress = static_cast<std::uint8_t>(u.get(2));
+  k.rock_turned = u.get(1) != 0U;
   k.primitive = static_cast<PrimitiveKind>(u.get(2));
   k.step_wraps = u.get(1) != 0U;
   k.step_timed_out = u.get(1) != 0U;
   k.last_step = u.get(1) != 0U;
+  k.pose_moved = u.get(1) != 0U;
   return k;
 }
 
@@ -190,7 +204,7 @@ std::string describe(AbstractKey key) {
      << (k.keepouts == 0U   ? "none"
          : k.keepouts == 1U ? "some"
                             : "full")
-     << (k.near_keepout ? "(near)" : "");
+     << (k.near_keepout ? "(near)" : "") << (k.stands_in ? "(stands in one)" : "");
   os << " pose=" << (k.pose_known ? "known" : "unknown");
   if (k.mode == ModeId::stationary || k.mode == ModeId::moving) {
     static constexpr std::array<const char*, 6> kKinds = {"arc", "turn", "steer",
@@ -210,12 +224,13 @@ std::string describe(AbstractKey key) {
     if (k.tod_out) os << " tod_out";
     os << " visodom_failures=" << int{k.visodom_failures};
     if (k.arc_progress != 2U) os << (k.arc_progress == 0U ? " full" : " partial");
+    if (k.rock_turned) os << " turned";
     os << "]";
     if (k.mode == ModeId::moving) {
       static constexpr std::array<const char*, 4> kPrims = {"arc", "turn", "steer", "cal"};
       os << " prim[" << kPrims[static_cast<std::size_t>(k.primitive) & 3U]
          << (k.step_wraps ? " step_wraps" : "") << (k.step_timed_out ? " step_timed_out" : "")
-         << (k.last_step ? " last" : "") << "]";
+         << (k.last_step ? " last" : "") << (k.pose_moved ? " moved" : "") << "]";
     }
   }
   return os.str();
@@ -234,6 +249,9 @@ std::uint32_t Labels::pack() const noexcept {
   w |= static_cast<std::uint32_t>(fclass & 3U) << 10U;
   w |= static_cast<std::uint32_t>(cmp_new & 7U) << 12U;
   w |= static_cast<std::uint32_t>(cmp_act & 7U) << 15U;
+  w |= (zone_ahead ? 1U : 0U) << 18U;
+  w |= (breach ? 1U : 0U) << 19U;
+  w |= (due ? 1U : 0U) << 20U;
   return w;
 }
 
@@ -248,6 +266,9 @@ Labels Labels::unpack(std::uint32_t w) noexcept {
   l.fclass = static_cast<std::uint8_t>((w >> 10U) & 3U);
   l.cmp_new = static_cast<std::uint8_t>((w >> 12U) & 7U);
   l.cmp_act = static_cast<std::uint8_t>((w >> 15U) & 7U);
+  l.zone_ahead = ((w >> 18U) & 1U) != 0U;
+  l.breach = ((w >> 19U) & 1U) != 0U;
+  l.due = ((w >> 20U) & 1U) != 0U;
   return l;
 }
 
@@ -271,6 +292,13 @@ Labels labels_of(const Node& pre, const Event& event, const EventMeta& meta,
   }
   l.nonfinite = meta.nonfinite || meta.nonfinite_map;
   l.progress = before != nullptr && deadline_selector(meta.time);
+  const auto* moving = std::get_if<Moving>(&pre.state.mode);
+  l.zone_ahead = moving != nullptr && meta.zone_on_rest.value_or(false) &&
+                 (moving->primitive.kind == PrimitiveKind::arc ||
+                  moving->primitive.kind == PrimitiveKind::turn_in_place);
+  l.breach = before != nullptr && meta.truth.has_value() &&
+             !meta.truth->expected_faults(pre.state.limits).empty();
+  l.due = before != nullptr && !due_timing_faults(pre.state, event.at).empty();
   return l;
 }
 
@@ -438,6 +466,9 @@ Result explore(const Options& options) {
     res.features[7] += active && f.north_check ? 1U : 0U;
     res.features[8] += active && !f.tables_enabled ? 1U : 0U;
     res.features[9] += f.mode == ModeId::moving && f.last_step && f.arc_progress == 1U ? 1U : 0U;
+    res.features[10] += f.mode == ModeId::moving && f.pose_moved ? 1U : 0U;
+    res.features[11] += active && f.rock_turned ? 1U : 0U;
+    res.features[12] += active && f.stands_in ? 1U : 0U;
   }
   for (std::size_t i = 0; i < res.features.size(); ++i) {
     if (res.features[i] == 0U)

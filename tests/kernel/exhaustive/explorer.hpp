@@ -65,11 +65,12 @@ enum class EventClass : std::uint8_t {
   seq_unbounded,  // sequenced mobility command without timeout or TOD limit
   stop,           // real-time STOP_DRIVING
   clear,          // CLEAR_MOTION_ERROR
+  uplink,         // real-time KEEPOUT (add, clear): executed on receipt, whatever runs
   proposal,       // autonomy
   world,          // sensor samples, resource changes, subsystem reports (faults strike here)
   tick,           // the scheduler tick (time passes)
 };
-inline constexpr std::size_t kEventClassCount = 7;
+inline constexpr std::size_t kEventClassCount = 8;
 std::string_view name(EventClass c) noexcept;
 
 // The predicate valuation a representative sensor sample realises. `expected_faults` is the
@@ -91,6 +92,9 @@ struct EventMeta {
   bool nonfinite = false;      // NaN or infinity in a number the kernel reads (primitive, command)
   bool nonfinite_map = false;  // NaN in the goodness-map header (read only in terrain modes)
   std::optional<SampleTruth> truth;  // sensor samples
+  // Real-time KEEPOUT adds placed relative to the running primitive: whether the zone meets the
+  // rest of it (from the latest pose, with the rover disc), by construction (KRN-GAT-005).
+  std::optional<bool> zone_on_rest;
 };
 
 // One letter of the alphabet: a named recipe for a concrete event at a node.
@@ -144,6 +148,7 @@ struct KeyFields {
        tables_ok = false;
   std::uint8_t keepouts = 0;  // 0 none, 1 some, 2 full
   bool near_keepout = false;  // a zone close enough to meet a step from the origin
+  bool stands_in = false;     // a zone within reach of the rover disc at the origin
   bool pose_known = false;
   // Stationary / Moving only:
   CommandKind kind = CommandKind::arc;
@@ -154,10 +159,12 @@ struct KeyFields {
   std::uint8_t visodom_failures = 0;
   bool arc_forward = false;
   std::uint8_t arc_progress = 2;  // stepped arc: 0 no step driven before (this one), 1 some; 2 n/a
+  bool rock_turned = false;       // TURN_TO_A_ROCK: some turn admitted already
   // Moving only:
   PrimitiveKind primitive = PrimitiveKind::arc;
   bool step_wraps = false, step_timed_out = false;
   bool last_step = false;  // a commanded arc whose rest this primitive covers
+  bool pose_moved = false; // the pose estimate has moved since the primitive's admission
 };
 KeyFields decode(AbstractKey key) noexcept;
 
@@ -169,6 +176,9 @@ struct Labels {
   bool veto = false;         // a Veto action
   bool nonfinite = false;    // the event carried a NaN/inf the kernel reads
   bool progress = false;     // delivered at or past a deadline of the active command
+  bool zone_ahead = false;   // a real-time zone on the rest of the primitive that was running
+  bool breach = false;       // a sample breaching an enabled reactive limit while a command ran
+  bool due = false;          // a deadline of the command that was running is due at the event
   std::uint8_t fault = 0;    // FaultRaised: 0 none, else 1 + FaultType
   std::uint8_t fclass = 0;   // 0 none, 1 goal, 2 motion
   std::uint8_t cmp_new = 0;  // completion of the arriving ground command: 0 none, 1 + Outcome
@@ -212,7 +222,7 @@ struct Result {
   std::array<std::uint64_t, kVetoReasonCount> veto_reach{};
   std::array<std::uint64_t, kModeCount> mode_reach{};  // states per mode
   std::array<std::uint64_t, 4> outcome_reach{};        // completions per Outcome
-  std::array<std::uint64_t, 10> features{};            // states per abstract corner (I9)
+  std::array<std::uint64_t, 13> features{};            // states per abstract corner (I9)
   std::size_t max_actions = 0;
   std::size_t dead_ends = 0;  // reachable states from which Idle is unreachable (I10)
   std::size_t violation_count = 0;
@@ -221,7 +231,7 @@ struct Result {
   void report(std::ostream& os) const;
 };
 
-inline constexpr std::array<const char*, 10> kFeatureNames = {
+inline constexpr std::array<const char*, 13> kFeatureNames = {
     "command deadline across the 2^32 ms wrap",
     "step deadline across the 2^32 ms wrap",
     "TOD window across local midnight",
@@ -231,7 +241,10 @@ inline constexpr std::array<const char*, 10> kFeatureNames = {
     "near keep-out while a command runs",
     "NORTH check on while a command runs",
     "drive tables off while a command runs",
-    "last step of a part-driven arc"};
+    "last step of a part-driven arc",
+    "pose moved along a running arc",
+    "TURN_TO_A_ROCK partly turned",
+    "rover standing in a keep-out while a command runs"};
 
 Result explore(const Options& options = Options{});
 

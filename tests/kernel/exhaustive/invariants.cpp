@@ -2,6 +2,7 @@
 // specs/requirements.md in terms of the kernel's public types only; none calls into kernel.cpp.
 #include "invariants.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -43,6 +44,13 @@ FaultSet due_timing_faults(const KernelState& s, const Stamp& at) noexcept {
   return f;
 }
 
+Pose2 along_arc(const Pose2& X, double k, double sl) noexcept {
+  const double th = X.heading_rad;
+  if (std::fabs(k * sl) < 1e-9) return Pose2{X.x_m + sl * std::cos(th), X.y_m + sl * std::sin(th), th};
+  return Pose2{X.x_m + (std::sin(th + k * sl) - std::sin(th)) / k,
+               X.y_m + (std::cos(th) - std::cos(th + k * sl)) / k, th + k * sl};
+}
+
 namespace {
 
 bool is_directed_start(const CommandBody& b) {
@@ -62,6 +70,15 @@ bool needs_pose(const CommandBody& b) {
 }
 
 std::string mode_name(const Mode& m) { return std::string(name(mode_id(m))); }
+
+// Points along the centre path of `p` from X, 1 cm apart or closer.
+std::vector<Pose2> centre_path(const Pose2& X, const Primitive& p) {
+  std::vector<Pose2> pts{X};
+  if (p.kind != PrimitiveKind::arc || p.length_m == 0.0) return pts;
+  const auto n = static_cast<int>(std::ceil(std::fabs(p.length_m) / 0.01));
+  for (int i = 1; i <= n; ++i) pts.push_back(along_arc(X, p.curvature_per_m, p.length_m * i / n));
+  return pts;
+}
 
 struct Checker {
   const KernelState& pre;
@@ -376,6 +393,129 @@ struct Checker {
             name(fr->type), " at its own start although its window is open");
   }
 
+  // ---- I17: keep-out zones uplinked while a command runs ----------------------------------
+  // A KEEPOUT add never changes the mode or raises anything, except while an arc or a turn runs
+  // and a valid zone meets the rest of it (the event's truth, by construction): then the motors
+  // stop in this step and the command ends with the highest-priority of NO_PATH and the timing
+  // faults due (KRN-GAT-005); a zone clear of the rest leaves the primitive running.
+  void realtime_keepouts() {
+    const GroundCommand* g = ground();
+    const auto* add = g != nullptr ? std::get_if<KeepoutAddCmd>(&g->body) : nullptr;
+    if (add == nullptr) return;
+    const auto* m = std::get_if<Moving>(&pre.mode);
+    const bool gated = m != nullptr && (m->primitive.kind == PrimitiveKind::arc ||
+                                        m->primitive.kind == PrimitiveKind::turn_in_place);
+    const Keepout& z = add->zone;
+    const bool valid = std::isfinite(z.x_m) && std::isfinite(z.y_m) && std::isfinite(z.radius_m) &&
+                       z.radius_m > 0.0 && z.radius_m <= 1000.0;
+    const auto* fr = actions.find<FaultRaised>();
+    const std::size_t stops = actions.count<StopAllMotors>();
+    if (!gated || !valid) {
+      require(fr == nullptr && stops == 0U && post.mode.index() == pre.mode.index(), "I17",
+              "a KEEPOUT add in ", mode_name(pre.mode),
+              " (nothing keep-out gated running) changed the mode or stopped the motors");
+      return;
+    }
+    if (!meta.zone_on_rest) return;
+    if (*meta.zone_on_rest) {
+      FaultSet expected = due_timing_faults(pre, event.at);
+      expected.add(FaultType::NO_PATH);
+      require(stops > 0U && fr != nullptr && fr->type == expected.first() &&
+                  active_command(post.mode) == nullptr,
+              "I17", "a zone uplinked on the rest of the running primitive did not stop it with ",
+              name(expected.first()), " (got ",
+              fr != nullptr ? name(fr->type) : std::string_view("nothing"), ")");
+    } else {
+      require(fr == nullptr && stops == 0U && post_mode() == ModeId::moving, "I17",
+              "a zone uplinked clear of the rest of the running primitive stopped it");
+    }
+  }
+
+  // ---- I18: TURN_TO_A_ROCK's wedge --------------------------------------------------------
+  // A turn is admitted only when the turns admitted so far plus this one stay inside the
+  // commanded wedge, and the command keeps that sum (KRN-ADM-004).
+  void rock_wedge() {
+    const auto* pr = std::get_if<Proposal>(&event.body);
+    const auto* st = std::get_if<Stationary>(&pre.mode);
+    if (pr == nullptr || st == nullptr || st->cmd.kind != CommandKind::turn_to_rock) return;
+    if (actions.count<AdmitMotion>() == 0U) return;
+    const double sum = st->cmd.turned_rad + pr->primitive.turn_rad;
+    require(pr->primitive.kind == PrimitiveKind::turn_in_place && sum >= st->cmd.wedge_min_rad &&
+                sum <= st->cmd.wedge_max_rad,
+            "I18", "TURN_TO_A_ROCK admitted a turn taking it to ", sum, " rad, outside [",
+            st->cmd.wedge_min_rad, ", ", st->cmd.wedge_max_rad, "]");
+    const ActiveCommand* after = active_command(post.mode);
+    require(after != nullptr && after->turned_rad == sum, "I18",
+            "TURN_TO_A_ROCK does not keep the sum of its admitted turns");
+  }
+
+  // ---- I20: a proposal belongs to its command ------------------------------------------------
+  // GO_TO_WAYPOINT admits arcs and turns in place, TURN_TO_A_ROCK turns in place, a stepped ARC
+  // steps of its own curvature and direction, no longer than its rest (+ 1 µm) or an imaging
+  // step; nothing else awaits a proposal (KRN-ADM-005, KRN-ADM-006).
+  void proposal_fits() {
+    const auto* pr = std::get_if<Proposal>(&event.body);
+    const auto* st = std::get_if<Stationary>(&pre.mode);
+    if (pr == nullptr || st == nullptr || actions.count<AdmitMotion>() == 0U) return;
+    const Primitive& p = pr->primitive;
+    const ActiveCommand& c = st->cmd;
+    switch (c.kind) {
+      case CommandKind::go_to_waypoint:
+        require(p.kind == PrimitiveKind::arc || p.kind == PrimitiveKind::turn_in_place, "I20",
+                "GO_TO_WAYPOINT admitted a primitive that is neither an arc nor a turn");
+        break;
+      case CommandKind::turn_to_rock:
+        require(p.kind == PrimitiveKind::turn_in_place, "I20", "TURN_TO_A_ROCK admitted a non-turn");
+        break;
+      case CommandKind::arc:
+        require(p.kind == PrimitiveKind::arc && p.curvature_per_m == c.curvature_per_m &&
+                    (p.length_m > 0.0) == (c.remaining_m > 0.0) &&
+                    std::fabs(p.length_m) <= std::fabs(c.remaining_m) + 1e-6 &&
+                    std::fabs(p.length_m) <= pre.limits.max_image_step_m,
+                "I20", "a stepped ARC admitted a step (k ", p.curvature_per_m, ", L ", p.length_m,
+                ") that is not one of its own (k ", c.curvature_per_m, ", rest ", c.remaining_m, ")");
+        break;
+      case CommandKind::turn_in_place:
+      case CommandKind::steer:
+      case CommandKind::cal_steering:
+        require(false, "I20", "a directed command admitted a proposal");
+        break;
+    }
+  }
+
+  // ---- I19: the admitted centre path on the snapshot --------------------------------------
+  // In a terrain-assessment mode an admitted proposal's centre path, sampled every centimetre,
+  // stays on cells at or above the goodness threshold, and — where unknown terrain vetoes — on
+  // known cells inside the snapshot (rows along y, columns along x). Sound, not complete: the
+  // gate also checks the path's inflation, this observer only its centre line (KRN-GAT-002/003).
+  void admitted_on_map() {
+    const auto* pr = std::get_if<Proposal>(&event.body);
+    const ActiveCommand* a = active_command(pre.mode);
+    if (pr == nullptr || a == nullptr || !pre.pose || actions.count<AdmitMotion>() == 0U) return;
+    if (!traits(a->mode).terrain_assessment) return;
+    const GoodnessMap& g = pr->map;
+    for (const Pose2& q : centre_path(*pre.pose, pr->primitive)) {
+      const double u = (q.x_m - g.origin_x_m) / g.cell_m;
+      const double v = (q.y_m - g.origin_y_m) / g.cell_m;
+      const bool inside = u >= 0.0 && v >= 0.0 && u < g.cols && v < g.rows;
+      if (!inside) {
+        require(!pre.limits.unknown_vetoes, "I19", "an admitted path leaves the snapshot at (",
+                q.x_m, ", ", q.y_m, ")");
+        continue;
+      }
+      const auto col = static_cast<std::size_t>(u);
+      const auto row = static_cast<std::size_t>(v);
+      if (!g.known(row, col)) {
+        require(!pre.limits.unknown_vetoes, "I19", "an admitted path crosses unknown cell (", row,
+                ", ", col, ")");
+        continue;
+      }
+      require(g.at(row, col) >= pre.limits.goodness_threshold, "I19",
+              "an admitted path crosses bad cell (", row, ", ", col, ") of a ", g.rows, " x ", g.cols,
+              " snapshot");
+    }
+  }
+
   // ---- I13: proposals -----------------------------------------------------------------------
   void proposals() {
     if (!std::holds_alternative<Proposal>(event.body)) return;
@@ -414,6 +554,10 @@ std::vector<Finding> check_transition(const KernelState& pre, const Event& event
   c.deadlines();
   c.reports();
   c.start_deadlines();
+  c.realtime_keepouts();
+  c.rock_wedge();
+  c.admitted_on_map();
+  c.proposal_fits();
   return std::move(c.findings);
 }
 

@@ -25,6 +25,14 @@
 //   I15 a subsystem report while a command runs raises exactly its fault (VISODOM once the
 //       failures exceed the parameter, POT only in CAL_STEERING), ranked with due timing faults
 //   I16 a mobility command fails TOD / WAYPT_TIMEOUT at its own start only if its window is over
+//   I17 a KEEPOUT add changes no mode and raises nothing, except that a valid zone on the rest of
+//       a running arc or turn stops it in that step with NO_PATH (or a Motion fault due then),
+//       and a zone clear of the rest leaves it running (the event's truth, by construction)
+//   I18 TURN_TO_A_ROCK admits a turn only if the sum of its admitted turns stays in its wedge
+//   I19 an admitted proposal in a terrain-assessment mode keeps its sampled centre path on good
+//       cells, and on known cells inside the snapshot where unknown terrain vetoes
+//   I20 an admitted proposal belongs to its command: arcs and turns for GO_TO_WAYPOINT, turns for
+//       TURN_TO_A_ROCK, a stepped ARC's own curvature and direction within its rest and a step
 // (I9 coverage and I10 no dead end are properties of the whole graph: explorer.cpp.)
 //
 //   std::vector<Finding> f = check_transition(pre, event, meta, post, actions);
@@ -51,5 +59,8 @@ const ActiveCommand* active_command(const Mode& mode) noexcept;
 bool resources_ok(const KernelState& s) noexcept;
 // Timing faults the active command of `s` is due at `at` (independent restatement).
 FaultSet due_timing_faults(const KernelState& s, const Stamp& at) noexcept;
+// The pose after a signed path length `sl` along curvature `k` from X: the checks' own arc
+// formula, independent of gate.cpp (the alphabet places zones and poses with it).
+Pose2 along_arc(const Pose2& X, double k, double sl) noexcept;
 
 }  // namespace mer::kernel::exhaustive

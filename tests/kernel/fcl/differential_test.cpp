@@ -20,6 +20,11 @@
 //                 cylinder of radius map_path_radius_m (1 µm when that is 0), bad and unknown
 //                 cells are boxes, the world beyond the snapshot is four unknown boxes.
 //
+// Keep-outs uplinked while a primitive runs (KRN-GAT-005): the rest of the primitive the kernel
+// checks (from the latest pose, shortened by the chord moved) against FCL along the rest really
+// left, and the kernel itself on the same case. Goodness maps come in every legal shape
+// (KRN-GAT-002, KRN-GAT-003), with the start anywhere in or near the snapshot. [KRN-GAT-001]
+//
 // Seeds are fixed; every failure prints its seed. Environment:
 //   MER_FCL_CASES=<n>     number of random cases (default 5000)
 //   MER_FCL_SEED=<seed>   run only that case and print everything about it
@@ -310,6 +315,10 @@ std::string describe(const Case& c) {
                 c.zone_count, c.limits.keepout_margin_m, c.limits.map_path_radius_m,
                 static_cast<unsigned>(c.limits.goodness_threshold), c.require_known ? 1 : 0);
   std::string s = buf.data();
+  std::snprintf(buf.data(), buf.size(), "\n  map %u rows x %u cols of %.17g m from (%.17g, %.17g)",
+                static_cast<unsigned>(c.map.rows), static_cast<unsigned>(c.map.cols), c.map.cell_m,
+                c.map.origin_x_m, c.map.origin_y_m);
+  s += buf.data();
   for (std::size_t i = 0; i < c.zone_count; ++i) {
     std::snprintf(buf.data(), buf.size(), "\n  zone %zu: (%.17g, %.17g) r=%.17g", i, c.zones[i].x_m,
                   c.zones[i].y_m, c.zones[i].radius_m);
@@ -369,14 +378,35 @@ Primitive random_primitive(Rng& rng) {
   return Primitive::cal_steering();
 }
 
+// Every legal snapshot shape (rows and cols independently 1 … 64, rows along y, columns along
+// x), cells of 0.1 … 0.3 m, the start anywhere in or near the snapshot, so that paths leave it
+// through each of its four edges; a third of the cases keep the 60 × 60 snapshot of 0.2 m cells
+// centred near the start.
 void random_map(Rng& rng, Case& c) {
   GoodnessMap& m = c.map;
   m = GoodnessMap{};
-  m.origin_x_m = -6.0 + rng.uniform(-0.3, 0.3);
-  m.origin_y_m = -6.0 + rng.uniform(-0.3, 0.3);
-  m.cell_m = 0.2;
-  m.cols = 60;
-  m.rows = 60;
+  if (rng.chance(1.0 / 3.0)) {
+    m.origin_x_m = -6.0 + rng.uniform(-0.3, 0.3);
+    m.origin_y_m = -6.0 + rng.uniform(-0.3, 0.3);
+    m.cell_m = 0.2;
+    m.cols = 60;
+    m.rows = 60;
+  } else {
+    const auto side = [&rng]() {
+      const double u = rng.unit();
+      if (u < 0.15) return static_cast<std::uint16_t>(rng.integer(1, 3));
+      if (u < 0.25) return static_cast<std::uint16_t>(mer::kernel::kMapMaxSide);
+      return static_cast<std::uint16_t>(rng.integer(1, static_cast<int>(mer::kernel::kMapMaxSide)));
+    };
+    m.rows = side();
+    m.cols = side();
+    m.cell_m = rng.chance(0.5) ? 0.2 : rng.uniform(0.1, 0.3);
+    // The start at fraction (fx, fy) of the snapshot, a little outside it now and then.
+    const double fx = rng.uniform(-0.1, 1.1);
+    const double fy = rng.uniform(-0.1, 1.1);
+    m.origin_x_m = c.start.x_m - fx * m.cols * m.cell_m;
+    m.origin_y_m = c.start.y_m - fy * m.rows * m.cell_m;
+  }
   const int threshold = c.limits.goodness_threshold;
   const std::array<double, 5> unknown_densities = {0.0, 0.0, 0.01, 0.05, 0.2};
   const std::array<double, 5> bad_densities = {0.0, 0.002, 0.005, 0.01, 0.03};
@@ -1023,6 +1053,8 @@ struct RunStats {
   Ratio map_veto;
   Ratio map_false;
   Ratio map_false_certified;
+  Ratio map_false_square;  // ... on the 60 × 60 snapshots of 0.2 m cells
+  Ratio map_false_shaped;  // ... on every other shape
   std::array<Tally, kClassCount> by_class{};
 
   static void count(Ratio& r, bool in_denominator, bool in_numerator) {
@@ -1046,6 +1078,8 @@ struct RunStats {
     count(map_veto, true, gm);
     count(map_false, !must_m, gm);
     count(map_false_certified, e.map_certified_clear, gm);
+    const bool square = c.map.rows == 60 && c.map.cols == 60 && c.map.cell_m == 0.2;
+    count(square ? map_false_square : map_false_shaped, !must_m, gm);
     kernel_runs += e.kernel_admitted.has_value() ? 1U : 0U;
     kernel_admitted += e.kernel_admitted.value_or(false) ? 1U : 0U;
     Tally& t = by_class[static_cast<std::size_t>(primitive_class(c.primitive))];
@@ -1066,13 +1100,16 @@ struct RunStats {
         "gate vetoes %zu/%zu\n"
         "    false-veto ratio vs FCL un-inflated clear: %zu/%zu = %.4f\n"
         "    false-veto ratio vs FCL certified clear (path +%.0f mm): %zu/%zu = %.4f\n"
+        "    by snapshot: 60 x 60 of 0.2 m cells %zu/%zu = %.4f, other shapes %zu/%zu = %.4f\n"
         "  kernel step on the same proposals: %zu runs, %zu admitted\n",
         cases, samples, unsound, keepout_collide, keepout_veto.num, keepout_veto.den,
         keepout_false.num, keepout_false.den, keepout_false.value(), kInflation_m * 1000.0,
         keepout_false_certified.num, keepout_false_certified.den, keepout_false_certified.value(),
         map_collide, map_veto.num, map_veto.den, map_false.num, map_false.den, map_false.value(),
         kInflation_m * 1000.0, map_false_certified.num, map_false_certified.den,
-        map_false_certified.value(), kernel_runs, kernel_admitted);
+        map_false_certified.value(), map_false_square.num, map_false_square.den,
+        map_false_square.value(), map_false_shaped.num, map_false_shaped.den, map_false_shaped.value(),
+        kernel_runs, kernel_admitted);
     std::printf("  %-30s %7s %18s %16s %16s\n", "by primitive", "cases", "keep-out colliding",
                 "map colliding", "map false vetoes");
     for (std::size_t i = 0; i < kClassCount; ++i) {
@@ -1114,12 +1151,100 @@ TEST(GateVsFcl, SeededRandomCasesNeverCallClearWhatFclCallsColliding) {
   EXPECT_GT(stats.map_false.den, n / 5);
   // Not uselessly conservative: the bounds are the measured ratios with headroom, so a gate that
   // got much more cautious fails here. Measured over 50 000 seeds: keep-outs 0 false vetoes in
-  // 21 819 clear cases; map 2.4 % (1.6 % against certified clear), the price of testing a cell
-  // by its circumscribed circle.
+  // 21 819 clear cases; map 4.2 % (3.4 % against certified clear) — 2.1 % on the 60 × 60
+  // snapshots of 0.2 m cells, the price of testing a cell by its circumscribed circle, and 5.4 %
+  // on the other shapes, where more paths pass within half a cell diagonal of an edge (the gate
+  // then counts the snapshot as left: unknown terrain).
   EXPECT_LT(stats.keepout_false.value(), 0.005);
   EXPECT_LT(stats.keepout_false_certified.value(), 0.005);
-  EXPECT_LT(stats.map_false.value(), 0.05);
-  EXPECT_LT(stats.map_false_certified.value(), 0.05);
+  EXPECT_LT(stats.map_false.value(), 0.06);
+  EXPECT_LT(stats.map_false_certified.value(), 0.06);
+  EXPECT_LT(stats.map_false_square.value(), 0.03);
+  EXPECT_LT(stats.map_false_shaped.value(), 0.08);
+}
+
+// ---- keep-outs uplinked while a primitive runs ------------------------------------------------
+
+// KRN-GAT-005 against FCL: a primitive admitted at `start` has driven a signed distance s of its
+// length L (the estimate exactly on its path, so the straight-line distance moved is the chord,
+// ≤ |s|); a zone is uplinked. The truth is FCL's: the rover cylinder at poses sampled along the
+// rest that is really left — from s to L along the planned arc — against the zone's cylinder.
+// The kernel's check (the rest from the latest pose, shortened by the chord only) must never
+// call clear what FCL calls colliding; the kernel itself, run on the case, must stop exactly
+// when its check says so.
+TEST(GateVsFcl, RestOfARunningPrimitiveNeverCalledClearWhenFclCollides) {
+  const std::uint64_t n = env_u64("MER_FCL_CASES", 5000) / 5U;
+  std::size_t collide = 0;
+  std::size_t stops = 0;
+  std::size_t false_stops = 0;
+  std::size_t clear_cases = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const std::uint64_t seed = kSeedBase + 0x20000 + i;
+    Rng rng(seed);
+    Case c = base_case();
+    c.seed = seed;
+    c.check_map = false;
+    c.params.keepout_margin_m = rng.chance(0.2) ? 0.0 : rng.uniform(0.0, 0.5);
+    c.limits = mer::kernel::make_limits(c.params).limits;
+    const Pose2 start{rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-kPi, kPi)};
+    Primitive p = random_primitive(rng);
+    if (p.kind == PrimitiveKind::steer || p.kind == PrimitiveKind::cal_steering) p = Primitive::turn(1.0);
+    const double frac = rng.chance(0.1) ? (rng.chance(0.5) ? 0.0 : 1.0) : rng.unit();
+    const double driven = p.kind == PrimitiveKind::arc ? frac * p.length_m : 0.0;
+    const Pose2 now = p.kind == PrimitiveKind::arc ? along_arc(start, p.curvature_per_m, driven) : start;
+    // What is really left: the planned arc from `now` for the rest of its length.
+    Primitive truth_rest = p;
+    if (p.kind == PrimitiveKind::arc) truth_rest.length_m = p.length_m - driven;
+    // One zone near the true rest, at about the gate's reach (the interesting boundary).
+    const std::vector<Pose2> along = sample_poses(now, truth_rest, 0.0, 0.05);
+    const Pose2& at = along[static_cast<std::size_t>(rng.integer(0, static_cast<int>(along.size()) - 1))];
+    const double r = rng.log_uniform(0.02, 2.0);
+    const double reach = c.limits.rover_disc_radius_m + r + c.limits.keepout_margin_m;
+    const double d = reach + rng.uniform(-0.3, 0.4);
+    const double a = rng.uniform(-kPi, kPi);
+    const Keepout zone{at.x_m + d * std::cos(a), at.y_m + d * std::sin(a), r};
+    // FCL along the true rest.
+    c.start = now;
+    c.primitive = truth_rest;
+    c.add_zone(zone.x_m, zone.y_m, zone.radius_m);
+    const CaseWorld world(c);
+    const std::vector<Pose2> poses =
+        sample_poses(now, truth_rest, c.limits.rover_disc_radius_m + kInflation_m, 2.0 * kInflation_m);
+    const bool truth = std::any_of(poses.begin(), poses.end(), [&](const Pose2& q) { return world.keepout_at(q); });
+    const bool certified_clear =
+        !truth && std::none_of(poses.begin(), poses.end(), [&](const Pose2& q) { return world.keepout_at(q, kInflation_m); });
+    // The kernel's own check, then the kernel itself.
+    const SweptPath rest = mer::kernel::swept_path(now, mer::kernel::remaining_primitive(p, start, now));
+    const bool gate = mer::kernel::keepout_reached(rest, zone, c.limits);
+    harness::KernelDriver k = harness::KernelDriver::ready(c.params);
+    k.sample(harness::nominal_sample(start));
+    const ActionList admitted = p.kind == PrimitiveKind::arc
+                                    ? k.command(1, mer::kernel::ArcCmd{p.curvature_per_m, p.length_m})
+                                    : k.command(1, mer::kernel::TurnInPlaceCmd{p.turn_rad});
+    if (admitted.count<AdmitMotion>() != 1U) continue;  // outside the blind envelope
+    k.sample(harness::nominal_sample(now));
+    const ActionList added = k.command(2, KeepoutAddCmd{zone});
+    const bool stopped = added.count<mer::kernel::StopAllMotors>() == 1U;
+    EXPECT_EQ(stopped, gate) << "the kernel and its rest check disagree, seed=" << seed;
+    if (truth && !gate) {
+      ADD_FAILURE() << "UNSOUND: FCL collides along the rest, the kernel runs on\n" << describe(c)
+                    << "\n  admitted at (" << start.x_m << ", " << start.y_m << ", " << start.heading_rad
+                    << "), driven " << driven;
+    }
+    collide += truth ? 1U : 0U;
+    stops += gate ? 1U : 0U;
+    clear_cases += certified_clear ? 1U : 0U;
+    false_stops += certified_clear && gate ? 1U : 0U;
+  }
+  std::printf(
+      "[rest vs FCL] %zu cases: FCL colliding along the true rest in %zu, kernel stops %zu; "
+      "false stops vs FCL certified clear: %zu/%zu = %.4f\n",
+      static_cast<std::size_t>(n), collide, stops, false_stops, clear_cases,
+      clear_cases == 0 ? 0.0 : static_cast<double>(false_stops) / static_cast<double>(clear_cases));
+  EXPECT_GT(collide, n / 5);
+  EXPECT_GT(clear_cases, n / 5);
+  // The rest is shortened by the chord, not the arc length: a little more than what is left.
+  EXPECT_LT(static_cast<double>(false_stops), 0.1 * static_cast<double>(clear_cases));
 }
 
 // ---- swept area: the gate's keep-out set against the true swept disc --------------------------

@@ -9,7 +9,19 @@
 //   * STOP_DRIVING always stops the motors and ends any active command with STOPPED;
 //   * every command id gets exactly one completion (only the active command may be outstanding);
 //   * NaN or infinity in a command or a proposal (its map header included) never leads to an
-//     admission; the action list never overflows.
+//     admission; the action list never overflows;
+//   * a zone uplinked while an arc or a turn runs that the kernel lets run on keeps the sampled
+//     rest of the primitive out of its reach (KRN-GAT-005, observed without gate.hpp).
+// The generators steer toward each rule's boundary: zones at the reach of the running primitive's
+// rest, the pose moving along it, turns to and just past what is left of a TURN_TO_A_ROCK wedge,
+// steps at the rest of a stepped arc ± its 1 µm tolerance, tilt and northerly tilt at their
+// limits, each motor at its own current limit, ticks at every deadline ± 1 ms, TOD windows across
+// midnight, the clock across its 2^32 ms wrap, and snapshots of every legal shape.
+// Requirements: KRN-ADM-001, KRN-ADM-002, KRN-ADM-004, KRN-ADM-005, KRN-ADM-006, KRN-ADM-007,
+// KRN-LIM-002, KRN-LIM-003, KRN-LIM-005, KRN-LIM-006, KRN-LIM-007, KRN-LIM-008, KRN-REA-001,
+// KRN-REA-003, KRN-FLT-003, KRN-FLT-004, KRN-FLT-005, KRN-FLT-006, KRN-STP-001, KRN-CMP-001,
+// KRN-CMP-002, KRN-GAT-002, KRN-GAT-003, KRN-GAT-004, KRN-GAT-005, KRN-GAT-006, KRN-GAT-007,
+// KRN-PAR-002, KRN-RES-002.
 //
 // Running it. ctest runs a fixed seed (RC_PARAMS in tests/kernel/property/CMakeLists.txt). More:
 //   RC_PARAMS="max_success=20000" build/default/tests/kernel/property/kernel_state_test
@@ -121,6 +133,11 @@ struct Coverage {
   std::uint64_t completions = 0;
   std::uint64_t wraps_while_active = 0;      // the 2^32 ms clock wrapped under a running command
   std::uint64_t midnights_while_active = 0;  // local solar midnight passed under a running command
+  std::uint64_t keepout_stops = 0;           // a zone uplinked on the rest of a running primitive stopped it
+  std::uint64_t keepout_runs_on = 0;         // a valid zone uplinked while moving left it running
+  std::uint64_t wedge_edge_admits = 0;       // TURN_TO_A_ROCK turns admitted within 1e-9 rad of an edge
+  std::uint64_t wedge_edge_vetoes = 0;       //   ... and refused within 1e-9 rad beyond one
+  std::uint64_t odd_shaped_maps = 0;         // proposals judged on a snapshot with rows != cols
 };
 Coverage g_coverage;
 
@@ -280,6 +297,25 @@ bool carries_nonfinite(const Event& e) {
 // kTol of a boundary is not judged.
 constexpr double kTol = 1e-4;
 
+// The pose after a signed path length `sl` along curvature `k` from X (written here, not taken
+// from gate.hpp).
+Pose2 along(const Pose2& X, double k, double sl) {
+  const double th = X.heading_rad;
+  if (std::fabs(k * sl) < 1e-7) return Pose2{X.x_m + sl * std::cos(th), X.y_m + sl * std::sin(th), th};
+  return Pose2{X.x_m + (std::sin(th + k * sl) - std::sin(th)) / k, X.y_m + (std::cos(th) - std::cos(th + k * sl)) / k,
+               th + k * sl};
+}
+
+// The rest of the running primitive as KRN-GAT-005 defines it, restated: from the latest pose,
+// an arc shortened by the straight-line distance moved since admission (never below zero).
+Primitive rest_of(const Moving& m, const Pose2& now) {
+  Primitive rest = m.primitive;
+  if (rest.kind != PrimitiveKind::arc) return rest;
+  const double left = std::fabs(rest.length_m) - std::hypot(now.x_m - m.start_pose.x_m, now.y_m - m.start_pose.y_m);
+  rest.length_m = std::copysign(std::max(0.0, left), rest.length_m);
+  return rest;
+}
+
 std::vector<std::pair<double, double>> path_samples(const Pose2& X, const Primitive& p) {
   std::vector<std::pair<double, double>> pts{{X.x_m, X.y_m}};
   if (p.kind != PrimitiveKind::arc) return pts;  // the centre stays put
@@ -378,6 +414,20 @@ void exchange(const PropModel& m, KernelSut& sut, const Event& ev) {
     (f.cls == FaultClass::motion ? sut.saw_motion : sut.saw_goal) = true;
   }
   for (const Veto& v : obs.vetoes) g_coverage.vetoes[static_cast<std::size_t>(v.reason)] += 1;
+  if (before == ModeId::moving && cmd != nullptr && std::holds_alternative<KeepoutAddCmd>(cmd->body)) {
+    const bool stopped = after != ModeId::moving;
+    (stopped ? g_coverage.keepout_stops : g_coverage.keepout_runs_on) += obs.completions.empty() ? 0U : 1U;
+  }
+  if (const auto* pr = std::get_if<Proposal>(&ev.body); pr != nullptr && before == ModeId::stationary) {
+    if (pr->map.rows != pr->map.cols) g_coverage.odd_shaped_maps += 1;
+    const auto* st = std::get_if<Stationary>(&before_state.mode);
+    if (st != nullptr && st->cmd.kind == CommandKind::turn_to_rock &&
+        pr->primitive.kind == PrimitiveKind::turn_in_place) {
+      const double sum = st->cmd.turned_rad + pr->primitive.turn_rad;
+      const double off = std::min(std::fabs(sum - st->cmd.wedge_max_rad), std::fabs(sum - st->cmd.wedge_min_rad));
+      if (off <= 1e-9) (obs.admits.empty() ? g_coverage.wedge_edge_vetoes : g_coverage.wedge_edge_admits) += 1;
+    }
+  }
 
   std::vector<std::string> broken;
   const auto require = [&broken](bool ok, const char* what) {
@@ -415,6 +465,31 @@ void exchange(const PropModel& m, KernelSut& sut, const Event& ev) {
   if (before == ModeId::latched && after != ModeId::latched) {
     require(cmd != nullptr && std::holds_alternative<ClearMotionErrorCmd>(cmd->body),
             "the latch was left without CLEAR_MOTION_ERROR");
+  }
+  // KRN-GAT-005, observed without gate.hpp: a valid zone uplinked while an arc or a turn runs,
+  // which the kernel let run on, keeps every sampled point of the rest (from the latest pose)
+  // out of the zone's reach; one that stopped it was within reach of some point (sound, not
+  // complete: within kTol of the reach nothing is judged).
+  if (const auto* moving = std::get_if<Moving>(&before_state.mode); moving != nullptr && cmd != nullptr) {
+    const auto* add = std::get_if<KeepoutAddCmd>(&cmd->body);
+    const PrimitiveKind pk = moving->primitive.kind;
+    const bool gated = pk == PrimitiveKind::arc || pk == PrimitiveKind::turn_in_place;
+    if (add != nullptr && gated && before_state.pose && std::isfinite(add->zone.x_m) &&
+        std::isfinite(add->zone.y_m) && add->zone.radius_m > 0.0 && add->zone.radius_m <= 1000.0) {
+      const Limits& l = before_state.limits;
+      const double reach = l.rover_disc_radius_m + add->zone.radius_m + l.keepout_margin_m;
+      double nearest = 1e300;
+      for (const auto& [x, y] : path_samples(*before_state.pose, rest_of(*moving, *before_state.pose))) {
+        nearest = std::min(nearest, std::hypot(x - add->zone.x_m, y - add->zone.y_m));
+      }
+      const bool stopped = after != ModeId::moving;
+      if (!stopped) require(!(nearest < reach - kTol), "the kernel ran on into a zone uplinked on the rest of its primitive");
+      // Points 1/16 of the rest apart: a stop is plausible within that spacing of the reach.
+      const double spacing = std::fabs(rest_of(*moving, *before_state.pose).length_m) / 16.0;
+      if (stopped && obs.faults.size() == 1 && obs.faults.front().type == FaultType::NO_PATH) {
+        require(nearest <= reach + spacing + kTol, "the kernel stopped for a zone far from the rest of its primitive");
+      }
+    }
   }
   for (const Completion& c : obs.completions) {
     require(sut.outstanding.erase(c.command) == 1, "a completion for an id that is not outstanding");
@@ -578,7 +653,7 @@ const std::vector<Tweak>& tweaks() {
   static const std::vector<Tweak> t = {
       {"max_visodom_failures", {0, 1, 2, 5, 20}},
       {"north_check_enabled", {0, 1}},
-      {"north_tilt_min_deg", {-45, -10, 0, 5}},
+      {"north_tilt_min_deg", {-45, -10, 0, 5, 45}},
       {"drive_tables_enabled", {0, 1}},
       {"unknown_vetoes", {0, 1}},
       {"steer_time_s", {0, 1, 30, 600}},
@@ -593,7 +668,7 @@ const std::vector<Tweak>& tweaks() {
       {"rover_disc_radius_m", {0.5, 1.3, 3}},
       {"max_turn_deg", {1, 90, 360}},
       {"max_steer_deg", {1, 90, 180}},
-      {"tilt_limit_deg", {10, 30, 45}},
+      {"tilt_limit_deg", {0, 10, 30, 45}},
       {"attitude_norm_tolerance", {1e-9, 1e-3, 0.1}},
       {"rocker_limit_deg", {10, 25, 60}},
       {"bogie_limit_deg", {10, 30, 60}},
@@ -638,8 +713,36 @@ rc::Gen<KernelParams> gen_invalid_params(const KernelParams& base) {
 
 Pose2 pose_or_origin(const ReferenceModel& r) { return r.pose_known ? r.pose : Pose2{}; }
 
+// A zone at the boundary of the running primitive's rest (KRN-GAT-005): a point of the rest — its
+// end, its start (the rover) or between — then the reach away in any direction, ± a little.
+rc::Gen<CommandBody> gen_zone_near_rest(const ReferenceModel& r) {
+  return gen::exec([r]() -> CommandBody {
+    const Limits& l = r.limits;
+    const Pose2 now = pose_or_origin(r);
+    double len = 0.0;
+    if (r.primitive.kind == PrimitiveKind::arc) {
+      const double left =
+          std::fabs(r.primitive.length_m) - std::hypot(now.x_m - r.start_pose.x_m, now.y_m - r.start_pose.y_m);
+      len = std::copysign(std::max(0.0, left), r.primitive.length_m);
+    }
+    const double u = *gen::weightedOneOf<double>({{2, gen::just(1.0)}, {1, gen::just(0.0)}, {2, uniform(0.0, 1.0)}});
+    const Pose2 on = along(now, r.primitive.curvature_per_m, u * len);
+    KeepoutAddCmd k;
+    k.zone.radius_m = *real(0.05, 1.0, {0.05, 0.3, 1.0});
+    const double reach = l.rover_disc_radius_m + k.zone.radius_m + l.keepout_margin_m;
+    const double delta = *gen::weightedOneOf<double>({{3, one_of<double>({-1e-3, 1e-3, -1e-6, 1e-6, -0.05, 0.05})},
+                                                      {2, uniform(-0.5, 0.5)},
+                                                      {1, gen::just(-reach)}});
+    const double a = *uniform(-kPiD, kPiD);
+    k.zone.x_m = on.x_m + (reach + delta) * std::cos(a);
+    k.zone.y_m = on.y_m + (reach + delta) * std::sin(a);
+    return k;
+  });
+}
+
 rc::Gen<CommandBody> gen_body(const PropModel& m) {
   const bool latched = m.ref.mode == model::Mode::latched;
+  const bool moving = m.ref.mode == model::Mode::moving;
   const Limits l = m.ref.limits;
   const Pose2 at = pose_or_origin(m.ref);
   const KernelParams params = m.ref.params;
@@ -684,6 +787,7 @@ rc::Gen<CommandBody> gen_body(const PropModel& m) {
          k.zone.radius_m = *real(0.05, 3.0, {0.0, -0.0, 1000.0, above(1000.0), -1.0, 5e-324});
          return k;
        })},
+      {moving ? 8U : 0U, gen_zone_near_rest(m.ref)},
       {1, gen::just<CommandBody>(KeepoutClearCmd{})},
       {2, gen::exec([params]() -> CommandBody {
          return SetParamsCmd{*gen::weightedOneOf<KernelParams>({{3, gen_valid_params(params, 3)}, {1, gen_invalid_params(params)}})};
@@ -734,34 +838,46 @@ struct SendCommand final : EventCmd {
   void show(std::ostream& os) const override { os << show_event(Event{Stamp{}, c}).substr(14); }
 };
 
+// A snapshot around the rover: square 60 × 60 (8 × 8 when `small`) of 0.2 m cells centred on it, or
+// (`any_shape`) every legal shape — rows and cols independently 1 … 64, cells 0.1 … 0.5 m — with
+// the rover anywhere inside, so that paths leave it through each of its four edges.
 struct MapSpec {
   enum class Shape : std::uint8_t {
     good, obstacles, small, all_unknown, nan_origin, inf_origin, nan_cell, zero_cell, huge_cell, no_rows, too_wide,
   } shape = Shape::good;
   int base = 255;
   std::vector<std::tuple<int, int, int>> cells;  // (row offset, col offset, goodness or -1 = unknown)
+  bool any_shape = false;
+  std::uint16_t rows = 60, cols = 60;
+  double cell_m = 0.2;
+  double at_x = 0.5, at_y = 0.5;  // where the rover is, as a fraction of the map's width / height
 };
 
 GoodnessMap build_map(const MapSpec& s, Pose2 centre) {
   const bool small = s.shape == MapSpec::Shape::small;
-  const std::uint16_t side = small ? 8 : 60;
-  const double cell = 0.2;
+  const std::uint16_t cols = s.any_shape ? s.cols : small ? 8 : 60;
+  const std::uint16_t rows = s.any_shape ? s.rows : small ? 8 : 60;
+  const double cell = s.any_shape ? s.cell_m : 0.2;
+  const double fx = s.any_shape ? s.at_x : 0.5;
+  const double fy = s.any_shape ? s.at_y : 0.5;
   GoodnessMap g;
   g.cell_m = cell;
-  g.cols = side;
-  g.rows = side;
-  g.origin_x_m = centre.x_m - side * cell / 2.0;
-  g.origin_y_m = centre.y_m - side * cell / 2.0;
+  g.cols = cols;
+  g.rows = rows;
+  g.origin_x_m = centre.x_m - fx * cols * cell;
+  g.origin_y_m = centre.y_m - fy * rows * cell;
   const auto base = static_cast<std::uint8_t>(s.shape == MapSpec::Shape::all_unknown ? 0 : s.base);
   if (s.shape != MapSpec::Shape::all_unknown) {
-    for (std::size_t r = 0; r < side; ++r) {
-      for (std::size_t c = 0; c < side; ++c) g.set(r, c, base);
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (std::size_t c = 0; c < cols; ++c) g.set(r, c, base);
     }
   }
+  const int row0 = std::min<int>(rows - 1, static_cast<int>(fy * rows));
+  const int col0 = std::min<int>(cols - 1, static_cast<int>(fx * cols));
   for (const auto& [dr, dc, good] : s.cells) {
-    const int row = side / 2 + dr;
-    const int col = side / 2 + dc;
-    if (row < 0 || col < 0 || row >= side || col >= side) continue;
+    const int row = row0 + dr;
+    const int col = col0 + dc;
+    if (row < 0 || col < 0 || row >= rows || col >= cols) continue;
     const auto ur = static_cast<std::size_t>(row);
     const auto uc = static_cast<std::size_t>(col);
     if (good < 0) {
@@ -787,8 +903,11 @@ GoodnessMap build_map(const MapSpec& s, Pose2 centre) {
 }
 
 struct Propose final : EventCmd {
-  enum class Kind : std::uint8_t { step_of_arc, arc, turn, steer, cal } kind = Kind::arc;
+  enum class Kind : std::uint8_t { step_of_arc, arc, turn, steer, cal, wedge_edge } kind = Kind::arc;
   double curvature = 0.0, length = 0.0, turn = 0.0, fraction = 1.0;
+  double extra = 0.0;       // step_of_arc: added to the step (the 1 µm tolerance of KRN-ADM-005)
+  bool upper = true;        // wedge_edge: toward the wedge's upper or lower edge
+  double beyond = 0.0;      // wedge_edge: how far past what is left of the wedge (KRN-ADM-004)
   std::array<double, kSteerMotorCount> steer{};
   double junk = 0.0;  // written into a field the primitive's kind does not use
   int junk_field = -1;
@@ -796,7 +915,14 @@ struct Propose final : EventCmd {
 
   explicit Propose(const PropModel& m) {
     const Limits& l = m.ref.limits;
-    kind = *gen::weightedElement<Kind>({{6, Kind::step_of_arc}, {6, Kind::arc}, {4, Kind::turn}, {1, Kind::steer}, {1, Kind::cal}});
+    const bool rock = m.ref.mode == model::Mode::stationary && m.ref.job == model::Job::turn_to_rock;
+    kind = *gen::weightedElement<Kind>({{6, Kind::step_of_arc}, {6, Kind::arc}, {4, Kind::turn}, {1, Kind::steer},
+                                        {1, Kind::cal}, {rock ? 8U : 0U, Kind::wedge_edge}});
+    extra = *gen::weightedOneOf<double>({{6, gen::just(0.0)}, {1, one_of<double>({0.9e-6, 1e-6, 1.1e-6, -1e-6})}});
+    upper = *gen::element(true, false);
+    beyond = *gen::weightedOneOf<double>({{2, gen::just(0.0)},
+                                          {2, one_of<double>({1e-12, -1e-12, 1e-9, -1e-9, 5e-324, -5e-324})},
+                                          {1, uniform(-0.5, 0.5)}});
     curvature = *bounded(l.max_curvature_per_m);
     length = *bounded(l.max_image_step_m);
     turn = *bounded(l.max_turn_rad);
@@ -814,6 +940,16 @@ struct Propose final : EventCmd {
          {1, MapSpec::Shape::nan_cell}, {1, MapSpec::Shape::zero_cell}, {1, MapSpec::Shape::huge_cell},
          {1, MapSpec::Shape::no_rows}, {1, MapSpec::Shape::too_wide}});
     map.base = *gen::weightedOneOf<int>({{6, gen::just(255)}, {2, gen::inRange(0, 256)}});
+    if (*gen::weightedElement<bool>({{1, false}, {1, true}})) {
+      map.any_shape = true;
+      map.rows = *gen::weightedOneOf<std::uint16_t>({{3, gen::inRange<std::uint16_t>(1, kMapMaxSide + 1)},
+                                                     {1, one_of<std::uint16_t>({1, 2, kMapMaxSide})}});
+      map.cols = *gen::weightedOneOf<std::uint16_t>({{3, gen::inRange<std::uint16_t>(1, kMapMaxSide + 1)},
+                                                     {1, one_of<std::uint16_t>({1, 2, kMapMaxSide})}});
+      map.cell_m = *gen::weightedOneOf<double>({{2, gen::just(0.2)}, {1, uniform(0.1, 0.5)}});
+      map.at_x = *gen::weightedOneOf<double>({{2, uniform(0.0, 1.0)}, {1, one_of<double>({0.02, 0.5, 0.98})}});
+      map.at_y = *gen::weightedOneOf<double>({{2, uniform(0.0, 1.0)}, {1, one_of<double>({0.02, 0.5, 0.98})}});
+    }
     if (map.shape == MapSpec::Shape::obstacles) {
       map.cells = *gen::container<std::vector<std::tuple<int, int, int>>>(
           gen::tuple(gen::inRange(-6, 7), gen::inRange(-6, 7),
@@ -824,10 +960,16 @@ struct Propose final : EventCmd {
   Primitive primitive(const PropModel& m) const {
     const ReferenceModel& r = m.ref;
     switch (kind) {
+      case Kind::wedge_edge:
+        if (r.mode == model::Mode::stationary && r.job == model::Job::turn_to_rock) {
+          const double edge = upper ? r.wedge_max_rad : r.wedge_min_rad;
+          return Primitive::turn(edge - r.turned_rad + (upper ? beyond : -beyond));
+        }
+        return Primitive::turn(turn);
       case Kind::step_of_arc:
         if (r.mode == model::Mode::stationary && r.job == model::Job::arc) {
           const double rest = r.arc_remaining_m;
-          const double step = std::min(std::fabs(rest), r.limits.max_image_step_m) * fraction;
+          const double step = std::min(std::fabs(rest), r.limits.max_image_step_m) * fraction + extra;
           return Primitive::arc(r.arc_curvature_per_m, std::signbit(rest) ? -step : step);
         }
         return Primitive::arc(curvature, length);
@@ -853,10 +995,15 @@ struct Propose final : EventCmd {
     return Event{m.now, p};
   }
   void show(std::ostream& os) const override {
-    static constexpr std::array<const char*, 5> kinds = {"step_of_arc", "arc", "turn", "steer", "cal"};
+    static constexpr std::array<const char*, 6> kinds = {"step_of_arc", "arc", "turn", "steer", "cal", "wedge_edge"};
     os << "proposal " << kinds[static_cast<std::size_t>(kind)] << " k=" << curvature << " L=" << length
-       << " turn=" << turn << " fraction=" << fraction << " map shape " << static_cast<int>(map.shape) << " base "
-       << map.base << " cells " << map.cells.size();
+       << " turn=" << turn << " fraction=" << fraction << " extra=" << extra << " wedge " << (upper ? "upper" : "lower")
+       << " beyond=" << beyond << " map shape " << static_cast<int>(map.shape) << " base " << map.base << " cells "
+       << map.cells.size();
+    if (map.any_shape) {
+      os << " " << map.rows << "x" << map.cols << " cell " << map.cell_m << " at (" << map.at_x << ", " << map.at_y
+         << ")";
+    }
   }
 };
 
@@ -864,8 +1011,10 @@ struct Sample final : EventCmd {
   enum class Kind : std::uint8_t {
     nominal, tilt, north, suspension, suspension_at_limit, drive_current, steer_current, current_at_limit,
     motor_bit, contact, attitude_invalid, attitude_nonunit, zero_quaternion, nonfinite_field, pose_invalid,
-    pose_nonfinite, combined,
+    pose_nonfinite, combined, tilt_at_limit, north_at_limit, progress,
   } kind = Kind::nominal;
+  double fraction = 0.5;  // progress: how far along the running primitive the estimate is
+  double tiny = 0.0;      // *_at_limit: how far past the limit
   double magnitude = 0.0, dx = 0.0, dy = 0.0, dh = 0.0, special = kNaN;
   int index = 0;
   std::vector<Kind> together;  // combined: several breaches in one sample
@@ -875,7 +1024,10 @@ struct Sample final : EventCmd {
         {{60, Kind::nominal}, {2, Kind::tilt}, {2, Kind::north}, {2, Kind::suspension}, {1, Kind::suspension_at_limit},
          {1, Kind::drive_current}, {1, Kind::steer_current}, {1, Kind::current_at_limit}, {1, Kind::motor_bit},
          {1, Kind::contact}, {1, Kind::attitude_invalid}, {1, Kind::attitude_nonunit}, {1, Kind::zero_quaternion},
-         {2, Kind::nonfinite_field}, {1, Kind::pose_invalid}, {1, Kind::pose_nonfinite}, {4, Kind::combined}});
+         {2, Kind::nonfinite_field}, {1, Kind::pose_invalid}, {1, Kind::pose_nonfinite}, {4, Kind::combined},
+         {2, Kind::tilt_at_limit}, {2, Kind::north_at_limit}, {20, Kind::progress}});
+    fraction = *gen::weightedOneOf<double>({{3, uniform(0.0, 1.1)}, {1, one_of<double>({0.0, 0.5, 1.0})}});
+    tiny = *one_of<double>({-1e-9, 0.0, 1e-9, -1e-15, 1e-15});
     if (kind == Kind::combined) {
       together = *gen::container<std::vector<Kind>>(
           *gen::inRange<std::size_t>(2, 5),
@@ -893,6 +1045,12 @@ struct Sample final : EventCmd {
   Event build(const PropModel& m) const override {
     const Pose2 p0 = pose_or_origin(m.ref);
     SensorSample x = nominal_sample(Pose2{p0.x_m + dx, p0.y_m + dy, p0.heading_rad + dh});
+    if (kind == Kind::progress && m.ref.mode == model::Mode::moving && m.ref.primitive.kind == PrimitiveKind::arc) {
+      // The estimate moves along the running arc (the rest is then shorter), now and then off it.
+      const Primitive& p = m.ref.primitive;
+      x.pose = along(m.ref.start_pose, p.curvature_per_m, fraction * p.length_m);
+      if (index % 4 == 0) x.pose = Pose2{x.pose.x_m + dx, x.pose.y_m + dy, x.pose.heading_rad + dh};
+    }
     if (kind == Kind::combined) {
       for (const Kind k : together) breach(x, k, m.ref.limits);
     } else {
@@ -912,6 +1070,15 @@ struct Sample final : EventCmd {
         break;
       }
       case Kind::north: x.q_SB = pitched(-magnitude); break;
+      case Kind::tilt_at_limit: {  // rolled or pitched to the limit, ± a hair
+        const double limit = std::acos(std::clamp(l.cos_tilt_limit, -1.0, 1.0)) + tiny;
+        x.q_SB = index % 2 == 0 ? rolled(limit) : pitched(-limit);
+        break;
+      }
+      case Kind::north_at_limit:  // pitched to the northerly minimum, ± a hair
+        x.q_SB = pitched(std::asin(std::clamp(l.sin_north_min, -1.0, 1.0)) + tiny);
+        break;
+      case Kind::progress: break;
       case Kind::suspension:
       case Kind::suspension_at_limit: {
         const double limit = u % 3 == 0 ? l.rocker_limit_rad : l.bogie_limit_rad;
@@ -956,7 +1123,7 @@ struct Sample final : EventCmd {
     }
   }
   void show(std::ostream& os) const override {
-    os << "sample kind " << static_cast<int>(kind);
+    os << "sample kind " << static_cast<int>(kind) << " fraction " << fraction << " tiny " << tiny;
     for (const Kind k : together) os << '+' << static_cast<int>(k);
     os << " magnitude " << magnitude << " index " << index << " special " << special << " move (" << dx << ", "
        << dy << ", " << dh << ")";
@@ -1172,7 +1339,10 @@ void print_coverage(std::ostream& os) {
   os << "coverage: " << g_coverage.events << " events, " << g_coverage.admits << " admissions, "
      << g_coverage.completions << " completions; under a running command the clock wrapped "
      << g_coverage.wraps_while_active << " times and midnight passed " << g_coverage.midnights_while_active
-     << " times\n  modes after a step:";
+     << " times\n  realtime keep-outs while moving: " << g_coverage.keepout_stops << " stopped the primitive, "
+     << g_coverage.keepout_runs_on << " let it run on; TURN_TO_A_ROCK turns within 1e-9 rad of a wedge edge: "
+     << g_coverage.wedge_edge_admits << " admitted, " << g_coverage.wedge_edge_vetoes
+     << " refused; proposals on odd-shaped maps: " << g_coverage.odd_shaped_maps << "\n  modes after a step:";
   for (std::size_t i = 0; i < kModeCount; ++i) os << ' ' << name(static_cast<ModeId>(i)) << '=' << g_coverage.modes[i];
   os << "\n  faults raised:";
   for (std::size_t i = 0; i < kFaultTypeCount; ++i) os << ' ' << name(static_cast<FaultType>(i)) << '=' << g_coverage.faults[i];
@@ -1217,6 +1387,11 @@ TEST(KernelStateProperty, GeneratorsReachEveryFaultTypeAndVetoReason) {
   }
   EXPECT_GT(g_coverage.wraps_while_active, 0U) << "the mission clock never wrapped under a running command";
   EXPECT_GT(g_coverage.midnights_while_active, 0U) << "midnight never passed under a running command";
+  EXPECT_GT(g_coverage.keepout_stops, 0U) << "no zone uplinked on the rest of a running primitive";
+  EXPECT_GT(g_coverage.keepout_runs_on, 0U) << "no zone uplinked beside a running primitive";
+  EXPECT_GT(g_coverage.wedge_edge_admits, 0U) << "no TURN_TO_A_ROCK turn reached a wedge edge";
+  EXPECT_GT(g_coverage.wedge_edge_vetoes, 0U) << "no TURN_TO_A_ROCK turn just past a wedge edge";
+  EXPECT_GT(g_coverage.odd_shaped_maps, 0U) << "no proposal on a map with rows != cols";
 }
 
 // ---- resolved deviations -------------------------------------------------------------------

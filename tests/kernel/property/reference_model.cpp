@@ -237,7 +237,27 @@ void ReferenceModel::admit(Expected& e, Stamp at, const Primitive& p) {
   primitive = p;
   step_started_ms = at.t_ms;
   step_timeout_ms = timeout;
+  start_pose = pose_known ? pose : Pose2{};
   mode = Mode::moving;
+}
+
+// gate.hpp, remaining_primitive / KRN-GAT-005: the rest of the running primitive is the primitive
+// from the latest pose, an arc shortened by the straight-line distance the estimate has moved
+// since admission (never below zero), direction and curvature kept; a turn in place is its own
+// rest. Does zone `z` meet it, with the admission gate's disc? STEER and CAL_STEERING are not
+// keep-out gated, at admission or after.
+bool ReferenceModel::zone_meets_rest(const Keepout& z) const noexcept {
+  if (primitive.kind != PrimitiveKind::arc && primitive.kind != PrimitiveKind::turn_in_place) return false;
+  Primitive rest = primitive;
+  if (rest.kind == PrimitiveKind::arc) {
+    const double dx = pose.x_m - start_pose.x_m;
+    const double dy = pose.y_m - start_pose.y_m;
+    const double left = std::fabs(primitive.length_m) - std::sqrt(dx * dx + dy * dy);
+    rest.length_m = std::copysign(left > 0.0 ? left : 0.0, primitive.length_m);
+  }
+  std::array<Keepout, kMaxKeepouts> one{};
+  one[0] = z;
+  return check_keepouts(swept_path(pose, rest), one, 1, limits) != GateResult::clear;
 }
 
 // ---- fault detectors --------------------------------------------------------------------------
@@ -486,10 +506,18 @@ Expected ReferenceModel::start_motion(Stamp at, const GroundCommand& c) {
 
 Expected ReferenceModel::on_command(Stamp at, const GroundCommand& c) {
   const CommandBody& b = c.body;
-  // Keep-out zones may be edited in every mode.
+  // Keep-out zones may be edited in every mode. A valid zone uplinked while a primitive runs
+  // that meets the rest of it ends the command with NO_PATH, the motors stopped (a Motion error
+  // due in the same step outranks it); the zone is then stored, or refused when the table is
+  // full (KRN-GAT-005).
   if (const auto* k = std::get_if<KeepoutAddCmd>(&b)) {
     Expected e;
     const Keepout& z = k->zone;
+    const bool valid = fin(z.x_m) && fin(z.y_m) && fin(z.radius_m) && z.radius_m > 0.0 && z.radius_m <= 1000.0;
+    if (valid && mode == Mode::moving && zone_meets_rest(z)) {
+      const std::uint32_t due = resource_fault_bits() | timing_fault_bits(at, true);
+      end_command(e, *most_urgent(due | bit(FaultType::NO_PATH)));
+    }
     if (!fin(z.x_m) || !fin(z.y_m) || !fin(z.radius_m)) {
       refuse(e, c.id, VetoReason::nonfinite);
     } else if (!(z.radius_m > 0.0 && z.radius_m <= 1000.0)) {

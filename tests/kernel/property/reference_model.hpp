@@ -9,7 +9,8 @@
 // and re-implements the rest, Table 1's classes and the reporting priority included: the mode logic, the check order, BUSY, the
 // latch, STOP preemption, completions, the bound checks (envelope, currents, suspension), the time
 // predicates (modular timeouts, the TOD window across midnight), Visodom counting, stepped arcs,
-// the guarded NO_PATH, the step-timeout formula.
+// the guarded NO_PATH, the step-timeout formula, the rest of a running primitive against a zone
+// uplinked while it runs.
 //
 // Each `on_*` call advances the model by one event and returns what the kernel must do in that
 // step (`Expected`): the next mode, the completions, the vetoes, the fault raised, whether the
@@ -111,6 +112,7 @@ struct ReferenceModel {
   Primitive primitive{};
   TicksMs step_started_ms = 0;
   std::uint32_t step_timeout_ms = 0;
+  Pose2 start_pose{};  // the pose at its admission
 
   // ---- shared by every mode
   bool arb_granted = false;
@@ -141,6 +143,8 @@ struct ReferenceModel {
 
   // The step timeout of a grant for `p` (before any command-timeout cap).
   std::uint32_t step_timeout_for(const Primitive& p) const noexcept;
+  // Moving: does zone `z` meet the rest of the running primitive (KRN-GAT-005)?
+  bool zone_meets_rest(const Keepout& z) const noexcept;
 
  private:
   Expected start_motion(Stamp at, const GroundCommand& c);

@@ -1,5 +1,7 @@
 // The predictive footprint gate on hand-made cases with known answers. The random differential
-// test against FCL is in tests/kernel/fcl/. [KRN-GAT-001..004]
+// test against FCL is in tests/kernel/fcl/.
+// [KRN-GAT-001 keep-outs, KRN-GAT-002 goodness cells, KRN-GAT-003 unknown and off-map cells,
+//  KRN-GAT-004 malformed snapshots, every legal map shape]
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,6 +126,54 @@ TEST(Gate, MalformedMapsAreRejected) {
   EXPECT_EQ(check_goodness(path, m, true, l), GateResult::bad_map);
   m.cell_m = kMapMinCell_m;
   EXPECT_NE(check_goodness(path, m, true, l), GateResult::bad_map);
+}
+
+// Every legal snapshot shape — rows and cols independently 1 … 64 — with the rover at the map's
+// centre and straight paths toward each of the four edges: one that leaves the map (unknown
+// terrain where the mode requires known terrain, clear where not), one that stops 0.3 m short
+// of the edge (clear), and a bad cell on the edge the path reaches (goodness, which outranks
+// unknown). A gate that mixed up rows (y) and columns (x) passes every square map.
+TEST(Gate, EveryLegalMapShapeTowardEveryEdge) {
+  const Limits l = defaults();
+  constexpr double kCell = 0.2;
+  std::size_t checks = 0;
+  for (std::uint16_t rows = 1; rows <= kMapMaxSide; ++rows) {
+    for (std::uint16_t cols = 1; cols <= kMapMaxSide; ++cols) {
+      GoodnessMap m = uniform_map(255, 0.0, 0.0, cols, rows, kCell);
+      const double w = cols * kCell;
+      const double h = rows * kCell;
+      const Pose2 centre{w / 2.0, h / 2.0, 0.0};
+      struct Edge {
+        double heading, to_edge, across;  // across: half the map's extent across the path
+        std::size_t row, col;             // the edge cell on the path
+      };
+      const std::size_t rc = rows / 2U;
+      const std::size_t cc = cols / 2U;
+      const std::array<Edge, 4> edges = {{{0.0, w / 2.0, h / 2.0, rc, cols - 1U},
+                                          {M_PI, w / 2.0, h / 2.0, rc, 0U},
+                                          {M_PI / 2.0, h / 2.0, w / 2.0, rows - 1U, cc},
+                                          {-M_PI / 2.0, h / 2.0, w / 2.0, 0U, cc}}};
+      for (const Edge& e : edges) {
+        SCOPED_TRACE(::testing::Message() << rows << " x " << cols << " heading " << e.heading);
+        const Pose2 from{centre.x_m, centre.y_m, e.heading};
+        const SweptPath out = swept_path(from, Primitive::arc(0.0, e.to_edge + 0.15));
+        ASSERT_EQ(check_goodness(out, m, true, l), GateResult::unknown_terrain);
+        ASSERT_EQ(check_goodness(out, m, false, l), GateResult::clear);
+        // Clear only with room on every side: the gate counts a cell as touched within half a
+        // cell diagonal (0.14 m) of the path, so a path closer than that to any edge leaves.
+        if (e.to_edge > 0.45 && e.across >= 0.2) {
+          const SweptPath in = swept_path(from, Primitive::arc(0.0, e.to_edge - 0.3));
+          ASSERT_EQ(check_goodness(in, m, true, l), GateResult::clear);
+        }
+        GoodnessMap bad = m;
+        bad.set(e.row, e.col, 0);
+        ASSERT_EQ(check_goodness(out, bad, true, l), GateResult::goodness);
+        ASSERT_EQ(check_goodness(out, bad, false, l), GateResult::goodness);
+        checks += 5;
+      }
+    }
+  }
+  EXPECT_GT(checks, 4096U * 4U * 4U);
 }
 
 TEST(Gate, NearlyStraightArcUsesAWidenedChord) {

@@ -1,5 +1,9 @@
 // The numeric guards in their flight instantiation: boundaries, NaN, wrap.
-// [KRN-ADM-002, KRN-REA-002, KRN-LIM-002, KRN-LIM-003, KRN-LIM-007]
+// [KRN-ADM-002, KRN-REA-001, KRN-REA-002, KRN-REA-003, KRN-LIM-002, KRN-LIM-003, KRN-LIM-007]
+//
+// The guards are header templates, so a check compiled once cannot see a seeded mutant of
+// guards.hpp: tests/mutation builds this file once more per guard mutant
+// (kernel_guards_test_m<k>) and runs it as the unit layer of that mutant.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,6 +38,18 @@ TEST(Guards, TiltAroundTheLimit) {
   EXPECT_TRUE(tilt(Quaternion{2.0 * std::cos(h / 2), 0.0, 0.0, 2.0 * std::sin(h / 2)}, 1.0));
 }
 
+// A tilt exactly at the limit is within it (KRN-REA-003: a limit is inclusive). Exact
+// boundaries in binary64: a level attitude with a 0° limit (cos = 1: R33·n = n exactly), and a
+// 90° roll with cos_limit = 0 (R33·n = 0 = 0·n), for unit and non-unit quaternions.
+TEST(Guards, TiltExactlyAtTheLimitIsWithinIt) {
+  EXPECT_TRUE(tilt_ok<Concrete>(1.0, 0.0, 0.0, 0.0, 1.0));
+  EXPECT_TRUE(tilt_ok<Concrete>(2.0, 0.0, 0.0, 0.0, 1.0));
+  EXPECT_TRUE(tilt_ok<Concrete>(0.5, 0.5, 0.5, 0.5, 0.0));  // w²-x²-y²+z² = 0
+  EXPECT_FALSE(tilt_ok<Concrete>(0.5, 0.5, 0.5, 0.5, std::nextafter(0.0, 1.0)));
+  EXPECT_TRUE(north_ok<Concrete>(1.0, 0.0, 0.0, 0.0, 0.0));  // R13 = 0 at a 0° minimum
+  EXPECT_FALSE(north_ok<Concrete>(1.0, 0.0, 0.0, 0.0, std::nextafter(0.0, 1.0)));
+}
+
 TEST(Guards, TiltIsFalseOnNaNAndInfinity) {
   EXPECT_FALSE(tilt(Quaternion{kNaN, 0.0, 0.0, 0.0}, 30.0));
   EXPECT_FALSE(tilt(Quaternion{1.0, kNaN, 0.0, 0.0}, 30.0));
@@ -58,6 +74,10 @@ TEST(Guards, SuspensionAndCurrent) {
   EXPECT_FALSE(suspension_ok<Concrete>(0.0, -0.21, 0.0, 0.2, 0.2));
   EXPECT_FALSE(suspension_ok<Concrete>(0.0, 0.0, kNaN, 0.2, 0.2));
   EXPECT_TRUE(current_ok<Concrete>(-2.9, 3.0));
+  EXPECT_TRUE(current_ok<Concrete>(3.0, 3.0));  // at the limit: within it
+  EXPECT_TRUE(current_ok<Concrete>(-3.0, 3.0));
+  EXPECT_FALSE(current_ok<Concrete>(std::nextafter(3.0, 4.0), 3.0));
+  EXPECT_TRUE(suspension_ok<Concrete>(0.2, -0.2, 0.2, 0.2, 0.2));
   EXPECT_FALSE(current_ok<Concrete>(3.01, 3.0));
   EXPECT_FALSE(current_ok<Concrete>(kNaN, 3.0));
   EXPECT_FALSE(current_ok<Concrete>(-kInf, 3.0));

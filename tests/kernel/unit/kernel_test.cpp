@@ -1,8 +1,10 @@
 // The kernel's transition rules, one behaviour at a time: a test per Table 1 fault type
 // (provoke it; check type, class, motor stop, completion, latch), then admission, vetoes,
 // STOP preemption, BUSY, the latch, stepped and goal commands.
-// [KRN-ADM-001, KRN-ADM-002, KRN-ADM-003, KRN-LIM-001..007, KRN-REA-001, KRN-REA-002,
-//  KRN-FLT-001, KRN-FLT-003, KRN-FLT-004, KRN-STP-001, KRN-CMP-001, KRN-GAT-003, KRN-PAR-002,
+// [KRN-ADM-001, KRN-ADM-002, KRN-ADM-003, KRN-ADM-004, KRN-ADM-005, KRN-ADM-006, KRN-ADM-007,
+//  KRN-LIM-001, KRN-LIM-002, KRN-LIM-003, KRN-LIM-004, KRN-LIM-005, KRN-LIM-006, KRN-LIM-007,
+//  KRN-LIM-008, KRN-REA-001, KRN-REA-002, KRN-FLT-001, KRN-FLT-003, KRN-FLT-004, KRN-FLT-005,
+//  KRN-STP-001, KRN-CMP-001, KRN-CMP-002, KRN-GAT-001, KRN-GAT-003, KRN-GAT-007, KRN-PAR-002,
 //  KRN-RES-002]
 #include <gtest/gtest.h>
 

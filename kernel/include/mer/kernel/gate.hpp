@@ -15,7 +15,14 @@
 // obstacle. Floating-point error is absorbed by a relative slack (kGateSlack) on every distance
 // test, and arcs of very large radius are tested against their chord widened by the sagitta.
 //
-//   GateVerdict v = check_keepouts(X_SR, p, zones, n_zones, limits);
+// While a primitive runs, a zone uplinked then is checked against the *rest* of it: the
+// primitive the kernel admitted at X_start, shortened by the distance the pose estimate has
+// moved since, swept from the latest estimate X_now (`remaining_primitive`, KRN-GAT-005).
+//
+//   const SweptPath path = swept_path(X_SR, p);
+//   GateResult g = check_keepouts(path, zones, zone_count, limits);   // clear or keepout
+//   g = check_goodness(path, map, /*require_known=*/true, limits);    // in terrain modes
+//   bool stop = keepout_reached(swept_path(X_now, remaining_primitive(p, X_start, X_now)), z, limits);
 #pragma once
 
 #include <array>
@@ -40,10 +47,10 @@ struct GoodnessMap {
   std::array<std::uint64_t, kMapMaxSide> known_rows{};      // bit col of word row: cell known
   std::array<std::uint8_t, kMapMaxSide * kMapMaxSide> goodness{};  // [row * kMapMaxSide + col]
 
-  bool known(std::size_t row, std::size_t col) const noexcept {
+  [[nodiscard]] bool known(std::size_t row, std::size_t col) const noexcept {
     return ((known_rows[row] >> col) & 1U) != 0U;
   }
-  std::uint8_t at(std::size_t row, std::size_t col) const noexcept {
+  [[nodiscard]] std::uint8_t at(std::size_t row, std::size_t col) const noexcept {
     return goodness[row * kMapMaxSide + col];
   }
   void set(std::size_t row, std::size_t col, std::uint8_t g) noexcept {
@@ -70,27 +77,44 @@ struct SweptPath {
 
 // Closed-form path of the rover centre for `p` started at `X_SR`.
 // Precondition: every number finite (the kernel checks before calling).
-SweptPath swept_path(const Pose2& X_SR, const Primitive& p) noexcept;
+[[nodiscard]] SweptPath swept_path(const Pose2& X_SR, const Primitive& p) noexcept;
 
 // Lower bound on the distance from (qx, qy) to the path: conservative by construction (never
 // larger than the true distance, up to the slack the tests below add).
-double distance_lower_bound(const SweptPath& path, double qx, double qy) noexcept;
+[[nodiscard]] double distance_lower_bound(const SweptPath& path, double qx, double qy) noexcept;
 
 // Relative slack added to every threshold (absorbs rounding in the closed forms above).
 inline constexpr double kGateSlack = 1e-9;
 
-GateResult check_keepouts(const SweptPath& path, const std::array<Keepout, kMaxKeepouts>& zones,
-                          std::size_t zone_count, const Limits& limits) noexcept;
+// True when the rover disc swept along `path` comes within the margin of zone `z`:
+// dist(path, centre of z) ≤ rover_disc_radius_m + z.radius_m + keepout_margin_m (with slack).
+[[nodiscard]] bool keepout_reached(const SweptPath& path, const Keepout& z,
+                                   const Limits& limits) noexcept;
+
+// `keepout` when the path reaches any of the first `zone_count` zones, else `clear`.
+[[nodiscard]] GateResult check_keepouts(const SweptPath& path,
+                                        const std::array<Keepout, kMaxKeepouts>& zones,
+                                        std::size_t zone_count, const Limits& limits) noexcept;
+
+// The rest of primitive `p`, admitted with the rover at X_start, now that the pose estimate is
+// X_now (both finite). An arc keeps its curvature and direction; its length shrinks by the
+// straight-line distance |X_now − X_start| (never below zero). That distance is never longer
+// than the path the estimate has travelled, so the rest is never shorter than what DRIVE still
+// drives — assuming the estimate moves no faster than the wheels (SAPP's dead reckoning; visual
+// odometry corrects it only between primitives). A turn in place, a steer or a calibration
+// keeps its centre: its rest is `p` itself. Sweep the rest from X_now.
+[[nodiscard]] Primitive remaining_primitive(const Primitive& p, const Pose2& X_start,
+                                            const Pose2& X_now) noexcept;
 
 // `require_known`: unknown cells and leaving the map veto.
-GateResult check_goodness(const SweptPath& path, const GoodnessMap& map, bool require_known,
-                          const Limits& limits) noexcept;
+[[nodiscard]] GateResult check_goodness(const SweptPath& path, const GoodnessMap& map,
+                                        bool require_known, const Limits& limits) noexcept;
 
 // Smallest cell a snapshot may have. Below ~5.6e-309 m, 1 / cell overflows to infinity and the
 // cell-index arithmetic of check_goodness yields NaN (then an out-of-range index).
 inline constexpr double kMapMinCell_m = 1e-3;
 
 // True when the map header is usable: finite origin, 1 mm ≤ cell ≤ 10 m, 1 ≤ rows/cols ≤ 64.
-bool map_well_formed(const GoodnessMap& map) noexcept;
+[[nodiscard]] bool map_well_formed(const GoodnessMap& map) noexcept;
 
 }  // namespace mer::kernel

@@ -27,19 +27,19 @@ struct Concrete {
   using Real = double;
   using Word = std::uint32_t;
   using Bool = bool;
-  static Real lit(double v) noexcept { return v; }
-  static Word word(std::uint32_t v) noexcept { return v; }
-  static Real abs(Real v) noexcept { return std::fabs(v); }
-  static Bool uge(Word a, Word b) noexcept { return a >= b; }
-  static Bool ult(Word a, Word b) noexcept { return a < b; }
-  static Bool ule(Word a, Word b) noexcept { return a <= b; }
-  static Bool ite(Bool c, Bool a, Bool b) noexcept { return c ? a : b; }
-  static Word sub(Word a, Word b) noexcept { return static_cast<Word>(a - b); }
+  [[nodiscard]] static Real lit(double v) noexcept { return v; }
+  [[nodiscard]] static Word word(std::uint32_t v) noexcept { return v; }
+  [[nodiscard]] static Real abs(Real v) noexcept { return std::fabs(v); }
+  [[nodiscard]] static Bool uge(Word a, Word b) noexcept { return a >= b; }
+  [[nodiscard]] static Bool ult(Word a, Word b) noexcept { return a < b; }
+  [[nodiscard]] static Bool ule(Word a, Word b) noexcept { return a <= b; }
+  [[nodiscard]] static Bool ite(Bool c, Bool a, Bool b) noexcept { return c ? a : b; }
+  [[nodiscard]] static Word sub(Word a, Word b) noexcept { return static_cast<Word>(a - b); }
 };
 
 // A finite double: x - x is 0 for finite x and NaN for ±inf and NaN.
 template <class D>
-typename D::Bool finite(typename D::Real x) {
+[[nodiscard]] typename D::Bool finite(typename D::Real x) {
   // x - x is 0 for finite x and NaN for ±inf and NaN: the branch-free finiteness test that also
   // works for z3::expr. NOLINTNEXTLINE(misc-redundant-expression): deliberate, see above.
   return (x - x) == D::lit(0.0);
@@ -55,19 +55,21 @@ typename D::Bool finite(typename D::Real x) {
 // the inequality trivially (∞ ≥ c·∞, 0 ≥ c·0).
 
 template <class D>
-typename D::Bool attitude_trusted(typename D::Real w, typename D::Real x, typename D::Real y,
+[[nodiscard]] typename D::Bool attitude_trusted(typename D::Real w, typename D::Real x, typename D::Real y,
                                   typename D::Real z, typename D::Real norm_tol) {
   const typename D::Real n = w * w + x * x + y * y + z * z;
   return D::abs(n - D::lit(1.0)) <= norm_tol;
 }
 
 template <class D>
-typename D::Bool tilt_ok(typename D::Real w, typename D::Real x, typename D::Real y,
+[[nodiscard]] typename D::Bool tilt_ok(typename D::Real w, typename D::Real x, typename D::Real y,
                          typename D::Real z, typename D::Real cos_limit) {
   const typename D::Real n = w * w + x * x + y * y + z * z;
   const typename D::Real r33n = w * w - x * x - y * y + z * z;
 #if MER_MUTANT(1)  // mutant 1: the naive guard — NaN and ∞ slip through
   return !(r33n < cos_limit * n);
+#elif MER_MUTANT(22)  // mutant 22: a tilt exactly at the limit counts as beyond it
+  return finite<D>(n) && (n > D::lit(0.0)) && (r33n > cos_limit * n);
 #else
   return finite<D>(n) && (n > D::lit(0.0)) && (r33n >= cos_limit * n);
 #endif
@@ -76,7 +78,7 @@ typename D::Bool tilt_ok(typename D::Real w, typename D::Real x, typename D::Rea
 // North component (site +x) of the body z axis, times n: R13·n = 2(xz + wy). Northerly tilt
 // ok ⇔ asin(R13) >= min ⇔ R13 >= sin(min).
 template <class D>
-typename D::Bool north_ok(typename D::Real w, typename D::Real x, typename D::Real y,
+[[nodiscard]] typename D::Bool north_ok(typename D::Real w, typename D::Real x, typename D::Real y,
                           typename D::Real z, typename D::Real sin_min) {
   const typename D::Real n = w * w + x * x + y * y + z * z;
   const typename D::Real r13n = D::lit(2.0) * (x * z + w * y);
@@ -86,7 +88,7 @@ typename D::Bool north_ok(typename D::Real w, typename D::Real x, typename D::Re
 // ---- suspension and motors ------------------------------------------------------------------
 
 template <class D>
-typename D::Bool suspension_ok(typename D::Real rocker, typename D::Real bogie_left,
+[[nodiscard]] typename D::Bool suspension_ok(typename D::Real rocker, typename D::Real bogie_left,
                                typename D::Real bogie_right, typename D::Real rocker_limit,
                                typename D::Real bogie_limit) {
   return (D::abs(rocker) <= rocker_limit) && (D::abs(bogie_left) <= bogie_limit) &&
@@ -94,7 +96,7 @@ typename D::Bool suspension_ok(typename D::Real rocker, typename D::Real bogie_l
 }
 
 template <class D>
-typename D::Bool current_ok(typename D::Real current, typename D::Real limit) {
+[[nodiscard]] typename D::Bool current_ok(typename D::Real current, typename D::Real limit) {
   return D::abs(current) <= limit;
 }
 
@@ -104,7 +106,7 @@ typename D::Bool current_ok(typename D::Real current, typename D::Real limit) {
 // A clock that steps backwards yields a huge elapsed value and so times out: the safe side.
 
 template <class D>
-typename D::Bool timed_out(typename D::Word now, typename D::Word start, typename D::Word timeout) {
+[[nodiscard]] typename D::Bool timed_out(typename D::Word now, typename D::Word start, typename D::Word timeout) {
 #if MER_MUTANT(5)  // mutant 5: off by one — times out one millisecond late
   return D::ult(timeout, D::sub(now, start));
 #else
@@ -115,7 +117,7 @@ typename D::Bool timed_out(typename D::Word now, typename D::Word start, typenam
 // Time-of-day window [start, limit) that may cross local midnight; all values in [0, sol).
 // start == limit is an empty window (the limit is reached at once).
 template <class D>
-typename D::Bool tod_in_window(typename D::Word now, typename D::Word start,
+[[nodiscard]] typename D::Bool tod_in_window(typename D::Word now, typename D::Word start,
                                typename D::Word limit) {
   const typename D::Bool same_sol = D::ule(start, limit);
   const typename D::Bool in_same = D::ule(start, now) && D::ult(now, limit);
@@ -132,13 +134,13 @@ typename D::Bool tod_in_window(typename D::Word now, typename D::Word start,
 // ---- primitive envelope ---------------------------------------------------------------------
 
 template <class D>
-typename D::Bool arc_in_envelope(typename D::Real curvature, typename D::Real length,
+[[nodiscard]] typename D::Bool arc_in_envelope(typename D::Real curvature, typename D::Real length,
                                  typename D::Real max_curvature, typename D::Real max_length) {
   return (D::abs(curvature) <= max_curvature) && (D::abs(length) <= max_length);
 }
 
 template <class D>
-typename D::Bool turn_in_envelope(typename D::Real turn, typename D::Real max_turn) {
+[[nodiscard]] typename D::Bool turn_in_envelope(typename D::Real turn, typename D::Real max_turn) {
   return D::abs(turn) <= max_turn;
 }
 

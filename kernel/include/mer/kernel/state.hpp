@@ -6,7 +6,8 @@
 //   Latched     a Motion error stands; nothing moves until CLEAR_MOTION_ERROR
 //   Stationary  a mobility command is active, the rover is still (imaging, thinking, awaiting a
 //               proposal); the command's data lives only here and in Moving
-//   Moving      an admitted primitive is executing under its step timeout
+//   Moving      an admitted primitive is executing under its step timeout, from the pose it was
+//               admitted at (the rest of it is checked against keep-outs uplinked meanwhile)
 // So "moving while latched" or "a primitive without a command" cannot even be written.
 #pragma once
 
@@ -26,7 +27,7 @@ enum class CommandKind : std::uint8_t {
 };
 
 // Goal commands end on the platform's goal_reached; directed ones when their primitive is done.
-constexpr bool is_goal(CommandKind k) noexcept {
+[[nodiscard]] constexpr bool is_goal(CommandKind k) noexcept {
   switch (k) {
     case CommandKind::go_to_waypoint:
     case CommandKind::turn_to_rock: return true;
@@ -68,6 +69,7 @@ struct Moving {
   Primitive primitive;
   TicksMs step_started_ms = 0;
   std::uint32_t step_timeout_ms = 0;
+  Pose2 start_pose{};  // the pose estimate at admission (arcs and turns always have one)
 };
 
 using Mode = std::variant<Idle, Latched, Stationary, Moving>;
@@ -75,7 +77,7 @@ inline constexpr std::size_t kModeCount = std::variant_size_v<Mode>;
 
 enum class ModeId : std::uint8_t { idle, latched, stationary, moving };
 
-constexpr std::string_view name(ModeId m) noexcept {
+[[nodiscard]] constexpr std::string_view name(ModeId m) noexcept {
   switch (m) {
     case ModeId::idle: return "idle";
     case ModeId::latched: return "latched";
@@ -85,7 +87,7 @@ constexpr std::string_view name(ModeId m) noexcept {
   return "?";
 }
 
-inline ModeId mode_id(const Mode& m) noexcept { return static_cast<ModeId>(m.index()); }
+[[nodiscard]] inline ModeId mode_id(const Mode& m) noexcept { return static_cast<ModeId>(m.index()); }
 
 // Starts all false: nothing is granted until the platform says so.
 struct Resources {
@@ -107,6 +109,6 @@ struct KernelState {
 };
 
 // The initial state for a parameter set; empty when a parameter is outside its range.
-std::optional<KernelState> initial_state(const KernelParams& params) noexcept;
+[[nodiscard]] std::optional<KernelState> initial_state(const KernelParams& params) noexcept;
 
 }  // namespace mer::kernel
