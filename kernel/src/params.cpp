@@ -146,7 +146,7 @@ ParamCheck make_limits(const KernelParams& params) noexcept {
   l.max_turn_rad = deg_to_rad(params.max_turn_deg);
   l.max_steer_rad = deg_to_rad(params.max_steer_deg);
   l.nominal_speed_mps = params.nominal_speed_mps;
-  l.nominal_turn_rate_rps = deg_to_rad(params.nominal_turn_rate_dps);
+  l.nominal_turn_rate_rad_per_s = deg_to_rad(params.nominal_turn_rate_dps);
   l.steer_time_ms = static_cast<std::uint32_t>(params.steer_time_s * 1000.0);
   l.step_timeout_factor = params.step_timeout_factor;
   l.step_timeout_margin_ms = static_cast<std::uint32_t>(params.step_timeout_margin_s * 1000.0);

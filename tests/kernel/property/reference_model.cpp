@@ -195,7 +195,7 @@ std::uint32_t ReferenceModel::step_timeout_for(const Primitive& p) const noexcep
   switch (p.kind) {
     case PrimitiveKind::arc: expected_s = steer_s + std::fabs(p.length_m) / limits.nominal_speed_mps; break;
     case PrimitiveKind::turn_in_place:
-      expected_s = steer_s + std::fabs(p.turn_rad) / limits.nominal_turn_rate_rps;
+      expected_s = steer_s + std::fabs(p.turn_rad) / limits.nominal_turn_rate_rad_per_s;
       break;
     case PrimitiveKind::steer: expected_s = steer_s; break;
     case PrimitiveKind::cal_steering: expected_s = 4.0 * steer_s; break;

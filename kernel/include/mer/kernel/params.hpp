@@ -105,7 +105,7 @@ struct Limits {
   double max_turn_rad;
   double max_steer_rad;
   double nominal_speed_mps;
-  double nominal_turn_rate_rps;
+  double nominal_turn_rate_rad_per_s;
   std::uint32_t steer_time_ms;
   double step_timeout_factor;
   std::uint32_t step_timeout_margin_ms;
