@@ -37,15 +37,15 @@ std::string sol(const std::string& faults) {
 
 TEST(Imaging, EveryStepsPairGoesBackToThePool) {
   const RunRecord r = run_text(sol("[]"));
-  ASSERT_EQ(r.commands.at(0).outcome, "success") << r.commands.at(0).fault.value_or("");
+  ASSERT_EQ(r.commands.at(0).outcome, CommandOutcome::success);
   EXPECT_GE(r.drive.steps, 7U);  // 7 m in steps of at most 1 m, a pair before each
   EXPECT_TRUE(r.kernel.faults.empty());
 }
 
 TEST(Imaging, ACameraThatStopsAnsweringIsAnImgMotionError) {
   const RunRecord r = run_text(sol("[{at_step: 3, kind: camera_fail, target: navcam}]"));
-  EXPECT_EQ(r.commands.at(0).outcome, "motion_error");
-  EXPECT_EQ(r.commands.at(0).fault.value_or(""), "IMG");
+  EXPECT_EQ(r.commands.at(0).outcome, CommandOutcome::motion_error);
+  EXPECT_EQ(r.commands.at(0).fault, kernel::FaultType::IMG);
   EXPECT_EQ(r.drive.steps, 3U);  // the pair before the 4th step could not be grabbed
 }
 

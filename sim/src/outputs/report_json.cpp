@@ -195,6 +195,20 @@ Open open_container(const Json& v, std::size_t depth, bool one_line, std::string
   return o;
 }
 
+// What precedes the container's next member: the separator, the line break or space, the key.
+void open_member(const Open& o, const std::string& key, std::string& out) {
+  if (o.next != 0) out += ',';
+  if (o.one_line) {
+    if (o.next != 0) out += ' ';
+  } else {
+    newline(o.depth + 1, out);
+  }
+  if (o.object) {
+    out += json_escape(key);
+    out += ": ";
+  }
+}
+
 // Objects: one member a line; arrays: one element a line, each element (and everything in a
 // one-line container) on one line with ", " between members. Iterative: an explicit stack of the
 // open containers.
@@ -213,17 +227,9 @@ void print(const Json& root, std::string& out) {
       stack.pop_back();
       continue;
     }
-    if (top.next != 0) out += ',';
-    if (top.one_line) {
-      if (top.next != 0) out += ' ';
-    } else {
-      newline(top.depth + 1, out);
-    }
-    const auto& [key, value] = top.members[top.next++];
-    if (top.object) {
-      out += json_escape(key);
-      out += ": ";
-    }
+    const auto& [key, value] = top.members[top.next];
+    open_member(top, key, out);
+    ++top.next;
     if (!value->is_object() && !value->is_array()) {
       print_scalar(*value, out);
       continue;
