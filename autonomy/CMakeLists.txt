@@ -1,7 +1,8 @@
-# autonomy/ — the untrusted intelligence (README.md). So far: NAV's path selection (arcs, point
-# turns, K-turn back-ups, waypoint + obstacle votes), the Limit Cycle Check, and the MER stereo
-# pipeline. Plain C++ (the correlator is ours; OpenCV only in tests and benchmarks, as the
-# StereoBM reference, and in the image-file adapter of apps/rover).
+# autonomy/ — the untrusted intelligence (README.md). Built: NAV's path selection (arcs, point
+# turns, K-turn back-ups, waypoint + obstacle votes), the Limit Cycle Check, the
+# WaypointNavigator behind platform/navigator.hpp, and the MER stereo pipeline (the correlator is
+# ours; OpenCV only in the image-file adapter, tests and benchmarks). Not built yet: GESTALT,
+# visual odometry.
 set(MER_AUTONOMY_PUBLIC_HEADERS
   include/mer/autonomy/path_selection.hpp
   include/mer/autonomy/navigator.hpp

@@ -140,7 +140,7 @@ std::string size_of(const platform::GrayImage& img) {
 tl::expected<autonomy::StereoParams, std::string> stereo_params(const StereoArgs& a) {
   platform::ParamSet params = platform::ParamSet::for_profile(a.profile);
   for (const auto& [n, v] : a.params) {
-    if (auto err = params.set(n, v)) return tl::unexpected("--param: " + *err);
+    if (auto err = params.set(n, v)) return tl::unexpected("--param: " + err->message);
   }
   autonomy::StereoParams p = autonomy::StereoParams::from(params);
   const bool with_models = a.left_model.has_value();

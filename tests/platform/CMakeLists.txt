@@ -1,7 +1,9 @@
-# Platform tests: DRIVE's kinematics and look-up tables (unit), and their laws (property).
+# Platform tests: the math vocabulary, kinematics, drive tables, the parameter registry, the image
+# pool and checksums (unit), their laws (property), and every flight-software object on the
+# component harness (objects/, unit).
 mer_add_gtest(platform_unit_test LABELS unit
-  SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp camera_model_test.cpp
-  camera_rig_test.cpp camera_model_json_test.cpp
+  SOURCES ackermann_test.cpp drive_tables_test.cpp math_test.cpp registry_test.cpp image_pool_test.cpp
+  camera_model_test.cpp camera_rig_test.cpp camera_model_json_test.cpp
   LIBS mer_platform mer_camera_json)
 
 # Law tests, built like mer_add_gtest plus a fixed rapidcheck seed so every ctest run checks the
@@ -17,3 +19,4 @@ gtest_discover_tests(platform_law_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2005 max_success=2000")
+add_subdirectory(objects)

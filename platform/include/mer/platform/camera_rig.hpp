@@ -22,6 +22,7 @@
 #include <array>
 #include <tl/expected.hpp>
 
+#include "mer/platform/camera.hpp"
 #include "mer/platform/camera_model.hpp"
 #include "mer/platform/geometry.hpp"
 #include "mer/platform/hardware.hpp"
@@ -60,11 +61,8 @@ struct Lens {
 [[nodiscard]] tl::expected<CameraModel, CameraError> make_camera_model(const CameraMount& mount,
                                                                        const Lens& lens);
 
-// Mast pointing (NAVCAM only): pan about the rover's z axis, tilt = boresight elevation.
-struct MastPointing {
-  double pan_rad = 0.0;
-  double tilt_rad = 0.0;
-};
+// Mast pointing (NAVCAM only, camera.hpp's MastPointing): pan about the rover's z axis, tilt =
+// boresight elevation.
 
 struct StereoRig {
   CameraId camera = CameraId::navcam;

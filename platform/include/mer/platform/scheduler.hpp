@@ -23,6 +23,8 @@
 
 namespace mer::platform {
 
+inline constexpr double kCycle_s = 0.125;  // the 8 Hz monitoring period
+
 class Bus;
 
 class Object {
@@ -41,12 +43,12 @@ struct RouteFault {
 class Bus {
  public:
   void post(ObjectId from, ObjectId to, Message body);
-  double now_s() const noexcept { return now_s_; }
+  [[nodiscard]] double now_s() const noexcept { return now_s_; }
   void set_route_fault(ObjectId from, ObjectId to, RouteFault fault) noexcept;
   void clear_route_fault(ObjectId from, ObjectId to) noexcept;
-  std::uint64_t dropped() const noexcept { return dropped_; }
-  std::uint64_t delayed() const noexcept { return delayed_; }
-  std::uint64_t delivered() const noexcept { return delivered_; }
+  [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_; }
+  [[nodiscard]] std::uint64_t delayed() const noexcept { return delayed_; }
+  [[nodiscard]] std::uint64_t delivered() const noexcept { return delivered_; }
 
  private:
   friend class Scheduler;
@@ -67,14 +69,17 @@ class Bus {
 class Scheduler {
  public:
   void attach(ObjectId id, Object& object) noexcept { objects_[index(id)] = &object; }
-  Bus& bus() noexcept { return bus_; }
+  [[nodiscard]] Bus& bus() noexcept { return bus_; }
   // One 8 Hz cycle at time t_s: release delayed messages that are due, deliver everything
   // pending, then tick every object in tick order, delivering after each tick.
   void run_cycle(double t_s);
   // Delivers pending messages, highest priority first; bounded (a message storm is a defect and
   // stops the cycle: `overflowed()` then says so).
   void deliver_all();
-  bool overflowed() const noexcept { return overflowed_; }
+  // Sets the bus clock without running a cycle (component tests drive one object's receive and
+  // tick separately: tests/platform/support/component_harness.hpp).
+  void set_time(double t_s) noexcept { bus_.now_s_ = t_s; }
+  [[nodiscard]] bool overflowed() const noexcept { return overflowed_; }
 
   // The order objects tick in: estimation before the monitors that use it, NAV last.
   static constexpr std::array<ObjectId, kObjectCount> kTickOrder = {
