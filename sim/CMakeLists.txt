@@ -59,11 +59,19 @@ mer_sim_library(mer_sim_params
   HEADERS include/mer/sim/sim_params.hpp
   PUBLIC_LIBS mer_platform)
 
-# The simulated camera device below platform/camera.hpp (uniform frames until issue 9's renderer).
+# The cameras' CPU renderer (renderer.hpp): a ray caster over the world index through the
+# CAHV-family models, sun and shadows, texture, noise, the rover's own parts.
+mer_sim_library(mer_sim_render
+  SOURCES src/renderer.cpp
+  HEADERS include/mer/sim/renderer.hpp
+  PUBLIC_LIBS mer_sim_world mer_platform)
+
+# The simulated camera device below platform/camera.hpp: renders every frame through the
+# renderer (uniform grey frames without a world, for component tests).
 mer_sim_library(mer_sim_camera
   SOURCES src/sim_camera.cpp
   HEADERS include/mer/sim/sim_camera.hpp
-  PUBLIC_LIBS mer_platform)
+  PUBLIC_LIBS mer_sim_render mer_sim_world mer_platform)
 
 # The strict YAML reader (src/yaml/strict_yaml.hpp: an internal header, so consumers get src/).
 mer_sim_library(mer_sim_yaml

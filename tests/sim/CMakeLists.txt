@@ -31,3 +31,11 @@ mer_add_gtest(sim_rover_dimensions_test LABELS sim SOURCES rover_dimensions_test
 # The run record's map and visodom fields filled from the flight software's telemetry log.
 mer_add_gtest(sim_perception_record_test LABELS sim SOURCES perception_record_test.cpp
   LIBS mer_sim_runner)
+
+# The cameras' renderer: ranges against closed forms through every model kind, rock faces, the sun,
+# shadows, the rover's parts in the HAZCAMs, noise and determinism.
+mer_add_gtest(sim_renderer_test LABELS sim unit SOURCES renderer_test.cpp LIBS mer_sim_render)
+# Rendered VL-I pairs (front HAZCAM, NAVCAM) through the stereo pipeline against the true range
+# (issue 9: >= 95 % within 1 px, the paper's yields, no point on the rover).
+mer_add_gtest(sim_rendered_stereo_test LABELS sim stereo SOURCES rendered_stereo_test.cpp
+  LIBS mer_sim_render mer_autonomy)

@@ -1,0 +1,917 @@
+// The CPU ray caster (renderer.hpp).
+#include "mer/sim/renderer.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <utility>
+
+#include "mer/platform/rover_dimensions.hpp"
+#include "mer/sim/rock_shape.hpp"
+
+namespace mer::sim {
+
+using math::Vec3;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+constexpr int kBlock = 16;          // pixels per block edge (rock binning)
+constexpr int kSuperBlocks = 4;     // blocks per super-block edge
+constexpr double kShadowCell_m = 0.5;
+constexpr double kMaxShadow_m = 8.0;  // longest shadow drawn (horizontal), m
+constexpr std::size_t kRayCacheSize = 8;
+constexpr double kWheelHalfWidth_m = 0.5 * platform::rover::kWheelWidth_m;
+
+// ---- small geometry -----------------------------------------------------------------------------
+
+struct Plane {
+  Vec3 n;    // outward unit normal
+  double d;  // n·x ≤ d inside
+};
+
+struct Hit {
+  double t = kInf;
+  Vec3 n = Vec3::UnitZ();
+  Surface surface = Surface::sky;
+  std::uint32_t rock = 0;
+};
+
+// Möller–Trumbore; t in (t_lo, t_hi).
+bool ray_triangle(const Vec3& o, const Vec3& d, const Vec3& p0, const Vec3& p1, const Vec3& p2, double t_lo,
+                  double t_hi, double& t_out) {
+  const Vec3 e1 = p1 - p0;
+  const Vec3 e2 = p2 - p0;
+  const Vec3 pv = d.cross(e2);
+  const double det = e1.dot(pv);
+  if (std::fabs(det) < 1e-14) return false;
+  const double inv = 1.0 / det;
+  const Vec3 tv = o - p0;
+  const double u = tv.dot(pv) * inv;
+  if (u < -1e-9 || u > 1.0 + 1e-9) return false;
+  const Vec3 qv = tv.cross(e1);
+  const double v = d.dot(qv) * inv;
+  if (v < -1e-9 || u + v > 1.0 + 1e-9) return false;
+  const double t = e2.dot(qv) * inv;
+  if (!(t > t_lo && t < t_hi)) return false;
+  t_out = t;
+  return true;
+}
+
+// A convex hull given by its face planes: the entry parameter in (t_lo, t_hi) and the entry
+// face. A ray that starts inside does not hit (a shadow ray leaving its own rock).
+bool ray_hull(const Vec3& o, const Vec3& d, const Plane* planes, std::size_t count, double t_lo, double t_hi,
+              double& t_out, std::size_t& face) {
+  double t0 = -kInf;
+  double t1 = t_hi;
+  std::size_t entry = count;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double denom = planes[k].n.dot(d);
+    const double num = planes[k].d - planes[k].n.dot(o);
+    if (denom == 0.0) {
+      if (num < 0.0) return false;
+      continue;
+    }
+    const double t = num / denom;
+    if (denom < 0.0) {
+      if (t > t0) {
+        t0 = t;
+        entry = k;
+      }
+    } else if (t < t1) {
+      t1 = t;
+    }
+    if (t0 > t1) return false;
+  }
+  if (entry == count || !(t0 > t_lo) || t0 > t1) return false;
+  t_out = t0;
+  face = entry;
+  return true;
+}
+
+// Whether a ray meets an axis-aligned box before t_hi (slabs).
+bool ray_meets_box(const Vec3& o, const Vec3& d, const Aabb& box, double t_hi) {
+  double t0 = 0.0;
+  double t1 = t_hi;
+  for (int k = 0; k < 3; ++k) {
+    const double inv = 1.0 / d[k];  // ±inf on an axis-parallel ray: the comparisons still hold
+    double ta = (box.lo[k] - o[k]) * inv;
+    double tb = (box.hi[k] - o[k]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = ta > t0 ? ta : t0;
+    t1 = tb < t1 ? tb : t1;
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// A wheel: a closed cylinder of radius R, half width w about the axle through p.
+bool ray_wheel(const Vec3& o, const Vec3& d, const WheelPose& wheel, double t_hi, double& t_out, Vec3& n_out) {
+  const Vec3& a = wheel.axle_W;
+  const Vec3 w0 = o - wheel.p_W;
+  const double oa = w0.dot(a);
+  const double da = d.dot(a);
+  const Vec3 wp = w0 - oa * a;  // perpendicular parts
+  const Vec3 dp = d - da * a;
+  const double r = platform::rover::kWheelRadius_m;
+  double best = t_hi;
+  bool hit = false;
+  const double qa = dp.squaredNorm();
+  if (qa > 1e-14) {
+    const double qb = wp.dot(dp);
+    const double qc = wp.squaredNorm() - r * r;
+    const double disc = qb * qb - qa * qc;
+    if (disc >= 0.0) {
+      const double t = (-qb - std::sqrt(disc)) / qa;
+      const double s = oa + t * da;
+      if (t > 1e-9 && t < best && std::fabs(s) <= kWheelHalfWidth_m) {
+        best = t;
+        n_out = (wp + t * dp).normalized();
+        hit = true;
+      }
+    }
+  }
+  if (std::fabs(da) > 1e-14) {
+    for (const double side : {-kWheelHalfWidth_m, kWheelHalfWidth_m}) {
+      const double t = (side - oa) / da;
+      if (!(t > 1e-9 && t < best)) continue;
+      if ((wp + t * dp).squaredNorm() > r * r) continue;
+      best = t;
+      n_out = side > 0.0 ? a : Vec3(-a);
+      hit = true;
+    }
+  }
+  if (hit) t_out = best;
+  return hit;
+}
+
+// A box in the rover frame (slab test on the ray in R).
+bool ray_box(const Vec3& o_R, const Vec3& d_R, const RoverBox& box, double t_hi, double& t_out, Vec3& n_R) {
+  double t0 = 1e-9;
+  double t1 = t_hi;
+  int axis = -1;
+  double sign = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = box.centre_R[k] - box.half_R[k];
+    const double hi = box.centre_R[k] + box.half_R[k];
+    if (std::fabs(d_R[k]) < 1e-14) {
+      if (o_R[k] < lo || o_R[k] > hi) return false;
+      continue;
+    }
+    double ta = (lo - o_R[k]) / d_R[k];
+    double tb = (hi - o_R[k]) / d_R[k];
+    double s = -1.0;
+    if (ta > tb) {
+      std::swap(ta, tb);
+      s = 1.0;
+    }
+    if (ta > t0) {
+      t0 = ta;
+      axis = k;
+      sign = s;
+    }
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  if (axis < 0) return false;
+  t_out = t0;
+  n_R = Vec3::Zero();
+  n_R[axis] = sign;
+  return true;
+}
+
+// ---- the ground's texture -----------------------------------------------------------------------
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31U);
+}
+
+constexpr int kLattice = 256;
+constexpr std::array<double, 6> kWavelength_m = {0.02, 0.04, 0.08, 0.16, 0.32, 0.64};
+
+struct Texture {
+  std::vector<float> lattice;                 // kLattice² values in [−1, 1]
+  std::array<double, kWavelength_m.size()> amplitude{};
+  std::array<double, kWavelength_m.size()> cos_rot{};
+  std::array<double, kWavelength_m.size()> sin_rot{};
+  std::array<double, kWavelength_m.size()> offset{};
+
+  explicit Texture(std::uint64_t seed) : lattice(static_cast<std::size_t>(kLattice) * kLattice) {
+    std::uint64_t s = splitmix64(seed ^ 0x7E47u);
+    for (float& v : lattice) {
+      s = splitmix64(s);
+      v = static_cast<float>(static_cast<double>(s >> 11U) * 0x1.0p-53 * 2.0 - 1.0);
+    }
+    double total = 0.0;
+    for (std::size_t k = 0; k < kWavelength_m.size(); ++k) {
+      amplitude[k] = std::pow(kWavelength_m[k] / kWavelength_m.back(), 0.45);
+      total += amplitude[k];
+      const double angle = 0.7 + 1.13 * static_cast<double>(k);  // octaves turned against each other
+      cos_rot[k] = std::cos(angle);
+      sin_rot[k] = std::sin(angle);
+      offset[k] = 1048576.0 + 17.31 * static_cast<double>(k + 1);  // keeps u, v positive over ±20 km
+    }
+    for (double& a : amplitude) a /= total;
+  }
+
+  // u, v ≥ 0 (the caller offsets them), so truncation is the floor.
+  [[nodiscard]] double value_noise(double u, double v) const {
+    const auto lu = static_cast<long long>(u);
+    const auto lv = static_cast<long long>(v);
+    const double su = u - static_cast<double>(lu);
+    const double sv = v - static_cast<double>(lv);
+    const double wu = su * su * (3.0 - 2.0 * su);
+    const double wv = sv * sv * (3.0 - 2.0 * sv);
+    const auto iu = static_cast<unsigned>(lu & (kLattice - 1));
+    const auto iv = static_cast<unsigned>(lv & (kLattice - 1));
+    const unsigned iu1 = (iu + 1U) & (kLattice - 1U);
+    const unsigned iv1 = (iv + 1U) & (kLattice - 1U);
+    const float* row0 = lattice.data() + static_cast<std::size_t>(iv) * kLattice;
+    const float* row1 = lattice.data() + static_cast<std::size_t>(iv1) * kLattice;
+    const auto at = [](const float* row, unsigned i) { return static_cast<double>(row[i]); };
+    const double a = at(row0, iu) + wu * (at(row0, iu1) - at(row0, iu));
+    const double b = at(row1, iu) + wu * (at(row1, iu1) - at(row1, iu));
+    return a + wv * (b - a);
+  }
+
+  // Band-limited: octaves finer than twice the footprint fade out.
+  [[nodiscard]] double operator()(double x, double y, double footprint_m) const {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < kWavelength_m.size(); ++k) {
+      const double weight = std::clamp(kWavelength_m[k] / (1.0 * footprint_m) - 1.0, 0.0, 1.0);
+      if (weight == 0.0) continue;
+      const double inv = 1.0 / kWavelength_m[k];
+      const double u = (cos_rot[k] * x - sin_rot[k] * y) * inv + offset[k];
+      const double v = (sin_rot[k] * x + cos_rot[k] * y) * inv + offset[k];
+      sum += weight * amplitude[k] * value_noise(u, v);
+    }
+    return sum;  // about [−0.5, 0.5]
+  }
+};
+
+// A standard normal from a counter (Irwin–Hall of four uniforms: mean 0, variance 1).
+double gaussian(std::uint64_t key) {
+  const std::uint64_t h = splitmix64(key);
+  double s = 0.0;
+  for (unsigned k = 0; k < 4; ++k) s += static_cast<double>((h >> (16U * k)) & 0xFFFFU) * (1.0 / 65536.0);
+  return (s - 2.0) * 1.7320508075688772;
+}
+
+// The model's parameters in a fixed order: the key of the ray cache.
+std::vector<double> model_key(const platform::CameraModel& m) {
+  std::vector<double> key = {static_cast<double>(m.kind()), static_cast<double>(m.width_px),
+                             static_cast<double>(m.height_px)};
+  const auto put = [&](const Vec3& v) { key.insert(key.end(), {v.x(), v.y(), v.z()}); };
+  std::visit(
+      [&](const auto& g) {
+        put(g.c);
+        put(g.a);
+        put(g.h);
+        put(g.v);
+        if constexpr (requires { g.o; }) {
+          put(g.o);
+          put(g.r);
+        }
+        if constexpr (requires { g.e; }) {
+          put(g.e);
+          key.push_back(g.linearity);
+        }
+      },
+      m.geometry);
+  return key;
+}
+
+}  // namespace
+
+// ---- sun and rover ------------------------------------------------------------------------------
+
+Vec3 sun_direction_W(double local_solar_time_h, const SunSpec& spec) {
+  const double hour_angle = (local_solar_time_h - 12.0) * (math::kPi / 12.0);
+  const double phi = spec.latitude_rad;
+  const double dec = spec.declination_rad;
+  // East, north, up of the unit vector toward the sun.
+  const double east = -std::cos(dec) * std::sin(hour_angle);
+  const double north = std::cos(phi) * std::sin(dec) - std::sin(phi) * std::cos(dec) * std::cos(hour_angle);
+  const double up = std::sin(phi) * std::sin(dec) + std::cos(phi) * std::cos(dec) * std::cos(hour_angle);
+  return Vec3(north, -east, up).normalized();  // site frame: x north, y west
+}
+
+RoverScene rover_scene_at_rest(const math::Pose3& X_WR, const std::array<double, 4>& steer_rad) {
+  RoverScene scene;
+  scene.X_WR = X_WR;
+  // lf lm lr rf rm rr; the corner wheels' steering in the order lf lr rf rr.
+  constexpr std::array<int, 6> kSteer = {0, -1, 1, 2, -1, 3};
+  for (std::size_t k = 0; k < 6; ++k) {
+    const auto& c = platform::rover::kWheelContact_m[k];
+    const Vec3 p_R(c[0], c[1], platform::rover::kWheelRadius_m);
+    const double delta = kSteer[k] < 0 ? 0.0 : steer_rad[static_cast<std::size_t>(kSteer[k])];
+    const Vec3 axle_R(-std::sin(delta), std::cos(delta), 0.0);
+    scene.wheels[k] = WheelPose{X_WR * p_R, X_WR.linear() * axle_R};
+  }
+  return scene;
+}
+
+// ---- the renderer -------------------------------------------------------------------------------
+
+struct Renderer::State {
+  const WorldIndex* world;
+  std::uint64_t seed;
+  RenderSettings settings;
+  Texture texture;
+  double max_height_m = 0.0;          // no terrain or rock point is higher
+  double terrain_max_height_m = 0.0;  // no terrain point is higher
+  double res_m = 0.1;
+
+  // Rock hulls, built on first use.
+  std::vector<std::int64_t> hull_first;  // −1: not built
+  std::vector<std::uint32_t> hull_count;
+  std::vector<Plane> planes;
+  std::vector<Vec3> sphere_c;  // bounding spheres
+  std::vector<double> sphere_r;
+
+  // Rays per model, in the model's frame.
+  struct Rays {
+    std::vector<double> key;
+    int width = 0;
+    int height = 0;
+    std::vector<Vec3> origin;
+    std::vector<Vec3> dir;
+    std::vector<float> ifov_rad;  // the angle to the neighbouring pixels' rays
+    // Blocks: the cone around each block's rays (apex, axis, cos and sin of the half angle).
+    int blocks_x = 0;
+    int blocks_y = 0;
+    std::vector<Vec3> block_apex, block_axis;
+    std::vector<double> block_cos, block_sin, block_spread_m;
+    std::vector<Vec3> super_apex, super_axis;
+    std::vector<double> super_cos, super_sin, super_spread_m;
+  };
+  std::vector<Rays> cache;
+  std::size_t cache_next = 0;
+
+  std::vector<std::uint32_t> near_rocks;  // per frame
+  std::vector<std::uint32_t> shadow_first, shadow_items;
+
+  // Tiles whose nodes all lie on one plane (flat or evenly sloped ground): one ray–plane test
+  // instead of the cell walk. Per tile: planar flag and the plane n·p = d (n up).
+  std::vector<std::uint8_t> tile_planar;
+  std::vector<Plane> tile_plane;
+  std::vector<double> tile_min_z, tile_max_z;
+
+  void build_tile_planes() {
+    const WorldIndex& w = *world;
+    const Terrain& terrain = w.terrain();
+    const std::vector<double>& hts = terrain.heights();
+    const std::size_t px = terrain.points_x();
+    const double ox = terrain.spec().origin_x_m;
+    const double oy = terrain.spec().origin_y_m;
+    tile_planar.assign(w.tiles_x() * w.tiles_y(), 0);
+    tile_min_z.assign(w.tiles_x() * w.tiles_y(), 0.0);
+    tile_max_z.assign(w.tiles_x() * w.tiles_y(), 0.0);
+    tile_plane.assign(w.tiles_x() * w.tiles_y(), Plane{Vec3::UnitZ(), 0.0});
+    const auto node = [&](std::size_t ix, std::size_t iy) {
+      return Vec3(ox + static_cast<double>(ix) * res_m, oy + static_cast<double>(iy) * res_m, hts[iy * px + ix]);
+    };
+    for (std::size_t ty = 0; ty < w.tiles_y(); ++ty) {
+      for (std::size_t tx = 0; tx < w.tiles_x(); ++tx) {
+        const TileBounds b = w.tile(tx, ty);
+        tile_min_z[ty * w.tiles_x() + tx] = b.min_z_m;
+        tile_max_z[ty * w.tiles_x() + tx] = b.max_z_m;
+        const Vec3 p0 = node(b.cells.cx0, b.cells.cy0);
+        const Vec3 p1 = node(b.cells.cx1 + 1, b.cells.cy0);
+        const Vec3 p2 = node(b.cells.cx0, b.cells.cy1 + 1);
+        Vec3 n = (p1 - p0).cross(p2 - p0);
+        if (!(n.norm() > 0.0)) continue;
+        n.normalize();
+        const double d = n.dot(p0);
+        bool planar = true;
+        for (std::size_t iy = b.cells.cy0; planar && iy <= b.cells.cy1 + 1; ++iy) {
+          for (std::size_t ix = b.cells.cx0; ix <= b.cells.cx1 + 1; ++ix) {
+            if (std::fabs(n.dot(node(ix, iy)) - d) > 1e-9) {
+              planar = false;
+              break;
+            }
+          }
+        }
+        const std::size_t t = ty * w.tiles_x() + tx;
+        tile_planar[t] = planar ? 1 : 0;
+        tile_plane[t] = Plane{n, d};
+      }
+    }
+  }
+
+  State(const WorldIndex& w, std::uint64_t s, RenderSettings rs)
+      : world(&w), seed(s), settings(rs), texture(s) {
+    const Terrain& terrain = w.terrain();
+    res_m = terrain.spec().resolution_m;
+    max_height_m = -kInf;
+    for (const double h : terrain.heights()) max_height_m = std::max(max_height_m, h);
+    terrain_max_height_m = max_height_m;
+    const std::size_t n = w.rock_count();
+    hull_first.assign(n, -1);
+    hull_count.assign(n, 0);
+    sphere_c.resize(n);
+    sphere_r.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Aabb& b = w.rock(k).box;
+      sphere_c[k] = 0.5 * (b.lo + b.hi);
+      sphere_r[k] = 0.5 * (b.hi - b.lo).norm();
+      max_height_m = std::max(max_height_m, b.hi.z());
+    }
+    build_tile_planes();
+  }
+
+  const Plane* hull(std::size_t k, std::size_t& count) {
+    if (hull_first[k] < 0) {
+      const Terrain& terrain = world->terrain();
+      const Rock& rock = terrain.rocks()[k];
+      const std::vector<Vertex> v = rock_hull_vertices(rock, terrain);
+      std::vector<int> faces;
+      const int nf = rock_hull_faces(rock.shape, faces);
+      hull_first[k] = static_cast<std::int64_t>(planes.size());
+      std::size_t at = 0;
+      for (int f = 0; f < nf; ++f) {
+        const auto m = static_cast<std::size_t>(faces[at]);
+        const auto vec = [&](std::size_t i) {
+          const Vertex& p = v[static_cast<std::size_t>(faces[at + 1 + i])];
+          return Vec3(p[0], p[1], p[2]);
+        };
+        // Newell's normal: robust for any planar polygon.
+        Vec3 normal = Vec3::Zero();
+        Vec3 centre = Vec3::Zero();
+        for (std::size_t i = 0; i < m; ++i) {
+          const Vec3 a = vec(i);
+          const Vec3 b = vec((i + 1) % m);
+          normal += a.cross(b);
+          centre += a;
+        }
+        centre /= static_cast<double>(m);
+        at += m + 1;
+        if (!(normal.norm() > 1e-12)) continue;
+        normal.normalize();
+        planes.push_back(Plane{normal, normal.dot(centre)});
+      }
+      hull_count[k] = static_cast<std::uint32_t>(static_cast<std::int64_t>(planes.size()) - hull_first[k]);
+    }
+    count = hull_count[k];
+    return planes.data() + hull_first[k];
+  }
+
+  tl::expected<const Rays*, platform::CameraError> rays_for(const platform::CameraModel& model) {
+    std::vector<double> key = model_key(model);
+    for (const Rays& r : cache) {
+      if (r.key == key) return &r;
+    }
+    Rays r;
+    r.key = std::move(key);
+    r.width = model.width_px;
+    r.height = model.height_px;
+    const std::size_t n = static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height);
+    r.origin.resize(n);
+    r.dir.resize(n);
+    for (int y = 0; y < r.height; ++y) {
+      for (int x = 0; x < r.width; ++x) {
+        const auto ray = platform::unproject(model, math::Vec2(x, y));
+        if (!ray) return tl::unexpected(ray.error());
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
+        r.origin[i] = ray->origin;
+        r.dir[i] = ray->direction;
+      }
+    }
+    r.ifov_rad.resize(n);
+    for (int y = 0; y < r.height; ++y) {
+      for (int x = 0; x < r.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
+        const std::size_t ix = x + 1 < r.width ? i + 1 : i - 1;
+        const std::size_t iy = y + 1 < r.height ? i + static_cast<std::size_t>(r.width) : i - static_cast<std::size_t>(r.width);
+        const double ax = std::acos(std::clamp(r.dir[i].dot(r.dir[ix]), -1.0, 1.0));
+        const double ay = r.height > 1 ? std::acos(std::clamp(r.dir[i].dot(r.dir[iy]), -1.0, 1.0)) : ax;
+        r.ifov_rad[i] = static_cast<float>(std::max(ax, ay));
+      }
+    }
+    build_cones(r, kBlock, r.block_apex, r.block_axis, r.block_cos, r.block_sin, r.block_spread_m, r.blocks_x,
+                r.blocks_y);
+    int sx = 0;
+    int sy = 0;
+    build_cones(r, kBlock * kSuperBlocks, r.super_apex, r.super_axis, r.super_cos, r.super_sin, r.super_spread_m, sx,
+                sy);
+    if (cache.size() < kRayCacheSize) {
+      cache.push_back(std::move(r));
+      return &cache.back();
+    }
+    cache[cache_next] = std::move(r);
+    const Rays* out = &cache[cache_next];
+    cache_next = (cache_next + 1) % kRayCacheSize;
+    return out;
+  }
+
+  static void build_cones(const Rays& r, int edge, std::vector<Vec3>& apex, std::vector<Vec3>& axis,
+                          std::vector<double>& cos_a, std::vector<double>& sin_a, std::vector<double>& spread,
+                          int& bx, int& by) {
+    bx = (r.width + edge - 1) / edge;
+    by = (r.height + edge - 1) / edge;
+    const auto nb = static_cast<std::size_t>(bx) * static_cast<std::size_t>(by);
+    apex.assign(nb, Vec3::Zero());
+    axis.assign(nb, Vec3::Zero());
+    cos_a.assign(nb, 1.0);
+    sin_a.assign(nb, 0.0);
+    spread.assign(nb, 0.0);
+    for (int b = 0; b < by; ++b) {
+      for (int a = 0; a < bx; ++a) {
+        const std::size_t k = static_cast<std::size_t>(b) * static_cast<std::size_t>(bx) + static_cast<std::size_t>(a);
+        const int x0 = a * edge;
+        const int y0 = b * edge;
+        const int x1 = std::min(r.width, x0 + edge);
+        const int y1 = std::min(r.height, y0 + edge);
+        Vec3 sum = Vec3::Zero();
+        Vec3 o = Vec3::Zero();
+        double count = 0.0;
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
+            sum += r.dir[i];
+            o += r.origin[i];
+            count += 1.0;
+          }
+        }
+        const Vec3 ax = sum.normalized();
+        o /= count;
+        double min_cos = 1.0;
+        double spread_m = 0.0;
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
+            min_cos = std::min(min_cos, ax.dot(r.dir[i]));
+            spread_m = std::max(spread_m, (r.origin[i] - o).norm());
+          }
+        }
+        // Half a pixel's angle more, so a ray between two pixels' rays is inside.
+        const double half = std::acos(std::clamp(min_cos, -1.0, 1.0)) + 0.75 * static_cast<double>(r.ifov_rad[static_cast<std::size_t>(y0) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x0)]);
+        apex[k] = o;
+        axis[k] = ax;
+        cos_a[k] = std::cos(std::min(half, math::kPi));
+        sin_a[k] = std::sin(std::min(half, math::kPi));
+        spread[k] = spread_m + 1e-6;
+      }
+    }
+  }
+};
+
+namespace {
+
+// Whether a sphere (c, r) meets a cone (apex o, unit axis a, half angle α as cos, sin).
+bool sphere_in_cone(const Vec3& c, double r, const Vec3& o, const Vec3& a, double cos_a, double sin_a) {
+  const Vec3 v = c - o;
+  const double dist = v.norm();
+  if (dist <= r) return true;
+  const double sin_b = r / dist;
+  const double cos_b = std::sqrt(1.0 - sin_b * sin_b);
+  if (cos_a <= -cos_b) return true;  // α + β ≥ π (both angles in [0, π]): the cone covers it
+  const double cos_ab = cos_a * cos_b - sin_a * sin_b;  // cos(α + β)
+  return v.dot(a) >= dist * cos_ab;
+}
+
+}  // namespace
+
+Renderer::Renderer(const WorldIndex& world, std::uint64_t seed, RenderSettings settings)
+    : state_(std::make_unique<State>(world, seed, settings)) {}
+Renderer::Renderer(Renderer&& other) noexcept = default;
+Renderer& Renderer::operator=(Renderer&& other) noexcept = default;
+Renderer::~Renderer() = default;
+
+const RenderSettings& Renderer::settings() const noexcept { return state_->settings; }
+
+tl::expected<void, platform::CameraError> Renderer::render(const platform::CameraModel& model_R,
+                                                           const RoverScene& scene, const Vec3& sun_W,
+                                                           std::uint64_t frame_key, RenderedImage& out) {
+  if (auto ok = platform::validate(model_R); !ok) return tl::unexpected(ok.error());
+  State& st = *state_;
+  const auto cached = st.rays_for(model_R);
+  if (!cached) return tl::unexpected(cached.error());
+  const State::Rays* rays = *cached;
+  const WorldIndex& world = *st.world;
+  const Terrain& terrain = world.terrain();
+  const RenderSettings& cfg = st.settings;
+  const int w = rays->width;
+  const int h = rays->height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const math::Pose3& X_WR = scene.X_WR;
+  const math::Mat3 R_WR = X_WR.linear();
+  const Vec3 camera_W = X_WR * model_R.c();
+  const Vec3 sun = sun_W.normalized();
+  const bool sun_up = sun.z() > 1e-3;
+
+  // 1. The objects each block of pixels may meet: rocks near the camera, the rover's parts.
+  enum class Kind : std::uint8_t { rock, wheel, arm, panel };
+  struct Object {
+    Vec3 c;
+    double r;
+    Kind kind;
+    std::uint32_t index;
+  };
+  std::vector<Object> objects;
+  world.rocks_in_disc(camera_W.x(), camera_W.y(), cfg.rock_range_m, st.near_rocks);
+  objects.reserve(st.near_rocks.size() + 8);
+  for (const std::uint32_t k : st.near_rocks) objects.push_back({st.sphere_c[k], st.sphere_r[k], Kind::rock, k});
+  if (scene.visible) {
+    const double wheel_r = std::hypot(platform::rover::kWheelRadius_m, kWheelHalfWidth_m);
+    for (std::uint32_t k = 0; k < 6; ++k) objects.push_back({scene.wheels[k].p_W, wheel_r, Kind::wheel, k});
+    objects.push_back({X_WR * kStowedArm.centre_R, kStowedArm.half_R.norm(), Kind::arm, 0});
+    objects.push_back({X_WR * kSolarPanel.centre_R, kSolarPanel.half_R.norm(), Kind::panel, 0});
+  }
+  const auto nb = static_cast<std::size_t>(rays->blocks_x) * static_cast<std::size_t>(rays->blocks_y);
+  const int sbx = (rays->blocks_x + kSuperBlocks - 1) / kSuperBlocks;
+  std::vector<std::vector<std::uint32_t>> per_block(nb);
+  for (std::uint32_t o = 0; o < objects.size(); ++o) {
+    const Object& obj = objects[o];
+    for (std::size_t s = 0; s < rays->super_apex.size(); ++s) {
+      const Vec3 apex = X_WR * rays->super_apex[s];
+      const Vec3 axis = R_WR * rays->super_axis[s];
+      if (!sphere_in_cone(obj.c, obj.r + rays->super_spread_m[s], apex, axis, rays->super_cos[s], rays->super_sin[s])) {
+        continue;
+      }
+      const int sx = static_cast<int>(s) % sbx;
+      const int sy = static_cast<int>(s) / sbx;
+      for (int by = sy * kSuperBlocks; by < std::min(rays->blocks_y, (sy + 1) * kSuperBlocks); ++by) {
+        for (int bx = sx * kSuperBlocks; bx < std::min(rays->blocks_x, (sx + 1) * kSuperBlocks); ++bx) {
+          const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(rays->blocks_x) + static_cast<std::size_t>(bx);
+          if (sphere_in_cone(obj.c, obj.r + rays->block_spread_m[b], X_WR * rays->block_apex[b],
+                             R_WR * rays->block_axis[b], rays->block_cos[b], rays->block_sin[b])) {
+            per_block[b].push_back(o);
+          }
+        }
+      }
+    }
+  }
+
+  // 2. Shadow casters: per 0.5 m ground cell, the rocks whose shadow can reach it.
+  const double shadow_len = sun_up ? std::min(kMaxShadow_m, 1.0 / std::max(1e-3, sun.z())) : 0.0;
+  const Vec3 sun_xy(sun.x(), sun.y(), 0.0);
+  // Compressed rows (cell → rocks), rebuilt every frame into the state's buffers.
+  std::vector<std::uint32_t>& shadow_first = st.shadow_first;
+  std::vector<std::uint32_t>& shadow_items = st.shadow_items;
+  shadow_first.clear();
+  shadow_items.clear();
+  const double gx0 = camera_W.x() - cfg.rock_range_m - kMaxShadow_m;
+  const double gy0 = camera_W.y() - cfg.rock_range_m - kMaxShadow_m;
+  const auto gn = static_cast<std::size_t>(std::ceil(2.0 * (cfg.rock_range_m + kMaxShadow_m) / kShadowCell_m));
+  const auto cell_of = [&](double v, double v0) {
+    return static_cast<std::size_t>(std::clamp(std::floor((v - v0) / kShadowCell_m), 0.0, static_cast<double>(gn - 1)));
+  };
+  // The cells rock k's shadow can fall on: its footprint swept away from the sun.
+  const auto shadow_cells_of = [&](std::uint32_t k, auto&& visit) {
+    const Aabb& b = world.rock(k).box;
+    const double height = b.hi.z() - b.lo.z();
+    const Vec3 shift = -sun_xy * std::min(shadow_len * height, kMaxShadow_m);
+    const double x_lo = std::min(b.lo.x(), b.lo.x() + shift.x());
+    const double x_hi = std::max(b.hi.x(), b.hi.x() + shift.x());
+    const double y_lo = std::min(b.lo.y(), b.lo.y() + shift.y());
+    const double y_hi = std::max(b.hi.y(), b.hi.y() + shift.y());
+    for (std::size_t cy = cell_of(y_lo, gy0); cy <= cell_of(y_hi, gy0); ++cy) {
+      for (std::size_t cx = cell_of(x_lo, gx0); cx <= cell_of(x_hi, gx0); ++cx) visit(cy * gn + cx);
+    }
+  };
+  if (cfg.shadows && sun_up) {
+    shadow_first.assign(gn * gn + 1, 0);
+    for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { ++shadow_first[c + 1]; });
+    for (std::size_t c = 0; c < gn * gn; ++c) shadow_first[c + 1] += shadow_first[c];
+    shadow_items.resize(shadow_first.back());
+    std::vector<std::uint32_t> fill(shadow_first.begin(), shadow_first.end() - 1);
+    for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { shadow_items[fill[c]++] = k; });
+  }
+
+  // 3. One ray per pixel.
+  out.image.resize(w, h);
+  out.range_m.assign(n, kNaNf);
+  out.surface.assign(n, Surface::sky);
+  const double t_max = cfg.max_range_m;
+  const std::vector<double>& heights = terrain.heights();
+  const std::size_t px = terrain.points_x();
+  const double ox = terrain.spec().origin_x_m;
+  const double oy = terrain.spec().origin_y_m;
+  const double res = st.res_m;
+
+  const auto trace_terrain_from = [&](const Vec3& o, const Vec3& d, double t_hi, Hit& hit) {
+    world.for_each_tile_along(o, d, t_hi, [&](std::size_t tx, std::size_t ty, double t0, double t1) {
+      if (t0 >= hit.t) return false;
+      const std::size_t tile_k = ty * world.tiles_x() + tx;
+      const double z0 = o.z() + t0 * d.z();
+      const double z1 = o.z() + t1 * d.z();
+      if (std::min(z0, z1) > st.tile_max_z[tile_k] + 1e-9) return !(d.z() >= 0.0 && z0 > st.terrain_max_height_m);
+      if (std::max(z0, z1) < st.tile_min_z[tile_k] - 1e-9 && t0 > 0.0) return true;  // under the tile
+      if (st.tile_planar[tile_k] != 0) {
+        const Plane& pl = st.tile_plane[tile_k];
+        const double denom = pl.n.dot(d);
+        if (denom >= 0.0) return true;
+        const double t = (pl.d - pl.n.dot(o)) / denom;
+        if (!(t >= std::max(0.0, t0 - 1e-9) && t <= std::min(t1 + 1e-9, hit.t))) return true;
+        hit.t = t;
+        hit.n = pl.n;
+        hit.surface = Surface::ground;
+        return false;
+      }
+      const TileBounds tb = world.tile(tx, ty);
+      bool found = false;
+      WorldIndex::walk_grid(tb.x0_m, tb.y0_m, res, tb.cells.cx1 - tb.cells.cx0 + 1, tb.cells.cy1 - tb.cells.cy0 + 1, o,
+                            d, std::min(t1 + 1e-9, hit.t), [&](std::size_t ix, std::size_t iy, double c0, double c1) {
+                              const std::size_t cx = tb.cells.cx0 + ix;
+                              const std::size_t cy = tb.cells.cy0 + iy;
+                              const double h00 = heights[cy * px + cx];
+                              const double h10 = heights[cy * px + cx + 1];
+                              const double h01 = heights[(cy + 1) * px + cx];
+                              const double h11 = heights[(cy + 1) * px + cx + 1];
+                              const double zc0 = o.z() + c0 * d.z();
+                              const double zc1 = o.z() + c1 * d.z();
+                              const double lo = std::min({h00, h10, h01, h11});
+                              const double hi = std::max({h00, h10, h01, h11});
+                              if (std::min(zc0, zc1) > hi + 1e-9 || std::max(zc0, zc1) < lo - 1e-9) return true;
+                              const double x0 = ox + static_cast<double>(cx) * res;
+                              const double y0 = oy + static_cast<double>(cy) * res;
+                              const Vec3 p00(x0, y0, h00);
+                              const Vec3 p10(x0 + res, y0, h10);
+                              const Vec3 p01(x0, y0 + res, h01);
+                              const Vec3 p11(x0 + res, y0 + res, h11);
+                              double t = 0.0;
+                              const double lo_t = std::max(0.0, c0 - 1e-7);
+                              const double hi_t = std::min(hit.t, c1 + 1e-7);
+                              if (ray_triangle(o, d, p00, p10, p01, lo_t, hi_t, t)) {
+                                hit.t = t;
+                                hit.n = (p10 - p00).cross(p01 - p00).normalized();
+                                hit.surface = Surface::ground;
+                                found = true;
+                              }
+                              if (ray_triangle(o, d, p10, p11, p01, lo_t, std::min(hit.t, hi_t), t)) {
+                                hit.t = t;
+                                hit.n = (p11 - p10).cross(p01 - p10).normalized();
+                                hit.surface = Surface::ground;
+                                found = true;
+                              }
+                              return !found;
+                            });
+      return !found;
+    });
+  };
+
+  // The common case first: the ray meets a planar tile right where the skip put it.
+  const double tile_m = res * static_cast<double>(WorldIndex::kTileCells);
+  const auto hit_in_start_tile = [&](const Vec3& o, const Vec3& d, Hit& hit) {
+    const double fx = std::floor((o.x() - ox) / tile_m);
+    const double fy = std::floor((o.y() - oy) / tile_m);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < static_cast<double>(world.tiles_x()) && fy < static_cast<double>(world.tiles_y()))) {
+      return false;
+    }
+    const std::size_t tile_k = static_cast<std::size_t>(fy) * world.tiles_x() + static_cast<std::size_t>(fx);
+    if (st.tile_planar[tile_k] == 0) return false;
+    const Plane& pl = st.tile_plane[tile_k];
+    const double denom = pl.n.dot(d);
+    if (!(denom < 0.0)) return false;
+    const double t = (pl.d - pl.n.dot(o)) / denom;
+    if (!(t >= 0.0 && t < hit.t)) return false;
+    const Vec3 p = o + t * d;
+    // Strictly inside the tile's footprint (the last tiles may be smaller: their own bounds).
+    const TileBounds tb = world.tile(static_cast<std::size_t>(fx), static_cast<std::size_t>(fy));
+    if (!(p.x() > tb.x0_m && p.x() < tb.x1_m && p.y() > tb.y0_m && p.y() < tb.y1_m)) return false;
+    hit.t = t;
+    hit.n = pl.n;
+    hit.surface = Surface::ground;
+    return true;
+  };
+
+  // The walk starts where the ray comes down to the highest ground (nothing of the terrain is
+  // above it), so a camera looking down from above the terrain skips the tiles in between.
+  const auto trace_terrain = [&](const Vec3& o_ray, const Vec3& d, double t_hi, Hit& hit) {
+    double t_skip = 0.0;
+    if (o_ray.z() > st.terrain_max_height_m) {
+      if (d.z() >= 0.0) return;
+      t_skip = std::max(0.0, (o_ray.z() - st.terrain_max_height_m - 1e-3) / -d.z());  // 1 mm above
+      if (t_skip >= t_hi) return;
+    }
+    const Vec3 o = o_ray + t_skip * d;
+    hit.t -= t_skip;
+    if (!hit_in_start_tile(o, d, hit)) trace_terrain_from(o, d, t_hi - t_skip, hit);
+    hit.t += t_skip;
+  };
+
+  const auto trace_rock = [&](std::uint32_t k, const Vec3& o, const Vec3& d, Hit& hit) {
+    if (!ray_meets_box(o, d, world.rock(k).box, hit.t)) return;
+    std::size_t count = 0;
+    const Plane* planes = st.hull(k, count);
+    double t = 0.0;
+    std::size_t face = 0;
+    if (!ray_hull(o, d, planes, count, 1e-9, hit.t, t, face)) return;
+    hit.t = t;
+    hit.surface = Surface::rock;
+    hit.rock = k;
+    hit.n = planes[face].n;
+    const Rock& rock = terrain.rocks()[k];
+    if (rock.shape == RockShape::dome) {
+      const RockFrame& f = world.rock(k).frame;
+      const Vec3 p = o + t * d;
+      if (p.z() > f.ground_z_m) {
+        const double a = 0.5 * rock.diameter_m;
+        const double c = std::max(1e-3, f.top_z_m - f.ground_z_m);
+        const Vec3 g((p.x() - rock.x_m) / (a * a), (p.y() - rock.y_m) / (a * a), (p.z() - f.ground_z_m) / (c * c));
+        if (g.norm() > 1e-12) hit.n = g.normalized();
+      }
+    }
+  };
+
+  const auto in_shadow = [&](const Vec3& p, const Vec3& normal, std::uint32_t self_rock, bool on_rock) {
+    if (shadow_first.empty()) return false;
+    const double fx = std::floor((p.x() - gx0) / kShadowCell_m);
+    const double fy = std::floor((p.y() - gy0) / kShadowCell_m);
+    if (fx < 0.0 || fy < 0.0 || fx >= static_cast<double>(gn) || fy >= static_cast<double>(gn)) return false;
+    const Vec3 start = p + 1e-4 * normal;
+    const std::size_t c = static_cast<std::size_t>(fy) * gn + static_cast<std::size_t>(fx);
+    for (std::uint32_t at = shadow_first[c]; at < shadow_first[c + 1]; ++at) {
+      const std::uint32_t k = shadow_items[at];
+      if (on_rock && k == self_rock) continue;  // convex: a lit face never shadows itself
+      if (!ray_meets_box(start, sun, world.rock(k).box, kInf)) continue;
+      std::size_t count = 0;
+      const Plane* planes = st.hull(k, count);
+      double t = 0.0;
+      std::size_t face = 0;
+      if (ray_hull(start, sun, planes, count, 0.0, kInf, t, face)) return true;
+    }
+    return false;
+  };
+
+  const double sky_dn = cfg.exposure_dn * 0.62;
+  const std::uint64_t noise_base = splitmix64(st.seed ^ splitmix64(frame_key + 0x5EEDULL));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      const Vec3 o = X_WR * rays->origin[i];
+      const Vec3 d = R_WR * rays->dir[i];
+      Hit hit;
+      hit.t = t_max;
+      trace_terrain(o, d, t_max, hit);
+      const std::size_t b = static_cast<std::size_t>(y / kBlock) * static_cast<std::size_t>(rays->blocks_x) +
+                            static_cast<std::size_t>(x / kBlock);
+      Vec3 n_R = Vec3::Zero();
+      for (const std::uint32_t oi : per_block[b]) {
+        const Object& obj = objects[oi];
+        switch (obj.kind) {
+          case Kind::rock: trace_rock(obj.index, o, d, hit); break;
+          case Kind::wheel: {
+            double t = 0.0;
+            Vec3 normal;
+            if (ray_wheel(o, d, scene.wheels[obj.index], hit.t, t, normal)) {
+              hit.t = t;
+              hit.n = normal;
+              hit.surface = Surface::wheel;
+            }
+            break;
+          }
+          case Kind::arm:
+          case Kind::panel: {
+            const RoverBox& box = obj.kind == Kind::arm ? kStowedArm : kSolarPanel;
+            double t = 0.0;
+            if (ray_box(rays->origin[i], rays->dir[i], box, hit.t, t, n_R)) {  // the ray in R
+              hit.t = t;
+              hit.n = R_WR * n_R;
+              hit.surface = obj.kind == Kind::arm ? Surface::arm : Surface::panel;
+            }
+            break;
+          }
+        }
+      }
+      const bool rover_part = is_rover(hit.surface);
+      double value = sky_dn * (1.0 + 0.15 * d.z());
+      if (hit.surface != Surface::sky && hit.t < t_max) {
+        const Vec3 p = o + hit.t * d;
+        Vec3 nrm = hit.n;
+        if (nrm.dot(d) > 0.0) nrm = -nrm;
+        const double cos_i = std::max(0.2, std::fabs(nrm.dot(d)));
+        const double footprint = hit.t * static_cast<double>(rays->ifov_rad[i]) / cos_i;
+        double albedo = 0.5;
+        switch (hit.surface) {
+          case Surface::ground: albedo = 0.50 * (1.0 + 2.0 * st.texture(p.x(), p.y(), footprint)); break;
+          case Surface::rock: albedo = 0.38 * (1.0 + 2.0 * st.texture(p.x() + 0.61 * p.z(), p.y() - 0.83 * p.z() + 31.0, footprint)); break;
+          case Surface::wheel: albedo = 0.30 * (1.0 + 0.6 * st.texture(p.x() + 57.0, p.y() + p.z(), footprint)); break;
+          case Surface::arm: albedo = 0.62; break;
+          case Surface::panel: albedo = 0.22; break;
+          case Surface::sky: break;
+        }
+        const double lambert = std::max(0.0, nrm.dot(sun));
+        // The rover's parts take no shadow test (the rocks around it rarely reach that high).
+        const bool lit = sun_up && lambert > 0.0 &&
+                         (rover_part || !(cfg.shadows && in_shadow(p, nrm, hit.rock, hit.surface == Surface::rock)));
+        const double direct = lit ? lambert : 0.0;
+        value = cfg.exposure_dn * albedo * (cfg.ambient + (1.0 - cfg.ambient) * direct);
+        out.range_m[i] = static_cast<float>(hit.t);
+        out.surface[i] = hit.surface;
+      }
+      if (cfg.noise) value += cfg.noise_dn * gaussian(noise_base + i);
+      out.image.data()[i] = static_cast<std::uint8_t>(std::clamp(value, 0.0, 255.0) + 0.5);  // rounds
+    }
+  }
+  return {};
+}
+
+}  // namespace mer::sim
