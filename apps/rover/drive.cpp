@@ -1,4 +1,4 @@
-// drive.cpp — `rover drive [SCENARIO] [--out DIR] [--seed N] [--profile P] [--param NAME=VALUE]…`:
+// drive.cpp — `rover drive [SCENARIO] [--out DIR] [--seed N] [--profile P] [--param NAME=VALUE]… [--save-images]`:
 // one simulated sol (SPEC.md). Loads the scenario (or the built-in default), runs it through the
 // simulator (sim/runner.hpp), writes report.json, telemetry.csv, map.png and report.html into
 // DIR (default: ./rover-out), prints a one-screen summary on stdout and progress on stderr.
@@ -8,14 +8,18 @@
 #include <array>
 #include <charconv>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "mer/autonomy/stereo_files.hpp"
+#include "mer/platform/camera_model_json.hpp"
 #include "mer/sim/outputs.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
@@ -70,6 +74,8 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
       if (auto err = apply_option((*option)->flag, (*option)->value, d)) return err;
     } else if (a == "--quiet") {
       d.options.progress = false;
+    } else if (a == "--save-images") {
+      d.options.save_images = true;
     } else if (a.starts_with("-")) {
       return "unknown option '" + std::string(a) + "' (see 'rover drive --help')";
     } else if (d.scenario_path) {
@@ -79,6 +85,23 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
     }
   }
   return std::nullopt;
+}
+
+// --save-images: every pair as two PNGs and two camera-model files (README, "Stereo").
+tl::expected<std::vector<sim::OutputFile>, std::string> image_files(const sim::RunResult& run) {
+  std::vector<sim::OutputFile> files;
+  for (std::size_t k = 0; k < run.images.size() && k < run.record.images.size(); ++k) {
+    const sim::SavedPair& pair = run.images[k];
+    const sim::ImageRecord& names = run.record.images[k];
+    auto left = autonomy::gray_png(pair.left.view());
+    auto right = autonomy::gray_png(pair.right.view());
+    if (!left || !right) return tl::unexpected("cannot encode " + names.left_png + ": " + (left ? right.error() : left.error()));
+    files.push_back({names.left_png, *std::move(left)});
+    files.push_back({names.right_png, *std::move(right)});
+    files.push_back({names.left_model, platform::camera_model_json(pair.left_model)});
+    files.push_back({names.right_model, platform::camera_model_json(pair.right_model)});
+  }
+  return files;
 }
 
 int run_drive(Args args) {
@@ -103,6 +126,18 @@ int run_drive(Args args) {
     std::fprintf(stderr, "rover drive: %s\n", run.error().text().c_str());
     return run.error().bad_input() ? kExitBadInput : kExitInternalError;
   }
+  // The images first, so report.html never links to a file that is not there.
+  if (options.save_images) {
+    auto files = image_files(*run);
+    if (!files) {
+      std::fprintf(stderr, "rover drive: %s\n", files.error().c_str());
+      return kExitInternalError;
+    }
+    if (auto written = sim::write_files(std::filesystem::path(out_dir) / "images", *files); !written) {
+      std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
+      return kExitInternalError;
+    }
+  }
   if (auto written = sim::write_outputs(run->record, run->terrain, out_dir); !written) {
     std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
     return kExitInternalError;
@@ -124,7 +159,7 @@ const Subcommand kDriveCommand{
     "drive",
     "one simulated sol: terrain, flight software, faults, report",
     "usage: rover drive [SCENARIO] [--out DIR] [--seed N] [--profile spirit|opportunity]\n"
-    "                   [--param NAME=VALUE]... [--quiet]\n"
+    "                   [--param NAME=VALUE]... [--save-images] [--quiet]\n"
     "\n"
     "One simulated sol: builds the scenario's terrain, runs its command sequence through the flight\n"
     "software (platform objects, the safety kernel, path selection) against the Bullet rover,\n"
@@ -140,6 +175,8 @@ const Subcommand kDriveCommand{
     "  --seed N            overrides the scenario's seed (terrain and sensor noise)\n"
     "  --profile P         spirit or opportunity (parameter profile, the paper's Table 3)\n"
     "  --param NAME=VALUE  overrides a parameter (see 'rover params'); checked against its range\n"
+    "  --save-images       also write every stereo pair IMG took (PNG) with its camera models\n"
+    "                      (JSON) under DIR/images/; report.html links them per step\n"
     "  --quiet             no progress on stderr\n"
     "  -h, --help          this text\n"
     "\n"

@@ -275,6 +275,35 @@ void record_drive(const TrueRoverState& final_state, const platform::FlightSoftw
 
 }  // namespace
 
+namespace {
+
+// The saved pairs' file names, and the step each one was taken for (the first step proposed at or
+// after its exposure).
+void record_images(const std::vector<SavedPair>& pairs, RunRecord& rec) {
+  constexpr std::array<const char*, platform::kCameraCount> kNames = {"navcam", "front_hazcam", "rear_hazcam"};
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const SavedPair& p = pairs[k];
+    ImageRecord r;
+    r.t_s = p.t_s;
+    r.camera = kNames[platform::index(p.camera)];
+    for (const StepRecord& st : rec.steps) {
+      if (st.t_s >= p.t_s) {
+        r.step = st.index;
+        break;
+      }
+    }
+    char stem[64];
+    std::snprintf(stem, sizeof stem, "%04zu_%s", k + 1, r.camera.c_str());
+    r.left_png = std::string(stem) + "_left.png";
+    r.right_png = std::string(stem) + "_right.png";
+    r.left_model = std::string(stem) + "_left.json";
+    r.right_model = std::string(stem) + "_right.json";
+    rec.images.push_back(std::move(r));
+  }
+}
+
+}  // namespace
+
 tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const RunOptions& options) {
   const Clock::time_point wall0 = Clock::now();
   const std::uint64_t seed = options.seed.value_or(scenario.seed);
@@ -285,7 +314,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   auto terrain = run_terrain(scenario, params, seed);
   if (!terrain) return tl::unexpected(terrain.error());
   // The terrain lives in the result from here on: the hardware and the ground truth refer to it.
-  RunResult result{RunRecord{}, std::move(*terrain), {}};
+  RunResult result{RunRecord{}, std::move(*terrain), {}, {}};
   const Terrain& world = result.terrain;
   const auto hw_config = hardware_config(params);
   if (!hw_config) return tl::unexpected(hw_config.error());
@@ -300,7 +329,16 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
 
   // The flight software, its sequence and the real-time commands.
   autonomy::WaypointNavigator navigator(params);
-  SimCameraDevice camera;
+  // The cameras render the same world the oracle judges, from the rover's true state.
+  SimCameraScene camera_scene;
+  camera_scene.world = &world_index;
+  camera_scene.rover = [&hw] { return hw.truth(); };
+  camera_scene.sol_start_h = 24.0 * static_cast<double>(scenario.sol.start_ms) / static_cast<double>(kernel::kSolLengthMs);
+  camera_scene.sun = profile == ProfileName::opportunity ? SunSpec{math::deg_to_rad(-1.95), 0.0} : SunSpec{};
+  auto camera_or = SimCameraDevice::create(std::move(camera_scene), params, seed ^ 0xCA3E8A5ULL);
+  if (!camera_or) return tl::unexpected(RunError{RunErrorKind::simulator, "", 0, "simulator: " + camera_or.error()});
+  SimCameraDevice& camera = **camera_or;
+  camera.record(options.save_images);
   auto fsw_or = platform::FlightSoftware::create(flight_software_config(scenario, params), navigator, camera);
   if (!fsw_or) return tl::unexpected(RunError{RunErrorKind::bad_flight_software_config, "", 0, fsw_or.error()});
   platform::FlightSoftware& fsw = **fsw_or;
@@ -332,11 +370,14 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   rec.timing.sim_time_s = t;
   rec.timing.physics_wall_s = wall.physics_s;
   rec.timing.ground_truth_wall_s = wall.truth_s;
-  rec.timing.flight_software_wall_s = wall.fsw_s;
+  rec.timing.flight_software_wall_s = wall.fsw_s - camera.render_wall_s();
+  rec.timing.render_wall_s = camera.render_wall_s();
   rec.timing.physics_steps = wall.physics_steps;
   rec.timing.wall_time_s = seconds_since(wall0);
   rec.timing.real_time_factor = rec.timing.wall_time_s > 0.0 ? t / rec.timing.wall_time_s : 0.0;
+  if (options.save_images) record_images(camera.saved(), rec);
   result.record = std::move(rec);
+  result.images = camera.saved();
   if (!scenario.expect.empty()) {
     for (ExpectationMiss& m : check_expectation(scenario.expect, result.record)) {
       result.expectation_failures.push_back(std::move(m.message));

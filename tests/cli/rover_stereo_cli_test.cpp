@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <iterator>
 #include <sstream>
 
 #include "../autonomy/stereo_scenes.hpp"
@@ -201,3 +202,55 @@ TEST_F(RoverStereoCli, BadInputIsExit2WithOneLineAndNothingWritten) {
 }
 
 }  // namespace
+
+namespace mer::test::cli {
+namespace {
+
+// `rover drive --save-images`: a directed visodom arc on a VL-I patch images with the NAVCAMs
+// before each step; every pair lands under DIR/images/ as two PNGs (the rendered 256² frames)
+// and two camera-model files that load back, and report.html links each of them by step.
+class RoverDriveImagesCli : public RoverStereoCli {};
+
+TEST_F(RoverDriveImagesCli, SaveImagesWritesEveryPairWithItsModelsAndLinksThem) {
+  {
+    std::ofstream s(path("visodom.yaml"));
+    s << "name: save-images\nseed: 5\nprofile: opportunity\n"
+         "terrain:\n  size_m: [16, 10]\n  rocks: {model: golombek-rapp, k: 0.07}\n"
+         "rover: {x: 0, y: 0, heading_deg: 0}\nsol: {start: \"11:00\", tod_limit: \"12:00\"}\n"
+         "sequence:\n  - {cmd: ARC, length_m: 2.0, mode: visodom}\n";
+  }
+  const auto r = rover("drive " + path("visodom.yaml") + " --save-images --quiet --out " + path("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<fs::path> pngs;
+  for (const auto& e : fs::directory_iterator(path("out/images"))) {
+    if (e.path().extension() == ".png") pngs.push_back(e.path());
+  }
+  ASSERT_GE(pngs.size(), 2U);
+  std::ifstream html_in(path("out/report.html"));
+  const std::string html((std::istreambuf_iterator<char>(html_in)), std::istreambuf_iterator<char>());
+  for (const fs::path& png : pngs) {
+    const cv::Mat img = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(img.empty()) << png;
+    EXPECT_EQ(img.cols, 256);
+    EXPECT_EQ(img.rows, 256);
+    EXPECT_EQ(img.type(), CV_8UC1);
+    cv::Scalar mean;
+    cv::Scalar sd;
+    cv::meanStdDev(img, mean, sd);
+    EXPECT_GT(sd[0], 10.0) << png << ": a rendered scene, not a uniform frame";
+    fs::path model = png;
+    model.replace_extension(".json");
+    const auto m = mer::platform::load_camera_model(model.string());
+    ASSERT_TRUE(m.has_value()) << model;
+    EXPECT_EQ(m->width_px, 256);
+    EXPECT_NE(html.find("images/" + png.filename().string()), std::string::npos) << png.filename();
+    EXPECT_NE(html.find("images/" + model.filename().string()), std::string::npos) << model.filename();
+  }
+  // Without the flag nothing is saved.
+  const auto plain = rover("drive " + path("visodom.yaml") + " --quiet --out " + path("plain"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(fs::exists(path("plain/images")));
+}
+
+}  // namespace
+}  // namespace mer::test::cli

@@ -210,6 +210,22 @@ void steps_section(const RunRecord& run, std::string& h) {
 
 }
 
+// `rover drive --save-images`: each pair with links to its files under images/, by step.
+void images_section(const RunRecord& run, std::string& h) {
+  if (run.images.empty()) return;
+  const auto link = [](const std::string& file, std::string_view text) {
+    return "<a href=\"images/" + html_escape(file) + "\">" + html_escape(text) + "</a>";
+  };
+  h += "<h2>Images</h2>\n<table>\n<tr><th>step</th><th>t (s)</th><th>camera</th><th>left</th>"
+       "<th>right</th></tr>\n";
+  for (const ImageRecord& im : run.images) {
+    h += "<tr>" + tdn(im.step > 0 ? std::to_string(im.step) : "") + tdn(num(im.t_s, 2)) + td(im.camera) +
+         "<td>" + link(im.left_png, "image") + " " + link(im.left_model, "model") + "</td><td>" +
+         link(im.right_png, "image") + " " + link(im.right_model, "model") + "</td></tr>\n";
+  }
+  h += "</table>\n";
+}
+
 void faults_section(const RunRecord& run, std::string& h) {
   h += "<h2>Faults and vetoes</h2>\n";
   if (run.kernel.faults.empty()) {
@@ -268,6 +284,7 @@ std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_
   map_section(map_png_bytes, h);
   plots_section(run, h);
   steps_section(run, h);
+  images_section(run, h);
   faults_section(run, h);
   messages_section(run, h);
   h += "</body>\n</html>\n";

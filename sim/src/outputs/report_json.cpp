@@ -110,6 +110,7 @@ Json document(const RunRecord& run, bool with_timing) {
                        {"physics_wall_s", number(t.physics_wall_s)},
                        {"ground_truth_wall_s", number(t.ground_truth_wall_s)},
                        {"flight_software_wall_s", number(t.flight_software_wall_s)},
+                       {"render_wall_s", number(t.render_wall_s)},
                        {"physics_steps", t.physics_steps}};
   }
 

@@ -128,8 +128,9 @@ struct TimingRecord {
   double real_time_factor = 0.0;
   double physics_wall_s = 0.0;      // where the time went
   double ground_truth_wall_s = 0.0;
-  double flight_software_wall_s = 0.0;
+  double flight_software_wall_s = 0.0;  // without the cameras' rendering
   std::uint64_t physics_steps = 0;
+  double render_wall_s = 0.0;           // the simulated cameras' ray casting
 };
 
 struct TerrainRecord {
@@ -147,6 +148,14 @@ struct MapLayer {
   int rows = 0;
   std::vector<std::uint8_t> goodness;  // row-major, 0 obstacle .. 255 safe
   std::vector<std::uint8_t> known;     // 1 known, 0 unknown
+};
+
+// A stereo pair kept by `rover drive --save-images`: its files under DIR/images/.
+struct ImageRecord {
+  double t_s = 0.0;      // exposure
+  std::string camera;    // navcam, front_hazcam, rear_hazcam
+  int step = 0;          // the step proposed after this pair (StepRecord::index); 0: none
+  std::string left_png, right_png, left_model, right_model;  // file names inside images/
 };
 
 struct RunRecord {
@@ -167,6 +176,7 @@ struct RunRecord {
   std::vector<kernel::Keepout> keepouts;  // every ground zone in force at some time of the sol
   std::optional<MapLayer> map;
   std::vector<std::string> messages;      // notable events in time order ("t=12.3 s: TILT ...")
+  std::vector<ImageRecord> images;        // --save-images only (not in report.json)
 };
 
 }  // namespace mer::sim

@@ -30,6 +30,7 @@
 #include "mer/sim/expectation.hpp"
 #include "mer/sim/run_record.hpp"
 #include "mer/sim/scenario.hpp"
+#include "mer/sim/sim_camera.hpp"
 #include "mer/sim/terrain.hpp"
 
 namespace mer::sim {
@@ -41,6 +42,7 @@ struct RunOptions {
   bool progress = false;                           // progress lines on stderr
   double max_sol_s = 30'000.0;                     // hard stop (simulated seconds)
   bool telemetry = true;                           // keep 8 Hz telemetry rows in the record
+  bool save_images = false;                        // keep every stereo pair (RunResult::images)
 };
 
 // Why a run could not start, as a value: what kind of problem, where (the scenario file and line
@@ -73,6 +75,7 @@ struct RunResult {
   RunRecord record;
   Terrain terrain;
   std::vector<std::string> expectation_failures;  // empty when `expect:` is met or absent
+  std::vector<SavedPair> images;                  // with RunOptions::save_images: every pair IMG took
 };
 
 [[nodiscard]] tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario,
