@@ -17,11 +17,14 @@ mer_strict_flags(mer_analysis_headers)
 # 1. clang-tidy: kernel/.clang-tidy for kernel/, the root profile for platform/, autonomy/, apps/
 #    and the test support.
 if(MER_CLANG_TIDY)
-  add_test(NAME analysis_clang_tidy
-    COMMAND ${MER_BASH} ${_mer_analysis}/clang_tidy.sh ${MER_CLANG_TIDY} ${CMAKE_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR})
-  # Runs MER_ANALYSIS_JOBS (default 2) clang-tidy processes: tell ctest -j so.
-  set_tests_properties(analysis_clang_tidy PROPERTIES LABELS analysis TIMEOUT 900 PROCESSORS 2)
+  # One test a part (kernel; platform + autonomy; sim + apps), so a finding names its part and
+  # ctest spreads them. Each runs MER_ANALYSIS_JOBS (default 2) clang-tidy processes: tell ctest -j so.
+  foreach(_part kernel flight sim)
+    add_test(NAME analysis_clang_tidy_${_part}
+      COMMAND ${MER_BASH} ${_mer_analysis}/clang_tidy.sh ${MER_CLANG_TIDY} ${CMAKE_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR} ${_part})
+    set_tests_properties(analysis_clang_tidy_${_part} PROPERTIES LABELS analysis TIMEOUT 1500 PROCESSORS 2)
+  endforeach()
 else()
   message(WARNING "clang-tidy not found: the analysis_clang_tidy test is not registered")
 endif()

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR — runs clang-tidy with -p BUILD_DIR (its
+# clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR [PART] — runs clang-tidy with -p BUILD_DIR (its
 # compile_commands.json) on every kernel, platform (objects included), autonomy and sim source
 # (but sim's physics component, below), apps/ and tests/analysis/header_check.cpp (which includes
 # tests/kernel/support/ and tests/platform/support/). kernel/ is checked against kernel/.clang-tidy
 # (the strict profile), the rest against the root .clang-tidy; headers are checked through the
 # sources that include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default
 # 2) files at a time.
+#
+# PART (default all) checks one part only, so ctest can spread the work: kernel (kernel/src and
+# header_check.cpp), flight (platform/ and autonomy/), sim (sim/ and apps/).
 #
 # Not yet checked: sim's physics component (rover_physics, sensors, motor_controller,
 # sim_hardware), which issue 11 is rewriting; the files join the list with that work (PHYSICS).
@@ -20,8 +23,17 @@ db="$build/compile_commands.json"
 cd "$src"
 files=()
 PHYSICS="sim/src/rover_physics.cpp sim/src/sensors.cpp sim/src/motor_controller.cpp sim/src/sim_hardware.cpp"
-for f in kernel/src/*.cpp platform/src/*.cpp platform/src/objects/*.cpp autonomy/src/*.cpp \
-         sim/src/*.cpp sim/src/*/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp; do
+part=${4:-all}
+case "$part" in
+  kernel) globs="kernel/src/*.cpp tests/analysis/header_check.cpp" ;;
+  flight) globs="platform/src/*.cpp platform/src/objects/*.cpp autonomy/src/*.cpp" ;;
+  sim) globs="sim/src/*.cpp sim/src/*/*.cpp apps/*/*.cpp" ;;
+  all) globs="kernel/src/*.cpp platform/src/*.cpp platform/src/objects/*.cpp autonomy/src/*.cpp
+              sim/src/*.cpp sim/src/*/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp" ;;
+  *) echo "clang_tidy: unknown part '$part' (kernel, flight, sim or all)" >&2; exit 2 ;;
+esac
+# shellcheck disable=SC2086  # the globs expand here
+for f in $globs; do
   [ -f "$f" ] || continue
   case " $PHYSICS " in *" $f "*) continue ;; esac
   if ! grep -qF "\"file\": \"$src/$f\"" "$db"; then
@@ -33,7 +45,7 @@ done
 
 logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
-echo "clang_tidy: $("$tidy" --version | grep -m1 -o 'version [0-9.]*'), ${#files[@]} files, $jobs at a time, database $db"
+echo "clang_tidy: $("$tidy" --version | grep -m1 -o 'version [0-9.]*'), part $part, ${#files[@]} files, $jobs at a time, database $db"
 export tidy build logs
 printf '%s\n' "${files[@]}" | xargs -P "$jobs" -I{} bash -c '
   f={}; log="$logs/$(echo "${f#/}" | tr / _).log"

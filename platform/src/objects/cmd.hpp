@@ -41,7 +41,7 @@ class Cmd final : public Object {
   void dispatch(const Uplink& u, Bus& bus);
   void advance(Bus& bus);
   void complete_local(const Uplink& u, kernel::CommandId id, kernel::Outcome outcome,
-                      std::optional<ParamErrorKind> param_error, Bus& bus);
+                      std::optional<ParamErrorKind> param_error, const Bus& bus);
   ParamSet params_;
   std::vector<PendingParam> pending_params_;  // kernel limits the kernel has not answered yet
   std::optional<kernel::SolTimeMs> tod_limit_;
