@@ -8,11 +8,11 @@
 
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <ostream>
 #include <vector>
 
 #include "mer/autonomy/path_selection.hpp"
+#include "mer/platform/math.hpp"
 
 namespace mer::autonomy {
 
@@ -25,7 +25,7 @@ void showValue(const NavParams& p, std::ostream& os) {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using math::kPi;
 
 NavParams defaults() {
   return NavParams::from(platform::ParamSet::for_profile(platform::Profile::spirit));
@@ -225,7 +225,7 @@ RC_GTEST_PROP(PathSelectionLaw, GoalInsideTurningCirclePointTurnOrBackupAway, ()
 int closed_loop(const NavParams& p, kernel::Pose2 X, const Point2& goal, double tolerance_m,
                 int max_steps) {
   LimitCycleCheck check(8, 0.5);  // the registry's defaults
-  check.record(std::hypot(goal.x_m - X.x_m, goal.y_m - X.y_m));
+  RC_ASSERT(check.record(std::hypot(goal.x_m - X.x_m, goal.y_m - X.y_m)) == LimitCycleCheck::Status::ok);
   for (int step = 0; step < max_steps; ++step) {
     if (goal_reached(X, goal, tolerance_m)) return step;
     const auto c = select_path({.X_SR = X, .goal_S = goal, .params = p});

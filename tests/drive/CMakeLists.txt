@@ -10,6 +10,9 @@
 file(GLOB _mer_scenarios CONFIGURE_DEPENDS
   "${PROJECT_SOURCE_DIR}/scenarios/*.yaml"
   "${PROJECT_SOURCE_DIR}/scenarios/faults/*.yaml")
+# scenarios/default.yaml is the built-in default (`rover drive` with no SCENARIO): a 100 m drive
+# with no expect: block, so not a scenario test.
+list(FILTER _mer_scenarios EXCLUDE REGEX "/default\\.yaml$")
 foreach(_file IN LISTS _mer_scenarios)
   file(RELATIVE_PATH _rel "${PROJECT_SOURCE_DIR}/scenarios" "${_file}")
   string(REGEX REPLACE "\\.yaml$" "" _name "${_rel}")
@@ -24,3 +27,13 @@ mer_add_gtest(drive_runner_test LABELS scenario
   LIBS mer_sim_runner mer_sim_outputs)
 target_compile_definitions(drive_runner_test PRIVATE
   MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# 3. Runtime parameters per group (kernel, drive, sapp, nav; sim refused), whole sols.
+mer_add_gtest(drive_runtime_params_test LABELS scenario
+  SOURCES runtime_params_test.cpp
+  LIBS mer_sim_runner)
+
+# 4. The imaging seam in whole sols: pairs go back to IMG's pool every step; camera_fail → IMG.
+mer_add_gtest(drive_imaging_test LABELS scenario
+  SOURCES imaging_test.cpp
+  LIBS mer_sim_runner)

@@ -7,13 +7,14 @@
 #include <string>
 
 #include "mer/sim/outputs.hpp"
+#include "mer/platform/math.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
 
 namespace mer::sim {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = math::deg_to_rad(1.0);
 
 RunResult run_text(const std::string& yaml) {
   auto s = parse_scenario(yaml, "<test>");
@@ -21,7 +22,7 @@ RunResult run_text(const std::string& yaml) {
   RunOptions o;
   o.progress = false;
   auto r = run_scenario(*s, o);
-  if (!r) ADD_FAILURE() << r.error().message;
+  if (!r) ADD_FAILURE() << r.error().text();
   return std::move(*r);
 }
 
@@ -42,7 +43,7 @@ TEST(DriveRunner, SameScenarioAndSeedGiveByteIdenticalReportAndTelemetry) {
 
 TEST(DriveRunner, StraightArcEndsWithinCentimetresOfItsLength) {
   const RunResult r = run_text(flat("  - {cmd: ARC, length_m: 2.0}\n"));
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_NEAR(p.x_m, 2.0, 0.05);
   EXPECT_NEAR(p.y_m, 0.0, 0.03);
@@ -53,7 +54,7 @@ TEST(DriveRunner, StraightArcEndsWithinCentimetresOfItsLength) {
 TEST(DriveRunner, CurvedArcEndsOnItsCircle) {
   // r = 2 m to the left: centre (0, 2); 1 m of path turns the heading by 0.5 rad.
   const RunResult r = run_text(flat("  - {cmd: ARC, length_m: 1.0, radius_m: 2.0}\n"));
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_NEAR(std::hypot(p.x_m, p.y_m - 2.0), 2.0, 0.05);
   EXPECT_NEAR(p.heading_rad, 0.5, 3.0 * kDeg);
@@ -62,8 +63,8 @@ TEST(DriveRunner, CurvedArcEndsOnItsCircle) {
 
 TEST(DriveRunner, TurnInPlaceEndsAtItsHeading) {
   const RunResult r = run_text(flat("  - {cmd: TURN_IN_PLACE, by_deg: 90}\n  - {cmd: TURN_IN_PLACE, heading_deg: -45}\n"));
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success");
-  ASSERT_EQ(r.record.commands.at(1).outcome, "success");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success);
+  ASSERT_EQ(r.record.commands.at(1).outcome, CommandOutcome::success);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_NEAR(p.heading_rad, -45.0 * kDeg, 2.0 * kDeg);
   EXPECT_LT(std::hypot(p.x_m, p.y_m), 0.08);  // about the point between the middle wheels
@@ -77,11 +78,11 @@ TEST(DriveRunner, MotionErrorStopsAtOnceAndLatchesUntilCleared) {
            "  - {cmd: CLEAR_MOTION_ERROR}\n  - {cmd: ARC, length_m: 0.5}\n",
            "[{at_s: 20, kind: contact_switch, duration_s: 5}]"));
   const RunRecord& rec = r.record;
-  ASSERT_EQ(rec.commands.at(0).outcome, "motion_error");
-  EXPECT_EQ(rec.commands.at(0).fault, "CSW");
-  EXPECT_EQ(rec.commands.at(1).outcome, "vetoed");
-  EXPECT_EQ(rec.commands.at(3).outcome, "success");
-  EXPECT_EQ(rec.commands.at(4).outcome, "success");
+  ASSERT_EQ(rec.commands.at(0).outcome, CommandOutcome::motion_error);
+  EXPECT_EQ(rec.commands.at(0).fault, kernel::FaultType::CSW);
+  EXPECT_EQ(rec.commands.at(1).outcome, CommandOutcome::vetoed);
+  EXPECT_EQ(rec.commands.at(3).outcome, CommandOutcome::success);
+  EXPECT_EQ(rec.commands.at(4).outcome, CommandOutcome::success);
   ASSERT_FALSE(rec.kernel.faults.empty());
   const double t_fault = rec.kernel.faults.front().t_s;
   EXPECT_NEAR(t_fault, 20.125, 0.13);  // detected in the cycle the switch closed
@@ -110,11 +111,37 @@ TEST(DriveRunner, BlindGoToWaypointReachesA20mGoalOnRockFreeGround) {
       "name: goto\nseed: 5\nprofile: spirit\nterrain: {size_m: [30, 16]}\n"
       "rover: {x: 0, y: 0, heading_deg: 30}\nsol: {start: \"11:00\", tod_limit: \"13:00\"}\n"
       "sequence:\n  - {cmd: GO_TO_WAYPOINT, x: 20, y: 3, tolerance_m: 0.5, mode: blind_goto, timeout_s: 3000}\n");
-  ASSERT_EQ(r.record.commands.at(0).outcome, "success") << r.record.commands.at(0).fault.value_or("");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success) << name(r.record.commands.at(0).outcome);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_LT(std::hypot(p.x_m - 20.0, p.y_m - 3.0), 0.6);
   EXPECT_GT(r.record.drive.autonav_steps, 15U);
   EXPECT_EQ(r.record.safety.hazard_contacts, 0U);
+}
+
+// The oracle reads the ground's zones, not the kernel's: a real-time KEEPOUT lost on its way to
+// the kernel (every CMD->MOBM message dropped) leaves the kernel blind, the rover drives through
+// the zone, and the ground truth still counts the entry. With the old oracle (zones copied from
+// the kernel's table each cycle) this run reported 0 entries.
+TEST(DriveRunner, GroundTruthCountsAnEntryIntoAZoneTheKernelNeverReceived) {
+  const std::string yaml = flat("  - {cmd: ARC, length_m: 3.0}\n") +
+                           "realtime:\n  - {at_s: 10, cmd: KEEPOUT, add: [{x: 2.8, y: 0.0, radius_m: 0.3}]}\n";
+  const std::string lost_fault = "faults:\n  - {at_s: 5, kind: message_loss, target: CMD->MOBM, duration_s: 20}\n";
+  const std::string faults_key = "faults: []\n";
+  std::string lost = yaml;
+  lost.replace(lost.find(faults_key), faults_key.size(), lost_fault);
+  const RunResult r = run_text(lost);
+  const RunRecord& rec = r.record;
+  ASSERT_EQ(rec.commands.size(), 2U);
+  EXPECT_EQ(rec.commands[0].outcome, CommandOutcome::success);
+  EXPECT_EQ(rec.commands[1].outcome, CommandOutcome::not_run);  // the kernel never had it
+  EXPECT_GT(rec.drive.final_pose_true.x_m, 2.8);                // and the rover drove through
+  EXPECT_EQ(rec.safety.keepout_entries, 1U);
+  ASSERT_EQ(rec.keepouts.size(), 1U);                           // map.png draws the ground's zone
+  EXPECT_EQ(rec.keepouts[0].x_m, 2.8);
+  // The same sol without the fault: the kernel receives the zone (what it then does about the
+  // running arc is the kernel's business; the oracle's count does not depend on it).
+  const RunResult kept = run_text(yaml);
+  EXPECT_EQ(kept.record.commands[1].outcome, CommandOutcome::success);
 }
 
 }  // namespace

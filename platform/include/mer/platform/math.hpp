@@ -34,9 +34,11 @@ namespace mer::math {
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
+using Mat2 = Eigen::Matrix2d;
 using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;    // unit quaternion; Quat(w, x, y, z)
 using Pose3 = Eigen::Isometry3d;    // X_AB: rotation R_AB and translation p_AB
+using Pose2 = Eigen::Isometry2d;    // X_AB in the ground plane (the site frame's x, y; heading)
 
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -57,7 +59,10 @@ struct HeadingPitchRoll {
 };
 
 [[nodiscard]] inline HeadingPitchRoll heading_pitch_roll(const Quat& q) noexcept {
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double w = q.w();
+  const double x = q.x();
+  const double y = q.y();
+  const double z = q.z();
   HeadingPitchRoll e;
   e.heading_rad = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
   e.pitch_rad = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
@@ -76,7 +81,10 @@ struct HeadingPitchRoll {
 // atan2 of the horizontal and vertical parts of the body's z axis: accurate at small angles,
 // where acos of the vertical part alone loses half the digits.
 [[nodiscard]] inline double tilt_rad(const Quat& q_WB) noexcept {
-  const double w = q_WB.w(), x = q_WB.x(), y = q_WB.y(), z = q_WB.z();
+  const double w = q_WB.w();
+  const double x = q_WB.x();
+  const double y = q_WB.y();
+  const double z = q_WB.z();
   const double zx = 2.0 * (x * z + w * y);       // R(0, 2)
   const double zy = 2.0 * (y * z - w * x);       // R(1, 2)
   const double zz = 1.0 - 2.0 * (x * x + y * y);  // R(2, 2)
@@ -89,12 +97,24 @@ struct HeadingPitchRoll {
   return kernel::Quaternion{q.w(), q.x(), q.y(), q.z()};
 }
 [[nodiscard]] inline Quat from_kernel(const kernel::Quaternion& q) noexcept {
-  return Quat(q.w, q.x, q.y, q.z);
+  return {q.w, q.x, q.y, q.z};
 }
 
 // The ground-plane pose the kernel reasons in, from a position and an attitude.
 [[nodiscard]] inline kernel::Pose2 to_kernel_pose2(const Vec3& p_WB, const Quat& q_WB) noexcept {
   return kernel::Pose2{p_WB.x(), p_WB.y(), heading_pitch_roll(q_WB).heading_rad};
+}
+
+// The ground-plane pose as an isometry, and back (heading wrapped into [-π, π]).
+[[nodiscard]] inline Pose2 from_kernel(const kernel::Pose2& X) noexcept {
+  Pose2 out = Pose2::Identity();
+  out.linear() = Eigen::Rotation2Dd(X.heading_rad).toRotationMatrix();
+  out.translation() = Vec2{X.x_m, X.y_m};
+  return out;
+}
+[[nodiscard]] inline kernel::Pose2 to_kernel(const Pose2& X) noexcept {
+  const Mat2 R = X.linear();
+  return kernel::Pose2{X.translation().x(), X.translation().y(), std::atan2(R(1, 0), R(0, 0))};
 }
 
 // The point (x, y) of a kernel pose.
