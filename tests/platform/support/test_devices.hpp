@@ -52,7 +52,8 @@ class PatternCamera final : public CameraDevice {
     b.height = q.height;
     b.stride = q.width;
     for (int r = 0; r < q.height; ++r) {
-      for (int c = 0; c < q.width; ++c) b.pixels[static_cast<std::size_t>(r * b.stride + c)] = pixel(r, c, right);
+      const std::size_t row = static_cast<std::size_t>(r) * static_cast<std::size_t>(b.stride);
+      for (int c = 0; c < q.width; ++c) b.pixels[row + static_cast<std::size_t>(c)] = pixel(r, c, right);
     }
   }
 };
