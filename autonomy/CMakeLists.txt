@@ -1,12 +1,18 @@
 # autonomy/ — the untrusted intelligence (README.md). So far: NAV's path selection (arcs, point
-# turns, K-turn back-ups, waypoint + obstacle votes) and the Limit Cycle Check. Plain C++; no
-# OpenCV yet (stereo and GESTALT will add it through adapters).
+# turns, K-turn back-ups, waypoint + obstacle votes), the Limit Cycle Check and GESTALT terrain
+# assessment (points in, goodness map out). Plain C++ and Eigen; no OpenCV yet (stereo will add
+# it through an adapter).
 set(MER_AUTONOMY_PUBLIC_HEADERS
   include/mer/autonomy/path_selection.hpp
-  include/mer/autonomy/navigator.hpp)
+  include/mer/autonomy/navigator.hpp
+  include/mer/autonomy/gestalt.hpp
+  include/mer/autonomy/obstacle_votes.hpp)
 set(MER_AUTONOMY_SOURCES
   src/path_selection.cpp
-  src/navigator.cpp)
+  src/navigator.cpp
+  src/disc_filter.hpp
+  src/gestalt.cpp
+  src/obstacle_votes.cpp)
 
 add_library(mer_autonomy STATIC ${MER_AUTONOMY_SOURCES} ${MER_AUTONOMY_PUBLIC_HEADERS})
 target_include_directories(mer_autonomy PUBLIC include)

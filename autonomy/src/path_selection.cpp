@@ -95,6 +95,8 @@ std::string_view name(PathError e) noexcept {
   return "?";
 }
 
+bool nav_params_valid(const NavParams& params) noexcept { return valid(params); }
+
 int candidate_count(const NavParams& params) noexcept {
   return params.arc_count + params.point_turns + kBackupCount;
 }

@@ -125,6 +125,9 @@ enum class PathError : std::uint8_t {
 };
 std::string_view name(PathError e) noexcept;
 
+// Every NavParams field finite and inside its registry range (what select_path checks).
+[[nodiscard]] bool nav_params_valid(const NavParams& params) noexcept;
+
 // nav.arc_count + nav.point_turns + 2. Precondition: params valid (see select_path).
 int candidate_count(const NavParams& params) noexcept;
 // Candidate i (0 <= i < candidate_count). Arc curvatures are exactly mirror-symmetric:

@@ -1,0 +1,823 @@
+// GESTALT terrain assessment (gestalt.hpp). The rules where the paper is silent are listed in
+// autonomy/README.md ("GESTALT"); the comments here say why the arithmetic is done this way.
+//
+// Exactness and order independence: every point is quantised to whole millimetres (window-
+// relative x, y; z relative to the rover) and summed into int64 moments, so the per-cell and
+// per-disc sums are exact and the same whatever order the points arrive in. Everything after
+// the sums is a fixed sequence of double operations on those integers: the map is bit-identical
+// for any permutation of the input.
+#include "mer/autonomy/gestalt.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "disc_filter.hpp"
+
+namespace mer::autonomy {
+
+namespace {
+
+using detail::Disc;
+using detail::disc_filter;
+
+constexpr double kMmPerM = 1000.0;
+// A plane fit needs its points spread at least this far (standard deviation along the narrower
+// horizontal axis): a strip of data at a partial disc's rim does not fix a tilt.
+constexpr double kMinPlaneSpread_mm = 100.0;
+constexpr std::int16_t kUnknownKey = std::numeric_limits<std::int16_t>::max();
+constexpr std::int64_t kNoCell = std::numeric_limits<std::int64_t>::min();
+constexpr int kIndexBits = 12;  // side ≤ 64 ⇒ side² ≤ 4096 cells
+constexpr std::int64_t kIndexSpan = std::int64_t{1} << kIndexBits;
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) noexcept {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+}
+
+std::int16_t make_key(std::uint8_t goodness, Reason reason) noexcept {
+  return static_cast<std::int16_t>((static_cast<unsigned>(goodness) << 3U) |
+                                   static_cast<unsigned>(reason));
+}
+std::uint8_t key_goodness(std::int16_t key) noexcept {
+  return static_cast<std::uint8_t>(static_cast<unsigned>(key) >> 3U);
+}
+Reason key_reason(std::int16_t key) noexcept {
+  return static_cast<Reason>(static_cast<unsigned>(key) & 7U);
+}
+
+// Whole millimetres, rounded half away from zero (inline: libm's llround is a call per
+// coordinate). Precondition: |m| ≤ 1e9 (checked by the callers).
+std::int64_t quantise_mm(double m) noexcept {
+  const double mm = m * kMmPerM;
+  return static_cast<std::int64_t>(mm >= 0.0 ? mm + 0.5 : mm - 0.5);
+}
+
+// Linear goodness: 255 at or below lo, 0 at or above hi, rounded down in between (so rounding
+// never makes a cell look better than its value).
+std::uint8_t linear_goodness(double value, double lo, double hi) noexcept {
+  if (!(value > lo)) return 255;
+  if (value >= hi) return 0;
+  const double g = std::floor(255.0 * (hi - value) / (hi - lo));
+  return static_cast<std::uint8_t>(std::clamp(g, 0.0, 255.0));
+}
+
+// The ten point moments, window-relative millimetres, summed exactly.
+struct Moments {
+  std::int64_t n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, yy = 0, xz = 0, yz = 0, zz = 0;
+
+  void add_point(std::int64_t px, std::int64_t py, std::int64_t pz) noexcept {
+    ++n;
+    x += px;
+    y += py;
+    z += pz;
+    xx += px * px;
+    xy += px * py;
+    yy += py * py;
+    xz += px * pz;
+    yz += py * pz;
+    zz += pz * pz;
+  }
+  Moments& operator+=(const Moments& o) noexcept {
+    n += o.n;
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    xx += o.xx;
+    xy += o.xy;
+    yy += o.yy;
+    xz += o.xz;
+    yz += o.yz;
+    zz += o.zz;
+    return *this;
+  }
+  Moments& operator-=(const Moments& o) noexcept {
+    n -= o.n;
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    xx -= o.xx;
+    xy -= o.xy;
+    yy -= o.yy;
+    xz -= o.xz;
+    yz -= o.yz;
+    zz -= o.zz;
+    return *this;
+  }
+};
+
+// Means and centred second moments (per point) of a set of points, in mm / mm².
+struct Centred {
+  double mx = 0.0, my = 0.0, mz = 0.0;
+  double vxx = 0.0, vxy = 0.0, vyy = 0.0, vxz = 0.0, vyz = 0.0, vzz = 0.0;
+};
+Centred centred(const Moments& m) noexcept {
+  const auto n = static_cast<double>(m.n);
+  Centred c;
+  c.mx = static_cast<double>(m.x) / n;
+  c.my = static_cast<double>(m.y) / n;
+  c.mz = static_cast<double>(m.z) / n;
+  c.vxx = static_cast<double>(m.xx) / n - c.mx * c.mx;
+  c.vxy = static_cast<double>(m.xy) / n - c.mx * c.my;
+  c.vyy = static_cast<double>(m.yy) / n - c.my * c.my;
+  c.vxz = static_cast<double>(m.xz) / n - c.mx * c.mz;
+  c.vyz = static_cast<double>(m.yz) / n - c.my * c.mz;
+  c.vzz = static_cast<double>(m.zz) / n - c.mz * c.mz;
+  return c;
+}
+
+// z = mz + a (x − mx) + b (y − my): the least-squares plane through the centroid.
+struct Plane {
+  bool ok = false;
+  double a = 0.0, b = 0.0;
+  double mx = 0.0, my = 0.0, mz = 0.0;
+  double cos_tilt = 1.0;
+  double tilt_deg = 0.0;
+  double rough_mm = 0.0;
+
+  [[nodiscard]] double at(double x, double y) const noexcept {
+    return mz + a * (x - mx) + b * (y - my);
+  }
+};
+
+Plane fit_plane(const Moments& m) noexcept {
+  Plane p;
+  if (m.n < 3) return p;
+  const Centred c = centred(m);
+  // Smaller eigenvalue of the horizontal covariance: the spread along the narrower axis.
+  const double half_trace = 0.5 * (c.vxx + c.vyy);
+  const double half_diff = 0.5 * (c.vxx - c.vyy);
+  const double lambda_min = half_trace - std::sqrt(half_diff * half_diff + c.vxy * c.vxy);
+  if (!(lambda_min >= kMinPlaneSpread_mm * kMinPlaneSpread_mm)) return p;
+  const double det = c.vxx * c.vyy - c.vxy * c.vxy;
+  p.a = (c.vxz * c.vyy - c.vyz * c.vxy) / det;
+  p.b = (c.vyz * c.vxx - c.vxz * c.vxy) / det;
+  p.mx = c.mx;
+  p.my = c.my;
+  p.mz = c.mz;
+  const double g2 = p.a * p.a + p.b * p.b;
+  p.cos_tilt = 1.0 / std::sqrt(1.0 + g2);
+  p.tilt_deg = math::rad_to_deg(std::atan(std::sqrt(g2)));
+  // Vertical residual variance of the fit, then along the normal (× cos²).
+  const double vertical = std::max(0.0, c.vzz - p.a * c.vxz - p.b * c.vyz);
+  p.rough_mm = std::sqrt(vertical / (1.0 + g2));
+  p.ok = true;
+  return p;
+}
+
+// Even-odd point-in-polygon test.
+bool inside_polygon(std::span<const math::Vec2> poly, double x, double y) noexcept {
+  bool in = false;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double xi = poly[i].x(), yi = poly[i].y();
+    const double xj = poly[j].x(), yj = poly[j].y();
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+template <class T>
+void shift_grid(std::vector<T>& grid, int side, std::int64_t drow, std::int64_t dcol, T fill) {
+  if (grid.empty()) return;
+  std::vector<T> out(grid.size(), fill);
+  for (int r = 0; r < side; ++r) {
+    const std::int64_t sr = r + drow;
+    if (sr < 0 || sr >= side) continue;
+    for (int c = 0; c < side; ++c) {
+      const std::int64_t sc = c + dcol;
+      if (sc < 0 || sc >= side) continue;
+      out[static_cast<std::size_t>(r * side + c)] =
+          grid[static_cast<std::size_t>(sr * side + sc)];
+    }
+  }
+  grid.swap(out);
+}
+
+}  // namespace
+
+// ---- parameters --------------------------------------------------------------------------------
+
+tl::expected<GestaltParams, std::string> GestaltParams::from(const platform::ParamSet& p) {
+  GestaltParams g;
+  g.cell_m = p.get("nav.grid_cell_m");
+  g.grid_size_m = p.get("nav.grid_size_m");
+  g.rover_disc_radius_m = p.get("rover_disc_radius_m");
+  g.web_disc_radius_m = p.get("nav.web_disc_radius_m");
+  g.step_min_m = p.get("nav.step_min_m");
+  g.step_max_m = p.get("nav.step_max_m");
+  g.step_sigma_k = p.get("nav.step_sigma_k");
+  g.tilt_min_deg = p.get("nav.tilt_min_deg");
+  g.tilt_max_deg = p.get("nav.tilt_max_deg");
+  g.rough_min_m = p.get("nav.rough_min_m");
+  g.rough_max_m = p.get("nav.rough_max_m");
+  g.cell_min_points = static_cast<int>(p.get("nav.cell_min_points"));
+  g.disc_min_cells = static_cast<int>(p.get("nav.disc_min_cells"));
+  g.layers = static_cast<int>(p.get("nav.goodness_layers"));
+  g.fov_edge_m = p.get("nav.fov_edge_m");
+  g.map_radius_m = p.get("nav.map_radius_m");
+  if (std::string why = g.check(); !why.empty()) return tl::unexpected(std::move(why));
+  return g;
+}
+
+int GestaltParams::side_cells() const noexcept {
+  if (!(cell_m > 0.0) || !std::isfinite(grid_size_m / cell_m)) return 0;
+  return static_cast<int>(std::lround(grid_size_m / cell_m));
+}
+
+std::string GestaltParams::check() const {
+  const auto finite_all = {cell_m,       grid_size_m,  rover_disc_radius_m, web_disc_radius_m,
+                           step_min_m,   step_max_m,   step_sigma_k,        tilt_min_deg,
+                           tilt_max_deg, rough_min_m,  rough_max_m,         fov_edge_m,
+                           map_radius_m};
+  for (const double v : finite_all) {
+    if (!std::isfinite(v)) return "GESTALT parameters must be finite numbers";
+  }
+  const double cell_mm = cell_m * kMmPerM;
+  if (!(cell_m >= 0.01) || std::fabs(cell_mm - std::round(cell_mm)) > 1e-6) {
+    return "nav.grid_cell_m must be a whole number of millimetres, at least 0.01 m";
+  }
+  const int side = side_cells();
+  if (side < 8 || side > static_cast<int>(kernel::kMapMaxSide)) {
+    return "nav.grid_size_m / nav.grid_cell_m must be 8.." + std::to_string(kernel::kMapMaxSide) +
+           " cells (the kernel's snapshot holds at most " + std::to_string(kernel::kMapMaxSide) +
+           " a side); it is " + std::to_string(side);
+  }
+  if (!(rover_disc_radius_m > 0.0) || rover_disc_radius_m > 0.5 * grid_size_m) {
+    return "rover_disc_radius_m must be positive and fit the grid";
+  }
+  if (!(web_disc_radius_m > 0.0) || web_disc_radius_m > rover_disc_radius_m) {
+    return "nav.web_disc_radius_m must be in (0, rover_disc_radius_m]";
+  }
+  if (!(step_min_m >= 0.0) || !(step_min_m < step_max_m)) return "need 0 <= nav.step_min_m < nav.step_max_m";
+  if (!(tilt_min_deg >= 0.0) || !(tilt_min_deg < tilt_max_deg) || tilt_max_deg >= 90.0) {
+    return "need 0 <= nav.tilt_min_deg < nav.tilt_max_deg < 90";
+  }
+  if (!(rough_min_m >= 0.0) || !(rough_min_m < rough_max_m)) return "need 0 <= nav.rough_min_m < nav.rough_max_m";
+  if (!(step_sigma_k >= 0.0)) return "nav.step_sigma_k must be >= 0";
+  if (cell_min_points < 1) return "nav.cell_min_points must be >= 1";
+  if (disc_min_cells < 3) return "nav.disc_min_cells must be >= 3";
+  if (layers < 1 || layers > kLayerCount) return "nav.goodness_layers must be 1..7";
+  if (!(fov_edge_m >= 0.0)) return "nav.fov_edge_m must be >= 0";
+  if (!(map_radius_m > 0.0)) return "nav.map_radius_m must be positive";
+  return {};
+}
+
+std::string_view name(Reason r) noexcept {
+  switch (r) {
+    case Reason::none: return "none";
+    case Reason::step: return "step";
+    case Reason::tilt: return "tilt";
+    case Reason::rough: return "rough";
+    case Reason::unknown: return "unknown";
+  }
+  return "?";
+}
+
+std::string_view name(GestaltError e) noexcept {
+  switch (e) {
+    case GestaltError::bad_pose: return "bad_pose";
+    case GestaltError::too_many_points: return "too_many_points";
+    case GestaltError::bad_polygon: return "bad_polygon";
+  }
+  return "?";
+}
+
+// ---- the per-update work ------------------------------------------------------------------------
+
+// Buffers one update needs, sized once per map so an update allocates nothing after the first.
+struct GestaltMap::Impl {
+  std::vector<Moments> cell;        // per cell, this update's points (only cells with data)
+  std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
+  std::vector<std::int32_t> zmax;   // per cell, mm
+  std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
+  std::vector<std::int32_t> data_prefix;
+  std::vector<Plane> plane;         // per cell: its rover disc's fit
+  std::vector<double> elev;         // per cell with data: min(mean + k·σ, max), mm
+  std::vector<double> web_step;     // per cell with a plane: its WEB disc's step, mm (−inf: none)
+  std::vector<double> step;         // per cell: the largest WEB step in its rover disc, mm
+  std::vector<std::int64_t> top_key;     // per cell: elevation key for the max-count argmax
+  std::vector<std::int64_t> top_of_disc;
+  std::vector<std::int16_t> fresh_key;  // this update's goodness (+ reason); kUnknownKey: none
+  std::vector<std::uint8_t> mask;
+  std::vector<std::int16_t> shrunk, published;
+  std::vector<std::uint8_t> scratch8;
+  std::vector<std::int16_t> scratch16;
+  std::vector<double> scratch_d;
+  std::vector<std::int64_t> scratch64;
+  std::vector<std::int32_t> fresh_count;
+};
+
+namespace {
+
+struct Geometry {
+  int side = 0;
+  std::int64_t cell_mm = 0;
+  Disc rover;      // the rover disc (plane fits, max count)
+  Disc web;        // the WEB disc (steps)
+  Disc inner;      // WEB-disc centres whose disc fits inside the rover disc
+  Disc edge_band;  // erosion of the field of view by fov_edge_m
+  std::array<Disc, kLayerCount> layer;  // shrink/grow disc of layer L: radius 6 − L cells
+};
+
+Geometry geometry_of(const GestaltParams& p) {
+  Geometry g;
+  g.side = p.side_cells();
+  g.cell_mm = std::llround(p.cell_m * kMmPerM);
+  g.rover = Disc::of_radius(p.rover_disc_radius_m / p.cell_m);
+  g.web = Disc::of_radius(p.web_disc_radius_m / p.cell_m);
+  g.inner = Disc::of_radius((p.rover_disc_radius_m - p.web_disc_radius_m) / p.cell_m);
+  g.edge_band = Disc::of_radius(p.fov_edge_m / p.cell_m);
+  for (int L = 0; L < kLayerCount; ++L) {
+    g.layer[static_cast<std::size_t>(L)] = Disc::of_radius(static_cast<double>(kLayerCount - 1 - L));
+  }
+  return g;
+}
+
+}  // namespace
+
+GestaltMap::GestaltMap(const GestaltParams& params)
+    : params_(params), side_(params.side_cells()) {
+  const auto n = static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_);
+  for (int L = 0; L < kLayerCount; ++L) {
+    const auto l = static_cast<std::size_t>(L);
+    layer_key_[l].assign(n, kUnknownKey);
+    grown_key_[l].assign(n, kUnknownKey);
+  }
+  key_.assign(n, kUnknownKey);
+  max_count_.assign(n, 0);
+  last_stats_.assign(n, CellStats{});
+  last_assessment_.assign(n, CellAssessment{});
+  seen_.assign(n, 0);
+  interior_.assign(n, 0);
+}
+
+GestaltMap::Scratch::Scratch() : impl_(std::make_unique<Impl>()) {}
+GestaltMap::Scratch::~Scratch() = default;
+GestaltMap::Scratch::Scratch(const Scratch& /*other*/) : impl_(std::make_unique<Impl>()) {}
+GestaltMap::Scratch::Scratch(Scratch&&) noexcept = default;
+GestaltMap::Scratch& GestaltMap::Scratch::operator=(Scratch&&) noexcept = default;
+
+tl::expected<GestaltMap, std::string> GestaltMap::create(const GestaltParams& params) {
+  if (std::string why = params.check(); !why.empty()) return tl::unexpected(std::move(why));
+  return GestaltMap(params);
+}
+
+std::size_t GestaltMap::index(int row, int col) const noexcept {
+  return static_cast<std::size_t>(row) * static_cast<std::size_t>(side_) +
+         static_cast<std::size_t>(col);
+}
+
+double GestaltMap::origin_x_m() const noexcept {
+  return static_cast<double>(col0_) * params_.cell_m;
+}
+double GestaltMap::origin_y_m() const noexcept {
+  return static_cast<double>(row0_) * params_.cell_m;
+}
+
+bool GestaltMap::cell_of(double x_m, double y_m, int& row, int& col) const noexcept {
+  if (!std::isfinite(x_m) || !std::isfinite(y_m)) return false;
+  const double c = std::floor((x_m - origin_x_m()) / params_.cell_m);
+  const double r = std::floor((y_m - origin_y_m()) / params_.cell_m);
+  if (c < 0.0 || r < 0.0 || c >= side_ || r >= side_) return false;
+  col = static_cast<int>(c);
+  row = static_cast<int>(r);
+  return true;
+}
+
+math::Vec2 GestaltMap::cell_centre(int row, int col) const noexcept {
+  return {origin_x_m() + (col + 0.5) * params_.cell_m, origin_y_m() + (row + 0.5) * params_.cell_m};
+}
+
+bool GestaltMap::known(int row, int col) const noexcept {
+  return key_[index(row, col)] != kUnknownKey;
+}
+std::uint8_t GestaltMap::goodness(int row, int col) const noexcept {
+  return known(row, col) ? key_goodness(key_[index(row, col)]) : 0;
+}
+Reason GestaltMap::reason(int row, int col) const noexcept {
+  return known(row, col) ? key_reason(key_[index(row, col)]) : Reason::unknown;
+}
+bool GestaltMap::known_in_layer(int layer, int row, int col) const noexcept {
+  if (layer < 0 || layer >= kLayerCount) return false;
+  return grown_key_[static_cast<std::size_t>(layer)][index(row, col)] != kUnknownKey;
+}
+std::uint8_t GestaltMap::layer_goodness(int layer, int row, int col) const noexcept {
+  if (!known_in_layer(layer, row, col)) return 255;
+  return key_goodness(grown_key_[static_cast<std::size_t>(layer)][index(row, col)]);
+}
+int GestaltMap::max_count(int row, int col) const noexcept {
+  return max_count_[index(row, col)];
+}
+CellStats GestaltMap::cell_stats(int row, int col) const noexcept {
+  return last_stats_[index(row, col)];
+}
+CellAssessment GestaltMap::assessment(int row, int col) const noexcept {
+  return last_assessment_[index(row, col)];
+}
+bool GestaltMap::seen(int row, int col) const noexcept { return seen_[index(row, col)] != 0; }
+bool GestaltMap::interior(int row, int col) const noexcept {
+  return interior_[index(row, col)] != 0;
+}
+
+kernel::GoodnessMap GestaltMap::snapshot() const {
+  kernel::GoodnessMap m;
+  m.origin_x_m = origin_x_m();
+  m.origin_y_m = origin_y_m();
+  m.cell_m = params_.cell_m;
+  m.cols = static_cast<std::uint16_t>(side_);
+  m.rows = static_cast<std::uint16_t>(side_);
+  for (int r = 0; r < side_; ++r) {
+    for (int c = 0; c < side_; ++c) {
+      if (known(r, c)) m.set(static_cast<std::size_t>(r), static_cast<std::size_t>(c), goodness(r, c));
+    }
+  }
+  return m;
+}
+
+void GestaltMap::reset() {
+  const GestaltParams p = params_;
+  const std::uint64_t skipped = skipped_;
+  const std::uint64_t assessed = assessments_;
+  *this = GestaltMap(p);
+  skipped_ = skipped;
+  assessments_ = assessed;
+}
+
+void GestaltMap::recentre(const math::Vec3& p_SR) {
+  const auto cell_mm = std::llround(params_.cell_m * kMmPerM);
+  const std::int64_t col = floor_div(quantise_mm(p_SR.x()), cell_mm);
+  const std::int64_t row = floor_div(quantise_mm(p_SR.y()), cell_mm);
+  const std::int64_t col0 = col - side_ / 2;
+  const std::int64_t row0 = row - side_ / 2;
+  if (!centred_) {
+    col0_ = col0;
+    row0_ = row0;
+    centred_ = true;
+    return;
+  }
+  const std::int64_t dc = col0 - col0_;
+  const std::int64_t dr = row0 - row0_;
+  if (dc == 0 && dr == 0) return;
+  for (int L = 0; L < kLayerCount; ++L) {
+    const auto l = static_cast<std::size_t>(L);
+    shift_grid(layer_key_[l], side_, dr, dc, kUnknownKey);
+    shift_grid(grown_key_[l], side_, dr, dc, kUnknownKey);
+  }
+  shift_grid(key_, side_, dr, dc, kUnknownKey);
+  shift_grid(max_count_, side_, dr, dc, 0);
+  shift_grid(last_stats_, side_, dr, dc, CellStats{});
+  shift_grid(last_assessment_, side_, dr, dc, CellAssessment{});
+  shift_grid(seen_, side_, dr, dc, std::uint8_t{0});
+  shift_grid(interior_, side_, dr, dc, std::uint8_t{0});
+  col0_ = col0;
+  row0_ = row0;
+}
+
+void GestaltMap::forget_beyond_radius(const math::Vec3& p_SR) {
+  const double r2 = params_.map_radius_m * params_.map_radius_m;
+  for (int r = 0; r < side_; ++r) {
+    for (int c = 0; c < side_; ++c) {
+      const math::Vec2 q = cell_centre(r, c);
+      const double dx = q.x() - p_SR.x();
+      const double dy = q.y() - p_SR.y();
+      if (dx * dx + dy * dy <= r2) continue;
+      const std::size_t i = index(r, c);
+      for (int L = 0; L < kLayerCount; ++L) {
+        const auto l = static_cast<std::size_t>(L);
+        layer_key_[l][i] = kUnknownKey;
+        grown_key_[l][i] = kUnknownKey;
+      }
+      key_[i] = kUnknownKey;
+      max_count_[i] = 0;
+    }
+  }
+}
+
+void GestaltMap::move_to(const math::Vec3& p_SR) {
+  if (!p_SR.allFinite()) return;
+  recentre(p_SR);
+  forget_beyond_radius(p_SR);
+}
+
+tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& u) {
+  const math::Vec3 p_SR = u.X_SR.translation();
+  if (!p_SR.allFinite() || !u.X_SR.linear().allFinite() ||
+      std::fabs(p_SR.x()) > 1e9 || std::fabs(p_SR.y()) > 1e9 || std::fabs(p_SR.z()) > 1e9) {
+    return tl::unexpected(GestaltError::bad_pose);
+  }
+  if (u.p_S.size() > kMaxPointsPerUpdate) return tl::unexpected(GestaltError::too_many_points);
+  if (!u.fov_S.empty()) {
+    if (u.fov_S.size() < 3) return tl::unexpected(GestaltError::bad_polygon);
+    for (const math::Vec2& v : u.fov_S) {
+      if (!v.allFinite()) return tl::unexpected(GestaltError::bad_polygon);
+    }
+  }
+  recentre(p_SR);
+  const Geometry geo = geometry_of(params_);
+  Impl& w = *impl_;
+  const int side = side_;
+  const auto n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
+  const auto s = static_cast<std::size_t>(side);
+  UpdateStats stats;
+  stats.points = u.p_S.size();
+
+  // 1. Binning: exact integer moments, window-relative millimetres; z relative to the rover.
+  w.cell.assign(n, Moments{});
+  w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
+  const std::int64_t x0_mm = col0_ * geo.cell_mm;
+  const std::int64_t y0_mm = row0_ * geo.cell_mm;
+  const std::int64_t z_ref_mm = quantise_mm(p_SR.z());
+  const auto span_mm = static_cast<std::int64_t>(side) * geo.cell_mm;
+  const auto max_dz_mm = static_cast<std::int64_t>(kMaxRelativeZ_m * kMmPerM);
+  for (const math::Vec3& p : u.p_S) {
+    if (!p.allFinite() || std::fabs(p.x()) > 1e9 || std::fabs(p.y()) > 1e9 ||
+        std::fabs(p.z()) > 1e9) {
+      continue;
+    }
+    const std::int64_t x = quantise_mm(p.x()) - x0_mm;
+    const std::int64_t y = quantise_mm(p.y()) - y0_mm;
+    const std::int64_t z = quantise_mm(p.z()) - z_ref_mm;
+    if (x < 0 || y < 0 || x >= span_mm || y >= span_mm || z > max_dz_mm || z < -max_dz_mm) continue;
+    const auto i = static_cast<std::size_t>((y / geo.cell_mm) * side + x / geo.cell_mm);
+    w.cell[i].add_point(x, y, z);
+    w.zmax[i] = std::max(w.zmax[i], static_cast<std::int32_t>(z));
+    ++stats.points_binned;
+  }
+  w.data.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.cell[i].n >= params_.cell_min_points) {
+      w.data[i] = 1;
+      ++stats.cells_with_data;
+    } else {
+      w.cell[i] = Moments{};  // too few points: no data, and no weight in any plane fit
+    }
+  }
+
+  // 2. Rover-disc sums by row prefix sums, then the plane fit of every supported disc.
+  w.prefix.assign(s * (s + 1), Moments{});
+  w.data_prefix.assign(s * (s + 1), 0);
+  for (std::size_t r = 0; r < s; ++r) {
+    for (std::size_t c = 0; c < s; ++c) {
+      Moments m = w.prefix[r * (s + 1) + c];
+      m += w.cell[r * s + c];
+      w.prefix[r * (s + 1) + c + 1] = m;
+      w.data_prefix[r * (s + 1) + c + 1] = w.data_prefix[r * (s + 1) + c] + w.data[r * s + c];
+    }
+  }
+  w.plane.assign(n, Plane{});
+  const Disc& rover = geo.rover;
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      // Covered cells first (one int per row): most cells of a sparse view stop here.
+      std::int32_t cells = 0;
+      for (int dy = -rover.reach; dy <= rover.reach; ++dy) {
+        const int rr = r + dy;
+        if (rr < 0 || rr >= side) continue;
+        const int h = rover.half_at(dy);
+        const auto lo = static_cast<std::size_t>(std::max(c - h, 0));
+        const auto hi = static_cast<std::size_t>(std::min(c + h, side - 1)) + 1;
+        const std::size_t row = static_cast<std::size_t>(rr) * (s + 1);
+        cells += w.data_prefix[row + hi] - w.data_prefix[row + lo];
+      }
+      if (cells < params_.disc_min_cells) continue;
+      Moments sum;
+      for (int dy = -rover.reach; dy <= rover.reach; ++dy) {
+        const int rr = r + dy;
+        if (rr < 0 || rr >= side) continue;
+        const int h = rover.half_at(dy);
+        const auto lo = static_cast<std::size_t>(std::max(c - h, 0));
+        const auto hi = static_cast<std::size_t>(std::min(c + h, side - 1)) + 1;
+        const std::size_t row = static_cast<std::size_t>(rr) * (s + 1);
+        sum += w.prefix[row + hi];
+        sum -= w.prefix[row + lo];
+      }
+      w.plane[index(r, c)] = fit_plane(sum);
+    }
+  }
+
+  // 3a. Per-cell statistics and local elevation: mean + k·σ, capped at the cell's highest point.
+  //     σ is taken about the slope of the cell's own rover-disc plane (when it has one), so a
+  //     sloping cell's spread is not mistaken for a tall thin rock.
+  w.elev.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    CellStats& st = last_stats_[i];
+    st = CellStats{};
+    if (w.data[i] == 0) continue;
+    const Centred m = centred(w.cell[i]);
+    const Plane& pl = w.plane[i];
+    const double a = pl.ok ? pl.a : 0.0;
+    const double b = pl.ok ? pl.b : 0.0;
+    const double var = m.vzz + a * a * m.vxx + b * b * m.vyy - 2.0 * a * m.vxz - 2.0 * b * m.vyz +
+                       2.0 * a * b * m.vxy;
+    const double sigma = std::sqrt(std::max(0.0, var));
+    const auto zmax = static_cast<double>(w.zmax[i]);
+    w.elev[i] = std::min(m.mz + params_.step_sigma_k * sigma, zmax);
+    st.points = static_cast<int>(w.cell[i].n);
+    st.mean_z_m = (m.mz + static_cast<double>(z_ref_mm)) / kMmPerM;
+    st.sigma_m = sigma / kMmPerM;
+    st.max_z_m = (zmax + static_cast<double>(z_ref_mm)) / kMmPerM;
+  }
+
+  // 3b. Step, stage 1: at every cell with a plane, the step of the WEB disc centred there —
+  //     max − min local elevation relative to that plane, along its normal.
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  w.web_step.assign(n, kNone);
+  const Disc& web = geo.web;
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const Plane& pl = w.plane[index(r, c)];
+      if (!pl.ok) continue;
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -std::numeric_limits<double>::infinity();
+      int cells = 0;
+      for (int dy = -web.reach; dy <= web.reach; ++dy) {
+        const int rr = r + dy;
+        if (rr < 0 || rr >= side) continue;
+        const int h = web.half_at(dy);
+        for (int cc = std::max(c - h, 0); cc <= std::min(c + h, side - 1); ++cc) {
+          const std::size_t i = index(rr, cc);
+          if (w.data[i] == 0) continue;
+          const Moments& m = w.cell[i];
+          const double cn = static_cast<double>(m.n);
+          const double e = w.elev[i] - pl.at(static_cast<double>(m.x) / cn, static_cast<double>(m.y) / cn);
+          lo = std::min(lo, e);
+          hi = std::max(hi, e);
+          ++cells;
+        }
+      }
+      if (cells >= 2) w.web_step[index(r, c)] = (hi - lo) * pl.cos_tilt;
+    }
+  }
+  // Stage 2: the largest WEB step among the WEB discs that fit inside the cell's rover disc.
+  disc_filter(w.web_step, w.step, side, geo.inner, kNone,
+              [](double a, double b) { return std::max(a, b); }, w.scratch_d);
+
+  // 4. The three filters and the fresh goodness.
+  w.fresh_key.assign(n, kUnknownKey);
+  for (std::size_t i = 0; i < n; ++i) {
+    CellAssessment& as = last_assessment_[i];
+    as = CellAssessment{};
+    const Plane& pl = w.plane[i];
+    if (!pl.ok || w.step[i] == kNone) continue;
+    as.assessed = true;
+    as.step_m = std::max(0.0, w.step[i]) / kMmPerM;
+    as.tilt_deg = pl.tilt_deg;
+    as.rough_m = pl.rough_mm / kMmPerM;
+    const std::uint8_t g_step = linear_goodness(as.step_m, params_.step_min_m, params_.step_max_m);
+    const std::uint8_t g_tilt = linear_goodness(as.tilt_deg, params_.tilt_min_deg, params_.tilt_max_deg);
+    const std::uint8_t g_rough = linear_goodness(as.rough_m, params_.rough_min_m, params_.rough_max_m);
+    std::uint8_t g = g_step;
+    Reason why = Reason::step;
+    if (g_tilt < g) {
+      g = g_tilt;
+      why = Reason::tilt;
+    }
+    if (g_rough < g) {
+      g = g_rough;
+      why = Reason::rough;
+    }
+    if (g == 255) why = Reason::none;
+    as.goodness = g;
+    as.reason = why;
+    w.fresh_key[i] = make_key(g, why);
+    ++stats.cells_assessed;
+  }
+
+  // 5. The field of view: cells with data, plus the caller's polygon; its interior is what lies
+  //    farther than fov_edge_m from any unseen cell (outside the window counts as unseen).
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const std::size_t i = index(r, c);
+      bool in = w.data[i] != 0;
+      if (!in && !u.fov_S.empty()) {
+        const math::Vec2 q = cell_centre(r, c);
+        in = inside_polygon(u.fov_S, q.x(), q.y());
+      }
+      seen_[i] = in ? 1 : 0;
+    }
+  }
+  disc_filter(seen_, w.mask, side, geo.edge_band, std::uint8_t{0},
+              [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); }, w.scratch8);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool assessed = w.fresh_key[i] != kUnknownKey;
+    interior_[i] = (w.mask[i] != 0 && assessed) ? 1 : 0;
+    if (!assessed) continue;
+    if (interior_[i] != 0) {
+      ++stats.cells_interior;
+    } else {
+      ++stats.cells_edge;
+    }
+  }
+
+  // 6. TURN_TO_A_ROCK's elevation max count: for each assessed rover disc, the cell holding its
+  //    highest mean elevation (ties: the lowest cell index) gets one count.
+  w.top_key.assign(n, kNoCell);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.data[i] == 0) continue;
+    const Moments& m = w.cell[i];
+    const double mean_z = static_cast<double>(m.z) / static_cast<double>(m.n);
+    const auto q = static_cast<std::int64_t>(std::llround(mean_z * 16.0));  // 1/16 mm
+    w.top_key[i] = q * kIndexSpan + (kIndexSpan - 1 - static_cast<std::int64_t>(i));
+  }
+  disc_filter(w.top_key, w.top_of_disc, side, geo.rover, kNoCell,
+              [](std::int64_t a, std::int64_t b) { return std::max(a, b); }, w.scratch64);
+  w.fresh_count.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.fresh_key[i] == kUnknownKey || w.top_of_disc[i] == kNoCell) continue;
+    const std::int64_t k = w.top_of_disc[i];
+    const std::int64_t idx = kIndexSpan - 1 - (k - floor_div(k, kIndexSpan) * kIndexSpan);
+    ++w.fresh_count[static_cast<std::size_t>(idx)];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.data[i] == 0) continue;
+    max_count_[i] = interior_[i] != 0 ? w.fresh_count[i] : std::max(max_count_[i], w.fresh_count[i]);
+  }
+
+  // 7. Layers, clipping, override; then the radius.
+  merge_layers();
+  forget_beyond_radius(p_SR);
+  ++assessments_;
+  return stats;
+}
+
+// Layered goodness maps (paper: "Robust Terrain Assessment"). Layer L shrinks this update's
+// obstacle blobs by s = 6 − L cells (a max filter of goodness over the radius-s disc, defined
+// only where that whole disc was assessed: an unknown key poisons the max), merges the result
+// into its own persistent map (new overrides old in the interior of the field of view;
+// elsewhere the minimum of old and new), then grows obstacles back (a min filter over the same
+// disc, unknown cells ignored). The published value is the minimum over the grown layers,
+// merged into the published map by the same clipping rule.
+void GestaltMap::merge_layers() {
+  Impl& w = *impl_;
+  const Geometry geo = geometry_of(params_);
+  const int side = side_;
+  const auto n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
+  const auto min_key = [](std::int16_t a, std::int16_t b) { return std::min(a, b); };
+  const auto max_key = [](std::int16_t a, std::int16_t b) { return std::max(a, b); };
+
+  w.published.assign(n, kUnknownKey);
+  for (int L = kLayerCount - params_.layers; L < kLayerCount; ++L) {
+    const auto l = static_cast<std::size_t>(L);
+    const Disc& disc = geo.layer[l];
+    const std::vector<std::int16_t>* shrunk = &w.fresh_key;
+    if (disc.reach > 0) {
+      disc_filter(w.fresh_key, w.shrunk, side, disc, kUnknownKey, max_key, w.scratch16);
+      shrunk = &w.shrunk;
+    }
+    std::vector<std::int16_t>& layer = layer_key_[l];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int16_t fresh = (*shrunk)[i];
+      if (fresh == kUnknownKey) continue;
+      layer[i] = interior_[i] != 0 ? fresh : std::min(layer[i], fresh);
+    }
+    if (disc.reach > 0) {
+      disc_filter(layer, grown_key_[l], side, disc, kUnknownKey, min_key, w.scratch16);
+    } else {
+      grown_key_[l] = layer;
+    }
+    const std::vector<std::int16_t>& grown = grown_key_[l];
+    for (std::size_t i = 0; i < n; ++i) w.published[i] = std::min(w.published[i], grown[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int16_t fresh = w.published[i];
+    if (fresh == kUnknownKey) continue;  // no layer knows the cell: keep what was there
+    key_[i] = interior_[i] != 0 ? fresh : std::min(key_[i], fresh);
+  }
+}
+
+// ---- helpers -----------------------------------------------------------------------------------
+
+std::vector<math::Vec3> to_site_frame(const math::Pose3& X_SR, std::span<const math::Vec3> p_R) {
+  std::vector<math::Vec3> out;
+  out.reserve(p_R.size());
+  for (const math::Vec3& p : p_R) out.emplace_back(X_SR * p);
+  return out;
+}
+
+std::vector<math::Vec2> sector_polygon(const math::Vec2& apex_S, double heading_rad,
+                                       double half_angle_rad, double r_min_m, double r_max_m,
+                                       int segments) {
+  std::vector<math::Vec2> poly;
+  const int k = std::max(segments, 1);
+  const auto point = [&](double r, double a) {
+    return math::Vec2{apex_S.x() + r * std::cos(a), apex_S.y() + r * std::sin(a)};
+  };
+  for (int i = 0; i <= k; ++i) {
+    const double a = heading_rad - half_angle_rad + 2.0 * half_angle_rad * i / k;
+    poly.push_back(point(r_max_m, a));
+  }
+  if (r_min_m > 0.0) {
+    for (int i = k; i >= 0; --i) {
+      const double a = heading_rad - half_angle_rad + 2.0 * half_angle_rad * i / k;
+      poly.push_back(point(r_min_m, a));
+    }
+  } else {
+    poly.push_back(apex_S);
+  }
+  return poly;
+}
+
+}  // namespace mer::autonomy
