@@ -25,8 +25,9 @@ using detail::disc_filter;
 
 constexpr double kMmPerM = 1000.0;
 // A plane fit needs its points spread at least this far (standard deviation along the narrower
-// horizontal axis): a strip of data at a partial disc's rim does not fix a tilt.
-constexpr double kMinPlaneSpread_mm = 100.0;
+// horizontal axis): a thinner strip of data at a partial disc's rim does not fix a tilt (5 cm
+// still lets the forward view assess the rover's own cells from their partial discs).
+constexpr double kMinPlaneSpread_mm = 50.0;
 constexpr std::int16_t kUnknownKey = std::numeric_limits<std::int16_t>::max();
 constexpr std::int64_t kNoCell = std::numeric_limits<std::int64_t>::min();
 constexpr int kIndexBits = 12;  // side ≤ 64 ⇒ side² ≤ 4096 cells
@@ -292,10 +293,12 @@ struct GestaltMap::Impl {
   std::vector<Moments> cell;        // per cell, this update's points (only cells with data)
   std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
   std::vector<std::int32_t> zmax;   // per cell, mm
+  std::vector<std::int32_t> zmin;
   std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
   std::vector<std::int32_t> data_prefix;
   std::vector<Plane> plane;         // per cell: its rover disc's fit
-  std::vector<double> elev;         // per cell with data: min(mean + k·σ, max), mm
+  std::vector<double> elev_hi;      // per cell with data: min(mean + k·σ, max), mm
+  std::vector<double> elev_lo;      // per cell with data: max(mean − k·σ, min), mm
   std::vector<double> web_step;     // per cell with a plane: its WEB disc's step, mm (−inf: none)
   std::vector<double> step;         // per cell: the largest WEB step in its rover disc, mm
   std::vector<std::int64_t> top_key;     // per cell: elevation key for the max-count argmax
@@ -319,7 +322,8 @@ struct Geometry {
   Disc web;        // the WEB disc (steps)
   Disc inner;      // WEB-disc centres whose disc fits inside the rover disc
   Disc edge_band;  // erosion of the field of view by fov_edge_m
-  std::array<Disc, kLayerCount> layer;  // shrink/grow disc of layer L: radius 6 − L cells
+  std::array<Disc, kLayerCount> shrink;  // layer L: radius 6 − L cells
+  std::array<Disc, kLayerCount> grow;    // layer L: radius 6 − L + ½ cells (0 for layer 6)
 };
 
 Geometry geometry_of(const GestaltParams& p) {
@@ -331,7 +335,9 @@ Geometry geometry_of(const GestaltParams& p) {
   g.inner = Disc::of_radius((p.rover_disc_radius_m - p.web_disc_radius_m) / p.cell_m);
   g.edge_band = Disc::of_radius(p.fov_edge_m / p.cell_m);
   for (int L = 0; L < kLayerCount; ++L) {
-    g.layer[static_cast<std::size_t>(L)] = Disc::of_radius(static_cast<double>(kLayerCount - 1 - L));
+    const auto s = static_cast<double>(kLayerCount - 1 - L);
+    g.shrink[static_cast<std::size_t>(L)] = Disc::of_radius(s);
+    g.grow[static_cast<std::size_t>(L)] = Disc::of_radius(s > 0.0 ? s + 0.5 : 0.0);
   }
   return g;
 }
@@ -527,6 +533,7 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
   // 1. Binning: exact integer moments, window-relative millimetres; z relative to the rover.
   w.cell.assign(n, Moments{});
   w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
+  w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
   const std::int64_t x0_mm = col0_ * geo.cell_mm;
   const std::int64_t y0_mm = row0_ * geo.cell_mm;
   const std::int64_t z_ref_mm = quantise_mm(p_SR.z());
@@ -544,6 +551,7 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
     const auto i = static_cast<std::size_t>((y / geo.cell_mm) * side + x / geo.cell_mm);
     w.cell[i].add_point(x, y, z);
     w.zmax[i] = std::max(w.zmax[i], static_cast<std::int32_t>(z));
+    w.zmin[i] = std::min(w.zmin[i], static_cast<std::int32_t>(z));
     ++stats.points_binned;
   }
   w.data.assign(n, 0);
@@ -598,10 +606,13 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
     }
   }
 
-  // 3a. Per-cell statistics and local elevation: mean + k·σ, capped at the cell's highest point.
-  //     σ is taken about the slope of the cell's own rover-disc plane (when it has one), so a
-  //     sloping cell's spread is not mistaken for a tall thin rock.
-  w.elev.assign(n, 0.0);
+  // 3a. Per-cell statistics and local elevation: mean + k·σ, capped at the cell's highest point,
+  //     for the high side of a step (a tall thin rock); mean − k·σ, floored at its lowest point,
+  //     for the low side (a narrow ditch hides the same way). σ is taken about the slope of the
+  //     cell's own rover-disc plane (when it has one), so a sloping cell's spread is not
+  //     mistaken for either.
+  w.elev_hi.assign(n, 0.0);
+  w.elev_lo.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     CellStats& st = last_stats_[i];
     st = CellStats{};
@@ -614,11 +625,14 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
                        2.0 * a * b * m.vxy;
     const double sigma = std::sqrt(std::max(0.0, var));
     const auto zmax = static_cast<double>(w.zmax[i]);
-    w.elev[i] = std::min(m.mz + params_.step_sigma_k * sigma, zmax);
+    const auto zmin = static_cast<double>(w.zmin[i]);
+    w.elev_hi[i] = std::min(m.mz + params_.step_sigma_k * sigma, zmax);
+    w.elev_lo[i] = std::max(m.mz - params_.step_sigma_k * sigma, zmin);
     st.points = static_cast<int>(w.cell[i].n);
     st.mean_z_m = (m.mz + static_cast<double>(z_ref_mm)) / kMmPerM;
     st.sigma_m = sigma / kMmPerM;
     st.max_z_m = (zmax + static_cast<double>(z_ref_mm)) / kMmPerM;
+    st.min_z_m = (zmin + static_cast<double>(z_ref_mm)) / kMmPerM;
   }
 
   // 3b. Step, stage 1: at every cell with a plane, the step of the WEB disc centred there —
@@ -642,9 +656,9 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
           if (w.data[i] == 0) continue;
           const Moments& m = w.cell[i];
           const double cn = static_cast<double>(m.n);
-          const double e = w.elev[i] - pl.at(static_cast<double>(m.x) / cn, static_cast<double>(m.y) / cn);
-          lo = std::min(lo, e);
-          hi = std::max(hi, e);
+          const double plane_z = pl.at(static_cast<double>(m.x) / cn, static_cast<double>(m.y) / cn);
+          lo = std::min(lo, w.elev_lo[i] - plane_z);
+          hi = std::max(hi, w.elev_hi[i] - plane_z);
           ++cells;
         }
       }
@@ -702,8 +716,10 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
   disc_filter(seen_, w.mask, side, geo.edge_band, std::uint8_t{0},
               [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); }, w.scratch8);
   for (std::size_t i = 0; i < n; ++i) {
+    // Only a cell with data of its own overrides: the polygon removes false edges around a
+    // stereo hole, but the hole itself (assessed from a partial disc) only ever lowers goodness.
     const bool assessed = w.fresh_key[i] != kUnknownKey;
-    interior_[i] = (w.mask[i] != 0 && assessed) ? 1 : 0;
+    interior_[i] = (w.mask[i] != 0 && assessed && w.data[i] != 0) ? 1 : 0;
     if (!assessed) continue;
     if (interior_[i] != 0) {
       ++stats.cells_interior;
@@ -747,8 +763,10 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
 // obstacle blobs by s = 6 − L cells (a max filter of goodness over the radius-s disc, defined
 // only where that whole disc was assessed: an unknown key poisons the max), merges the result
 // into its own persistent map (new overrides old in the interior of the field of view;
-// elsewhere the minimum of old and new), then grows obstacles back (a min filter over the same
-// disc, unknown cells ignored). The published value is the minimum over the grown layers,
+// elsewhere the minimum of old and new), then grows obstacles back (a min filter, unknown cells
+// ignored) over a disc half a cell wider than the shrink's: shrinking and growing by the same
+// digital disc is an opening, which loses cells on the rim of a rover-sized disc; the wider
+// grow errs toward obstacles instead. The published value is the minimum over the grown layers,
 // merged into the published map by the same clipping rule.
 void GestaltMap::merge_layers() {
   Impl& w = *impl_;
@@ -761,7 +779,7 @@ void GestaltMap::merge_layers() {
   w.published.assign(n, kUnknownKey);
   for (int L = kLayerCount - params_.layers; L < kLayerCount; ++L) {
     const auto l = static_cast<std::size_t>(L);
-    const Disc& disc = geo.layer[l];
+    const Disc& disc = geo.shrink[l];
     const std::vector<std::int16_t>* shrunk = &w.fresh_key;
     if (disc.reach > 0) {
       disc_filter(w.fresh_key, w.shrunk, side, disc, kUnknownKey, max_key, w.scratch16);
@@ -774,7 +792,7 @@ void GestaltMap::merge_layers() {
       layer[i] = interior_[i] != 0 ? fresh : std::min(layer[i], fresh);
     }
     if (disc.reach > 0) {
-      disc_filter(layer, grown_key_[l], side, disc, kUnknownKey, min_key, w.scratch16);
+      disc_filter(layer, grown_key_[l], side, geo.grow[l], kUnknownKey, min_key, w.scratch16);
     } else {
       grown_key_[l] = layer;
     }

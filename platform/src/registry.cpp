@@ -83,7 +83,7 @@ constexpr std::array kOtherRows = {
   Row{"nav.step_max_m", ParamGroup::nav, ParamType::real, "m", 0.02, 1.0, 0.20, 0.20, 0.20,
       "Step filter: steps from this are obstacles, goodness 0 (paper: 20 cm for nominal driving)"},
   Row{"nav.step_sigma_k", ParamGroup::nav, ParamType::real, "-", 0.0, 5.0, 2.0, 2.0, 2.0,
-      "Step filter: a cell's elevation is its mean + k sigma, at most its highest point (tall thin rocks)"},
+      "Step filter: a cell's elevation is its mean + k sigma (max), mean - k sigma (min) (tall thin rocks)"},
   Row{"nav.tilt_min_deg", ParamGroup::nav, ParamType::real, "deg", 0.0, 45.0, 15.0, 15.0, 15.0,
       "Tilt filter: rover-disc plane tilts up to this are perfect (paper: design tilt < 15 deg)"},
   Row{"nav.tilt_max_deg", ParamGroup::nav, ParamType::real, "deg", 1.0, 60.0, 30.0, 30.0, 30.0,

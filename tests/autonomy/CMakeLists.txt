@@ -15,3 +15,22 @@ gtest_discover_tests(autonomy_path_selection_law_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2005 max_success=500")
+
+# GESTALT (terrain assessment) and the obstacle votes: unit tests and the paper's scenes on
+# synthetic point clouds (support/point_cloud.hpp samples a scene or a sim::Terrain).
+mer_add_gtest(autonomy_gestalt_test LABELS unit
+  SOURCES gestalt_test.cpp gestalt_scenes_test.cpp
+  LIBS mer_autonomy mer_sim_terrain)
+target_include_directories(autonomy_gestalt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# GESTALT's laws (rapidcheck, fixed seed; fewer cases than path selection's: each builds maps
+# from tens of thousands of points). Replay: RC_PARAMS="reproduce=…" (printed by a failure).
+add_executable(autonomy_gestalt_law_test gestalt_law_test.cpp)
+target_include_directories(autonomy_gestalt_law_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(autonomy_gestalt_law_test PRIVATE mer_autonomy mer_sim_terrain rapidcheck_gtest
+                      rapidcheck GTest::gtest_main)
+mer_strict_flags(autonomy_gestalt_law_test)
+gtest_discover_tests(autonomy_gestalt_law_test
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS property
+             ENVIRONMENT "RC_PARAMS=seed=2004 max_success=60")

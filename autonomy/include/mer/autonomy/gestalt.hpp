@@ -13,7 +13,8 @@
 //     - Tilt: the plane normal's angle from vertical;
 //     - Roughness: the RMS residual of the fit along the normal;
 //     - Step: a cell's local elevation is min(mean + k·σ, max) minus the plane (k·σ so that a tall
-//       thin rock counts); the step of a WEB-sized disc is the max − min local elevation in it; the
+//       thin rock counts; max(mean − k·σ, min) on the low side, so a narrow ditch counts too);
+//       the step of a WEB-sized disc is the max − min local elevation in it; the
 //       cell's step is the largest over the WEB discs that fit inside its rover disc (the
 //       pitcher's-mound fix: differences across the whole rover disc are not steps);
 //     the cell's goodness is the minimum and the map keeps which filter set it (`Reason`);
@@ -55,7 +56,7 @@ struct GestaltParams {
   double web_disc_radius_m = 0.5;    // nav.web_disc_radius_m
   double step_min_m = 0.10;          // nav.step_min_m: steps up to this are perfect
   double step_max_m = 0.20;          // nav.step_max_m: steps from this are obstacles (paper: 20 cm)
-  double step_sigma_k = 2.0;         // nav.step_sigma_k: local elevation = mean + k·σ
+  double step_sigma_k = 2.0;         // nav.step_sigma_k: local elevation = mean ± k·σ
   double tilt_min_deg = 15.0;        // nav.tilt_min_deg
   double tilt_max_deg = 30.0;        // nav.tilt_max_deg
   double rough_min_m = 0.05;         // nav.rough_min_m
@@ -114,6 +115,7 @@ struct CellStats {
   double mean_z_m = 0.0;   // site frame
   double sigma_m = 0.0;    // z about the cell's mean, after removing the slope of its rover disc
   double max_z_m = 0.0;
+  double min_z_m = 0.0;
 };
 
 // The last update's filter outputs at one cell (valid when `assessed`).
@@ -174,8 +176,10 @@ class GestaltMap {
   // The last update, cell by cell.
   [[nodiscard]] CellStats cell_stats(int row, int col) const noexcept;
   [[nodiscard]] CellAssessment assessment(int row, int col) const noexcept;
-  // The last update's field of view: cells with data or inside fov_S (`seen`), and the subset
-  // that was overridden (`interior`: seen, assessed, farther than fov_edge_m from unseen cells).
+  // The last update's field of view: cells with data or inside fov_S (`seen`), and the cells
+  // whose new goodness overrode the old (`interior`: assessed, holding data of their own, and
+  // farther than fov_edge_m from every unseen cell); every other assessed cell took the minimum
+  // of old and new.
   [[nodiscard]] bool seen(int row, int col) const noexcept;
   [[nodiscard]] bool interior(int row, int col) const noexcept;
 
