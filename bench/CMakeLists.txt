@@ -13,3 +13,13 @@ mer_strict_flags(kernel_bench)
 add_executable(physics_bench physics_bench.cpp)
 target_link_libraries(physics_bench PRIVATE mer_sim_physics benchmark::benchmark)
 mer_strict_flags(physics_bench)
+
+# gestalt_bench: GESTALT terrain assessment per update (Spirit 50 × 50 / 15 000 points,
+# Opportunity 60 × 60 / 48 000), the obstacle votes, the autonomy step without stereo, and the
+# naive O(cells × disc) references of its disc sums. Scenes come from the tests' point-cloud
+# support; the disc filter from autonomy's internal header.
+add_executable(gestalt_bench gestalt_bench.cpp)
+target_include_directories(gestalt_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/autonomy/support
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/../autonomy/src)
+target_link_libraries(gestalt_bench PRIVATE mer_autonomy mer_sim_terrain benchmark::benchmark)
+mer_strict_flags(gestalt_bench)

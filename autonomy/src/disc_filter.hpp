@@ -1,5 +1,6 @@
-// disc_filter.hpp (internal to autonomy/) — digital discs on a square grid and the one
-// morphological filter GESTALT is built from: out(c) = op over the disc around c.
+// disc_filter.hpp (internal to autonomy/) — digital discs on a square grid, the one
+// morphological filter GESTALT is built from (out(c) = op over the disc around c), and disc sums
+// from row prefix sums.
 //
 // A disc of radius r (in cells) holds the cells whose centres are within r of the centre cell's
 // centre, stored as one half-width per row offset. The filter costs O(cells · reach) whatever
@@ -30,14 +31,19 @@ struct Disc {
     }
     const double r2 = radius_cells * radius_cells + 1e-9;
     d.reach = static_cast<int>(std::floor(std::sqrt(r2)));
-    d.half.resize(static_cast<std::size_t>(2 * d.reach + 1));
+    const int rows = 2 * d.reach + 1;
+    d.half.resize(static_cast<std::size_t>(rows));
     for (int dy = -d.reach; dy <= d.reach; ++dy) {
-      const double rest = r2 - static_cast<double>(dy * dy);
-      d.half[static_cast<std::size_t>(dy + d.reach)] = static_cast<int>(std::floor(std::sqrt(rest)));
+      const int k = dy + d.reach;
+      const double rest = r2 - static_cast<double>(dy) * static_cast<double>(dy);
+      d.half[static_cast<std::size_t>(k)] = static_cast<int>(std::floor(std::sqrt(rest)));
     }
     return d;
   }
-  [[nodiscard]] int half_at(int dy) const { return half[static_cast<std::size_t>(dy + reach)]; }
+  [[nodiscard]] int half_at(int dy) const {
+    const int k = dy + reach;
+    return half[static_cast<std::size_t>(k)];
+  }
   [[nodiscard]] int cells() const {
     int n = 0;
     for (const int h : half) n += 2 * h + 1;
@@ -45,60 +51,93 @@ struct Disc {
   }
 };
 
+// Level h of every row: levels[h·n + r·side + c] = op over columns c − h … c + h of row r, for
+// h = 0 … reach, each from the level below (cells outside the grid read `outside`).
+template <class T, class Op>
+void reduce_rows(const std::vector<T>& in, std::size_t side, std::size_t reach, T outside, Op op,
+                 std::vector<T>& levels) {
+  const std::size_t n = side * side;
+  levels.resize((reach + 1) * n);
+  std::copy(in.begin(), in.end(), levels.begin());
+  for (std::size_t h = 1; h <= reach; ++h) {
+    for (std::size_t r = 0; r < side; ++r) {
+      const T* src = in.data() + r * side;
+      const T* prev = levels.data() + (h - 1) * n + r * side;
+      T* dst = levels.data() + h * n + r * side;
+      // The edges, where c − h or c + h leaves the grid; then the branch-free middle (which the
+      // compiler vectorises for min/max).
+      for (std::size_t c = 0; c < std::min(h, side); ++c) {
+        dst[c] = op(prev[c], op(outside, c + h < side ? src[c + h] : outside));
+      }
+      for (std::size_t c = std::max(h, side > h ? side - h : side); c < side; ++c) {
+        dst[c] = op(prev[c], op(src[c - h], outside));
+      }
+      for (std::size_t c = h; c + h < side; ++c) dst[c] = op(prev[c], op(src[c - h], src[c + h]));
+    }
+  }
+}
+
 // out[r·side + c] = op over the disc cells around (r, c) of in[·]; cells outside the grid read
 // `outside` (pass op's identity to ignore them). `scratch` is resized as needed (reuse it across
 // calls to avoid allocating).
 template <class T, class Op>
 void disc_filter(const std::vector<T>& in, std::vector<T>& out, int side, const Disc& disc,
                  T outside, Op op, std::vector<T>& scratch) {
-  const auto n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
+  const auto s = static_cast<std::size_t>(side);
+  const std::size_t n = s * s;
   out.assign(n, outside);
   if (disc.reach < 0) return;  // the empty disc: every cell reads `outside`
-  const int reach = disc.reach;
-  const auto s = static_cast<std::size_t>(side);
-  scratch.resize(static_cast<std::size_t>(reach + 1) * n);
-  // Level h of row r: scratch[h·n + r·side + c] = op over columns c − h … c + h.
-  std::copy(in.begin(), in.end(), scratch.begin());
-  for (int h = 1; h <= reach; ++h) {
-    const std::size_t level = static_cast<std::size_t>(h) * n;
-    const auto hh = static_cast<std::size_t>(h);
-    for (std::size_t r = 0; r < s; ++r) {
-      const T* src = in.data() + r * s;
-      const T* prev = scratch.data() + level - n + r * s;
-      T* dst = scratch.data() + level + r * s;
-      // The edges, where c − h or c + h leaves the grid; then the branch-free middle (which the
-      // compiler vectorises for min/max).
-      for (std::size_t c = 0; c < s; ++c) {
-        if (c >= hh && c + hh < s) {
-          c = s - hh - 1;  // skip the middle
-          continue;
-        }
-        const T left = c >= hh ? src[c - hh] : outside;
-        const T right = c + hh < s ? src[c + hh] : outside;
-        dst[c] = op(prev[c], op(left, right));
-      }
-      for (std::size_t c = hh; c + hh < s; ++c) dst[c] = op(prev[c], op(src[c - hh], src[c + hh]));
-    }
-  }
+  const auto reach = static_cast<std::size_t>(disc.reach);
+  reduce_rows(in, s, reach, outside, op, scratch);
   // Row offset 0 always lies inside the grid: it initialises the output row.
   for (int r = 0; r < side; ++r) {
     const std::size_t orow = static_cast<std::size_t>(r) * s;
-    const std::size_t centre = static_cast<std::size_t>(reach) * n + orow;
-    std::copy(scratch.begin() + static_cast<std::ptrdiff_t>(centre),
-              scratch.begin() + static_cast<std::ptrdiff_t>(centre + s),
+    const auto centre = static_cast<std::ptrdiff_t>(reach * n + orow);
+    std::copy(scratch.begin() + centre, scratch.begin() + centre + static_cast<std::ptrdiff_t>(s),
               out.begin() + static_cast<std::ptrdiff_t>(orow));
-    for (int dy = -reach; dy <= reach; ++dy) {
-      if (dy == 0) continue;
+    for (int dy = -disc.reach; dy <= disc.reach; ++dy) {
       const int rr = r + dy;
+      if (dy == 0) continue;
       if (rr < 0 || rr >= side) {
         for (std::size_t c = 0; c < s; ++c) out[orow + c] = op(out[orow + c], outside);
         continue;
       }
-      const std::size_t src = static_cast<std::size_t>(disc.half_at(dy)) * n +
-                              static_cast<std::size_t>(rr) * s;
+      const std::size_t src = static_cast<std::size_t>(disc.half_at(dy)) * n + static_cast<std::size_t>(rr) * s;
       for (std::size_t c = 0; c < s; ++c) out[orow + c] = op(out[orow + c], scratch[src + c]);
     }
   }
+}
+
+// Row prefix sums of a side × side grid: prefix[r·(side + 1) + c] = Σ in[r·side + 0 … c − 1].
+// T: value-initialised to zero, with +=.
+template <class T>
+void row_prefix_sums(const std::vector<T>& in, int side, std::vector<T>& prefix) {
+  const auto s = static_cast<std::size_t>(side);
+  prefix.assign(s * (s + 1), T{});
+  for (std::size_t r = 0; r < s; ++r) {
+    T run{};
+    for (std::size_t c = 0; c < s; ++c) {
+      run += in[r * s + c];
+      prefix[r * (s + 1) + c + 1] = run;
+    }
+  }
+}
+
+// Σ of the grid over the disc around (r, c), cells outside the grid skipped: two prefix lookups
+// per disc row (O(reach), not O(disc area)). T: as row_prefix_sums, with −= too.
+template <class T>
+T disc_sum(const std::vector<T>& prefix, int side, const Disc& disc, int r, int c) {
+  const auto s = static_cast<std::size_t>(side);
+  T sum{};
+  for (int dy = -disc.reach; dy <= disc.reach; ++dy) {
+    const int rr = r + dy;
+    if (rr < 0 || rr >= side) continue;
+    const int h = disc.half_at(dy);
+    const std::size_t row = static_cast<std::size_t>(rr) * (s + 1);
+    sum += prefix[row + static_cast<std::size_t>(std::min(c + h, side - 1)) + 1];
+    sum -= prefix[row + static_cast<std::size_t>(std::max(c - h, 0))];
+  }
+  return sum;
 }
 
 }  // namespace mer::autonomy::detail

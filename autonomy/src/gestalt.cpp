@@ -173,8 +173,10 @@ bool inside_polygon(std::span<const math::Vec2> poly, double x, double y) noexce
   bool in = false;
   const std::size_t n = poly.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const double xi = poly[i].x(), yi = poly[i].y();
-    const double xj = poly[j].x(), yj = poly[j].y();
+    const double xi = poly[i].x();
+    const double yi = poly[i].y();
+    const double xj = poly[j].x();
+    const double yj = poly[j].y();
     if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
   }
   return in;
@@ -190,7 +192,7 @@ void shift_grid(std::vector<T>& grid, int side, std::int64_t drow, std::int64_t 
     for (int c = 0; c < side; ++c) {
       const std::int64_t sc = c + dcol;
       if (sc < 0 || sc >= side) continue;
-      out[static_cast<std::size_t>(r * side + c)] =
+      out[static_cast<std::size_t>(r) * static_cast<std::size_t>(side) + static_cast<std::size_t>(c)] =
           grid[static_cast<std::size_t>(sr * side + sc)];
     }
   }
@@ -362,9 +364,14 @@ GestaltMap::GestaltMap(const GestaltParams& params)
 
 GestaltMap::Scratch::Scratch() : impl_(std::make_unique<Impl>()) {}
 GestaltMap::Scratch::~Scratch() = default;
+// A copy gets buffers of its own (their contents never outlive an update).
 GestaltMap::Scratch::Scratch(const Scratch& /*other*/) : impl_(std::make_unique<Impl>()) {}
-GestaltMap::Scratch::Scratch(Scratch&&) noexcept = default;
-GestaltMap::Scratch& GestaltMap::Scratch::operator=(Scratch&&) noexcept = default;
+GestaltMap::Scratch& GestaltMap::Scratch::operator=(const Scratch& other) noexcept {
+  if (this == &other) return *this;
+  return *this;  // keep our own buffers
+}
+GestaltMap::Scratch::Scratch(Scratch&& other) noexcept = default;
+GestaltMap::Scratch& GestaltMap::Scratch::operator=(Scratch&& other) noexcept = default;
 
 tl::expected<GestaltMap, std::string> GestaltMap::create(const GestaltParams& params) {
   if (std::string why = params.check(); !why.empty()) return tl::unexpected(std::move(why));
@@ -508,10 +515,244 @@ void GestaltMap::move_to(const math::Vec3& p_SR) {
   forget_beyond_radius(p_SR);
 }
 
+namespace {
+
+using Impl = GestaltMap::Impl;
+constexpr double kNone = -std::numeric_limits<double>::infinity();
+
+// Where a point lands: the window's corner and the rover's height, in whole millimetres.
+struct Window {
+  int side = 0;
+  std::int64_t cell_mm = 0;
+  std::int64_t x0_mm = 0;
+  std::int64_t y0_mm = 0;
+  std::int64_t z_ref_mm = 0;
+};
+
+bool far_out(const math::Vec3& p) noexcept {
+  return std::fabs(p.x()) > 1e9 || std::fabs(p.y()) > 1e9 || std::fabs(p.z()) > 1e9;
+}
+
+// 1. Exact integer moments per cell; cells with fewer than min_points points have no data (and
+//    no weight in any plane fit).
+void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_points, Impl& w,
+                UpdateStats& stats) {
+  const auto n = static_cast<std::size_t>(win.side) * static_cast<std::size_t>(win.side);
+  w.cell.assign(n, Moments{});
+  w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
+  w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
+  const std::int64_t span_mm = win.side * win.cell_mm;
+  const auto max_dz_mm = static_cast<std::int64_t>(kMaxRelativeZ_m * kMmPerM);
+  for (const math::Vec3& p : p_S) {
+    if (!p.allFinite() || far_out(p)) continue;
+    const std::int64_t x = quantise_mm(p.x()) - win.x0_mm;
+    const std::int64_t y = quantise_mm(p.y()) - win.y0_mm;
+    const std::int64_t z = quantise_mm(p.z()) - win.z_ref_mm;
+    if (x < 0 || y < 0 || x >= span_mm || y >= span_mm || z > max_dz_mm || z < -max_dz_mm) continue;
+    const auto i = static_cast<std::size_t>((y / win.cell_mm) * win.side + x / win.cell_mm);
+    w.cell[i].add_point(x, y, z);
+    w.zmax[i] = std::max(w.zmax[i], static_cast<std::int32_t>(z));
+    w.zmin[i] = std::min(w.zmin[i], static_cast<std::int32_t>(z));
+    ++stats.points_binned;
+  }
+  w.data.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.cell[i].n >= min_points) {
+      w.data[i] = 1;
+      ++stats.cells_with_data;
+    } else {
+      w.cell[i] = Moments{};
+    }
+  }
+}
+
+// 2. The plane fit of every rover disc with enough cells of data (disc sums by row prefix sums).
+void fit_planes(const Geometry& geo, int disc_min_cells, Impl& w) {
+  const int side = geo.side;
+  detail::row_prefix_sums(w.cell, side, w.prefix);
+  detail::row_prefix_sums(w.data, side, w.data_prefix);
+  w.plane.assign(w.cell.size(), Plane{});
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      // Cells of data first (one int per row): most cells of a sparse view stop here.
+      if (detail::disc_sum(w.data_prefix, side, geo.rover, r, c) < disc_min_cells) continue;
+      w.plane[static_cast<std::size_t>(r) * static_cast<std::size_t>(side) + static_cast<std::size_t>(c)] =
+          fit_plane(detail::disc_sum(w.prefix, side, geo.rover, r, c));
+    }
+  }
+}
+
+// 3a. Per-cell statistics and local elevation: mean + k·σ, capped at the cell's highest point,
+//     for the high side of a step (a tall thin rock); mean − k·σ, floored at its lowest point,
+//     for the low side (a narrow ditch hides the same way). σ is taken about the slope of the
+//     cell's own rover-disc plane (when it has one), so a sloping cell's spread is not mistaken
+//     for either.
+void local_elevations(double k, std::int64_t z_ref_mm, Impl& w, std::vector<CellStats>& out) {
+  const std::size_t n = w.cell.size();
+  w.elev_hi.assign(n, 0.0);
+  w.elev_lo.assign(n, 0.0);
+  const auto z_ref = static_cast<double>(z_ref_mm);
+  for (std::size_t i = 0; i < n; ++i) {
+    CellStats& st = out[i];
+    st = CellStats{};
+    if (w.data[i] == 0) continue;
+    const Centred m = centred(w.cell[i]);
+    const Plane& pl = w.plane[i];
+    const double a = pl.ok ? pl.a : 0.0;
+    const double b = pl.ok ? pl.b : 0.0;
+    const double var = m.vzz + a * a * m.vxx + b * b * m.vyy - 2.0 * a * m.vxz - 2.0 * b * m.vyz +
+                       2.0 * a * b * m.vxy;
+    const double sigma = std::sqrt(std::max(0.0, var));
+    const auto zmax = static_cast<double>(w.zmax[i]);
+    const auto zmin = static_cast<double>(w.zmin[i]);
+    w.elev_hi[i] = std::min(m.mz + k * sigma, zmax);
+    w.elev_lo[i] = std::max(m.mz - k * sigma, zmin);
+    st.points = static_cast<int>(w.cell[i].n);
+    st.mean_z_m = (m.mz + z_ref) / kMmPerM;
+    st.sigma_m = sigma / kMmPerM;
+    st.max_z_m = (zmax + z_ref) / kMmPerM;
+    st.min_z_m = (zmin + z_ref) / kMmPerM;
+  }
+}
+
+// The step of the WEB disc centred at (r, c), relative to that cell's rover-disc plane `pl`
+// (max − min local elevation, along the normal); kNone with fewer than two cells of data.
+double web_step_at(const Geometry& geo, const Impl& w, const Plane& pl, int r, int c) {
+  const int side = geo.side;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  int cells = 0;
+  for (int dy = -geo.web.reach; dy <= geo.web.reach; ++dy) {
+    const int rr = r + dy;
+    if (rr < 0 || rr >= side) continue;
+    const int h = geo.web.half_at(dy);
+    for (int cc = std::max(c - h, 0); cc <= std::min(c + h, side - 1); ++cc) {
+      const auto i = static_cast<std::size_t>(rr) * static_cast<std::size_t>(side) + static_cast<std::size_t>(cc);
+      if (w.data[i] == 0) continue;
+      const Moments& m = w.cell[i];
+      const auto cn = static_cast<double>(m.n);
+      const double plane_z = pl.at(static_cast<double>(m.x) / cn, static_cast<double>(m.y) / cn);
+      lo = std::min(lo, w.elev_lo[i] - plane_z);
+      hi = std::max(hi, w.elev_hi[i] - plane_z);
+      ++cells;
+    }
+  }
+  return cells >= 2 ? (hi - lo) * pl.cos_tilt : kNone;
+}
+
+// 3b. Step: every WEB disc's step at its centre cell, then the largest among the WEB discs that
+//     fit inside each cell's rover disc (one disc-max filter).
+void steps(const Geometry& geo, Impl& w) {
+  const int side = geo.side;
+  w.web_step.assign(w.cell.size(), kNone);
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const auto i = static_cast<std::size_t>(r) * static_cast<std::size_t>(side) + static_cast<std::size_t>(c);
+      if (w.plane[i].ok) w.web_step[i] = web_step_at(geo, w, w.plane[i], r, c);
+    }
+  }
+  disc_filter(w.web_step, w.step, side, geo.inner, kNone,
+              [](double a, double b) { return std::max(a, b); }, w.scratch_d);
+}
+
+// 4. The three filters, the minimum and its reason: this update's fresh goodness.
+void assess_cells(const GestaltParams& p, Impl& w, std::vector<CellAssessment>& out, UpdateStats& stats) {
+  const std::size_t n = w.cell.size();
+  w.fresh_key.assign(n, kUnknownKey);
+  for (std::size_t i = 0; i < n; ++i) {
+    CellAssessment& as = out[i];
+    as = CellAssessment{};
+    const Plane& pl = w.plane[i];
+    if (!pl.ok || w.step[i] == kNone) continue;
+    as.assessed = true;
+    as.step_m = std::max(0.0, w.step[i]) / kMmPerM;
+    as.tilt_deg = pl.tilt_deg;
+    as.rough_m = pl.rough_mm / kMmPerM;
+    std::uint8_t g = linear_goodness(as.step_m, p.step_min_m, p.step_max_m);
+    Reason why = Reason::step;
+    if (const std::uint8_t t = linear_goodness(as.tilt_deg, p.tilt_min_deg, p.tilt_max_deg); t < g) {
+      g = t;
+      why = Reason::tilt;
+    }
+    if (const std::uint8_t rough = linear_goodness(as.rough_m, p.rough_min_m, p.rough_max_m); rough < g) {
+      g = rough;
+      why = Reason::rough;
+    }
+    if (g == 255) why = Reason::none;
+    as.goodness = g;
+    as.reason = why;
+    w.fresh_key[i] = make_key(g, why);
+    ++stats.cells_assessed;
+  }
+}
+
+// 6. TURN_TO_A_ROCK's elevation max count: for each assessed rover disc, the cell holding its
+//    highest mean elevation (ties: the lowest cell index) gets one count; interior cells take
+//    the new count, other cells with data the larger of old and new.
+void elevation_max_count(const Geometry& geo, Impl& w, const std::vector<std::uint8_t>& interior,
+                         std::vector<std::int32_t>& max_count) {
+  const std::size_t n = w.cell.size();
+  w.top_key.assign(n, kNoCell);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.data[i] == 0) continue;
+    const Moments& m = w.cell[i];
+    const double mean_z = static_cast<double>(m.z) / static_cast<double>(m.n);
+    const std::int64_t q = std::llround(mean_z * 16.0);  // 1/16 mm
+    w.top_key[i] = q * kIndexSpan + (kIndexSpan - 1 - static_cast<std::int64_t>(i));
+  }
+  disc_filter(w.top_key, w.top_of_disc, geo.side, geo.rover, kNoCell,
+              [](std::int64_t a, std::int64_t b) { return std::max(a, b); }, w.scratch64);
+  w.fresh_count.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.fresh_key[i] == kUnknownKey || w.top_of_disc[i] == kNoCell) continue;
+    const std::int64_t k = w.top_of_disc[i];
+    const std::int64_t idx = kIndexSpan - 1 - (k - floor_div(k, kIndexSpan) * kIndexSpan);
+    ++w.fresh_count[static_cast<std::size_t>(idx)];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (w.data[i] == 0) continue;
+    max_count[i] = interior[i] != 0 ? w.fresh_count[i] : std::max(max_count[i], w.fresh_count[i]);
+  }
+}
+
+}  // namespace
+
+// 5. The field of view: cells with data, plus the caller's polygon; its interior is what has data
+//    of its own and lies farther than fov_edge_m from any unseen cell (outside the window counts
+//    as unseen). Only a cell with data of its own overrides: the polygon removes false edges
+//    around a stereo hole, but the hole itself (assessed from a partial disc) only ever lowers
+//    goodness.
+void GestaltMap::field_of_view(std::span<const math::Vec2> fov_S, UpdateStats& stats) {
+  Impl& w = *impl_;
+  const Geometry geo = geometry_of(params_);
+  for (int r = 0; r < side_; ++r) {
+    for (int c = 0; c < side_; ++c) {
+      const std::size_t i = index(r, c);
+      bool in = w.data[i] != 0;
+      if (!in && !fov_S.empty()) {
+        const math::Vec2 q = cell_centre(r, c);
+        in = inside_polygon(fov_S, q.x(), q.y());
+      }
+      seen_[i] = in ? 1 : 0;
+    }
+  }
+  disc_filter(seen_, w.mask, side_, geo.edge_band, std::uint8_t{0},
+              [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); }, w.scratch8);
+  for (std::size_t i = 0; i < seen_.size(); ++i) {
+    const bool assessed = w.fresh_key[i] != kUnknownKey;
+    interior_[i] = (w.mask[i] != 0 && assessed && w.data[i] != 0) ? 1 : 0;
+    if (!assessed) continue;
+    if (interior_[i] != 0) {
+      ++stats.cells_interior;
+    } else {
+      ++stats.cells_edge;
+    }
+  }
+}
+
 tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& u) {
   const math::Vec3 p_SR = u.X_SR.translation();
-  if (!p_SR.allFinite() || !u.X_SR.linear().allFinite() ||
-      std::fabs(p_SR.x()) > 1e9 || std::fabs(p_SR.y()) > 1e9 || std::fabs(p_SR.z()) > 1e9) {
+  if (!p_SR.allFinite() || !u.X_SR.linear().allFinite() || far_out(p_SR)) {
     return tl::unexpected(GestaltError::bad_pose);
   }
   if (u.p_S.size() > kMaxPointsPerUpdate) return tl::unexpected(GestaltError::too_many_points);
@@ -524,235 +765,17 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
   recentre(p_SR);
   const Geometry geo = geometry_of(params_);
   Impl& w = *impl_;
-  const int side = side_;
-  const auto n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
-  const auto s = static_cast<std::size_t>(side);
   UpdateStats stats;
   stats.points = u.p_S.size();
-
-  // 1. Binning: exact integer moments, window-relative millimetres; z relative to the rover.
-  w.cell.assign(n, Moments{});
-  w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
-  w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
-  const std::int64_t x0_mm = col0_ * geo.cell_mm;
-  const std::int64_t y0_mm = row0_ * geo.cell_mm;
-  const std::int64_t z_ref_mm = quantise_mm(p_SR.z());
-  const auto span_mm = static_cast<std::int64_t>(side) * geo.cell_mm;
-  const auto max_dz_mm = static_cast<std::int64_t>(kMaxRelativeZ_m * kMmPerM);
-  for (const math::Vec3& p : u.p_S) {
-    if (!p.allFinite() || std::fabs(p.x()) > 1e9 || std::fabs(p.y()) > 1e9 ||
-        std::fabs(p.z()) > 1e9) {
-      continue;
-    }
-    const std::int64_t x = quantise_mm(p.x()) - x0_mm;
-    const std::int64_t y = quantise_mm(p.y()) - y0_mm;
-    const std::int64_t z = quantise_mm(p.z()) - z_ref_mm;
-    if (x < 0 || y < 0 || x >= span_mm || y >= span_mm || z > max_dz_mm || z < -max_dz_mm) continue;
-    const auto i = static_cast<std::size_t>((y / geo.cell_mm) * side + x / geo.cell_mm);
-    w.cell[i].add_point(x, y, z);
-    w.zmax[i] = std::max(w.zmax[i], static_cast<std::int32_t>(z));
-    w.zmin[i] = std::min(w.zmin[i], static_cast<std::int32_t>(z));
-    ++stats.points_binned;
-  }
-  w.data.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (w.cell[i].n >= params_.cell_min_points) {
-      w.data[i] = 1;
-      ++stats.cells_with_data;
-    } else {
-      w.cell[i] = Moments{};  // too few points: no data, and no weight in any plane fit
-    }
-  }
-
-  // 2. Rover-disc sums by row prefix sums, then the plane fit of every supported disc.
-  w.prefix.assign(s * (s + 1), Moments{});
-  w.data_prefix.assign(s * (s + 1), 0);
-  for (std::size_t r = 0; r < s; ++r) {
-    for (std::size_t c = 0; c < s; ++c) {
-      Moments m = w.prefix[r * (s + 1) + c];
-      m += w.cell[r * s + c];
-      w.prefix[r * (s + 1) + c + 1] = m;
-      w.data_prefix[r * (s + 1) + c + 1] = w.data_prefix[r * (s + 1) + c] + w.data[r * s + c];
-    }
-  }
-  w.plane.assign(n, Plane{});
-  const Disc& rover = geo.rover;
-  for (int r = 0; r < side; ++r) {
-    for (int c = 0; c < side; ++c) {
-      // Covered cells first (one int per row): most cells of a sparse view stop here.
-      std::int32_t cells = 0;
-      for (int dy = -rover.reach; dy <= rover.reach; ++dy) {
-        const int rr = r + dy;
-        if (rr < 0 || rr >= side) continue;
-        const int h = rover.half_at(dy);
-        const auto lo = static_cast<std::size_t>(std::max(c - h, 0));
-        const auto hi = static_cast<std::size_t>(std::min(c + h, side - 1)) + 1;
-        const std::size_t row = static_cast<std::size_t>(rr) * (s + 1);
-        cells += w.data_prefix[row + hi] - w.data_prefix[row + lo];
-      }
-      if (cells < params_.disc_min_cells) continue;
-      Moments sum;
-      for (int dy = -rover.reach; dy <= rover.reach; ++dy) {
-        const int rr = r + dy;
-        if (rr < 0 || rr >= side) continue;
-        const int h = rover.half_at(dy);
-        const auto lo = static_cast<std::size_t>(std::max(c - h, 0));
-        const auto hi = static_cast<std::size_t>(std::min(c + h, side - 1)) + 1;
-        const std::size_t row = static_cast<std::size_t>(rr) * (s + 1);
-        sum += w.prefix[row + hi];
-        sum -= w.prefix[row + lo];
-      }
-      w.plane[index(r, c)] = fit_plane(sum);
-    }
-  }
-
-  // 3a. Per-cell statistics and local elevation: mean + k·σ, capped at the cell's highest point,
-  //     for the high side of a step (a tall thin rock); mean − k·σ, floored at its lowest point,
-  //     for the low side (a narrow ditch hides the same way). σ is taken about the slope of the
-  //     cell's own rover-disc plane (when it has one), so a sloping cell's spread is not
-  //     mistaken for either.
-  w.elev_hi.assign(n, 0.0);
-  w.elev_lo.assign(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    CellStats& st = last_stats_[i];
-    st = CellStats{};
-    if (w.data[i] == 0) continue;
-    const Centred m = centred(w.cell[i]);
-    const Plane& pl = w.plane[i];
-    const double a = pl.ok ? pl.a : 0.0;
-    const double b = pl.ok ? pl.b : 0.0;
-    const double var = m.vzz + a * a * m.vxx + b * b * m.vyy - 2.0 * a * m.vxz - 2.0 * b * m.vyz +
-                       2.0 * a * b * m.vxy;
-    const double sigma = std::sqrt(std::max(0.0, var));
-    const auto zmax = static_cast<double>(w.zmax[i]);
-    const auto zmin = static_cast<double>(w.zmin[i]);
-    w.elev_hi[i] = std::min(m.mz + params_.step_sigma_k * sigma, zmax);
-    w.elev_lo[i] = std::max(m.mz - params_.step_sigma_k * sigma, zmin);
-    st.points = static_cast<int>(w.cell[i].n);
-    st.mean_z_m = (m.mz + static_cast<double>(z_ref_mm)) / kMmPerM;
-    st.sigma_m = sigma / kMmPerM;
-    st.max_z_m = (zmax + static_cast<double>(z_ref_mm)) / kMmPerM;
-    st.min_z_m = (zmin + static_cast<double>(z_ref_mm)) / kMmPerM;
-  }
-
-  // 3b. Step, stage 1: at every cell with a plane, the step of the WEB disc centred there —
-  //     max − min local elevation relative to that plane, along its normal.
-  constexpr double kNone = -std::numeric_limits<double>::infinity();
-  w.web_step.assign(n, kNone);
-  const Disc& web = geo.web;
-  for (int r = 0; r < side; ++r) {
-    for (int c = 0; c < side; ++c) {
-      const Plane& pl = w.plane[index(r, c)];
-      if (!pl.ok) continue;
-      double lo = std::numeric_limits<double>::infinity();
-      double hi = -std::numeric_limits<double>::infinity();
-      int cells = 0;
-      for (int dy = -web.reach; dy <= web.reach; ++dy) {
-        const int rr = r + dy;
-        if (rr < 0 || rr >= side) continue;
-        const int h = web.half_at(dy);
-        for (int cc = std::max(c - h, 0); cc <= std::min(c + h, side - 1); ++cc) {
-          const std::size_t i = index(rr, cc);
-          if (w.data[i] == 0) continue;
-          const Moments& m = w.cell[i];
-          const double cn = static_cast<double>(m.n);
-          const double plane_z = pl.at(static_cast<double>(m.x) / cn, static_cast<double>(m.y) / cn);
-          lo = std::min(lo, w.elev_lo[i] - plane_z);
-          hi = std::max(hi, w.elev_hi[i] - plane_z);
-          ++cells;
-        }
-      }
-      if (cells >= 2) w.web_step[index(r, c)] = (hi - lo) * pl.cos_tilt;
-    }
-  }
-  // Stage 2: the largest WEB step among the WEB discs that fit inside the cell's rover disc.
-  disc_filter(w.web_step, w.step, side, geo.inner, kNone,
-              [](double a, double b) { return std::max(a, b); }, w.scratch_d);
-
-  // 4. The three filters and the fresh goodness.
-  w.fresh_key.assign(n, kUnknownKey);
-  for (std::size_t i = 0; i < n; ++i) {
-    CellAssessment& as = last_assessment_[i];
-    as = CellAssessment{};
-    const Plane& pl = w.plane[i];
-    if (!pl.ok || w.step[i] == kNone) continue;
-    as.assessed = true;
-    as.step_m = std::max(0.0, w.step[i]) / kMmPerM;
-    as.tilt_deg = pl.tilt_deg;
-    as.rough_m = pl.rough_mm / kMmPerM;
-    const std::uint8_t g_step = linear_goodness(as.step_m, params_.step_min_m, params_.step_max_m);
-    const std::uint8_t g_tilt = linear_goodness(as.tilt_deg, params_.tilt_min_deg, params_.tilt_max_deg);
-    const std::uint8_t g_rough = linear_goodness(as.rough_m, params_.rough_min_m, params_.rough_max_m);
-    std::uint8_t g = g_step;
-    Reason why = Reason::step;
-    if (g_tilt < g) {
-      g = g_tilt;
-      why = Reason::tilt;
-    }
-    if (g_rough < g) {
-      g = g_rough;
-      why = Reason::rough;
-    }
-    if (g == 255) why = Reason::none;
-    as.goodness = g;
-    as.reason = why;
-    w.fresh_key[i] = make_key(g, why);
-    ++stats.cells_assessed;
-  }
-
-  // 5. The field of view: cells with data, plus the caller's polygon; its interior is what lies
-  //    farther than fov_edge_m from any unseen cell (outside the window counts as unseen).
-  for (int r = 0; r < side; ++r) {
-    for (int c = 0; c < side; ++c) {
-      const std::size_t i = index(r, c);
-      bool in = w.data[i] != 0;
-      if (!in && !u.fov_S.empty()) {
-        const math::Vec2 q = cell_centre(r, c);
-        in = inside_polygon(u.fov_S, q.x(), q.y());
-      }
-      seen_[i] = in ? 1 : 0;
-    }
-  }
-  disc_filter(seen_, w.mask, side, geo.edge_band, std::uint8_t{0},
-              [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); }, w.scratch8);
-  for (std::size_t i = 0; i < n; ++i) {
-    // Only a cell with data of its own overrides: the polygon removes false edges around a
-    // stereo hole, but the hole itself (assessed from a partial disc) only ever lowers goodness.
-    const bool assessed = w.fresh_key[i] != kUnknownKey;
-    interior_[i] = (w.mask[i] != 0 && assessed && w.data[i] != 0) ? 1 : 0;
-    if (!assessed) continue;
-    if (interior_[i] != 0) {
-      ++stats.cells_interior;
-    } else {
-      ++stats.cells_edge;
-    }
-  }
-
-  // 6. TURN_TO_A_ROCK's elevation max count: for each assessed rover disc, the cell holding its
-  //    highest mean elevation (ties: the lowest cell index) gets one count.
-  w.top_key.assign(n, kNoCell);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (w.data[i] == 0) continue;
-    const Moments& m = w.cell[i];
-    const double mean_z = static_cast<double>(m.z) / static_cast<double>(m.n);
-    const auto q = static_cast<std::int64_t>(std::llround(mean_z * 16.0));  // 1/16 mm
-    w.top_key[i] = q * kIndexSpan + (kIndexSpan - 1 - static_cast<std::int64_t>(i));
-  }
-  disc_filter(w.top_key, w.top_of_disc, side, geo.rover, kNoCell,
-              [](std::int64_t a, std::int64_t b) { return std::max(a, b); }, w.scratch64);
-  w.fresh_count.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (w.fresh_key[i] == kUnknownKey || w.top_of_disc[i] == kNoCell) continue;
-    const std::int64_t k = w.top_of_disc[i];
-    const std::int64_t idx = kIndexSpan - 1 - (k - floor_div(k, kIndexSpan) * kIndexSpan);
-    ++w.fresh_count[static_cast<std::size_t>(idx)];
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (w.data[i] == 0) continue;
-    max_count_[i] = interior_[i] != 0 ? w.fresh_count[i] : std::max(max_count_[i], w.fresh_count[i]);
-  }
-
-  // 7. Layers, clipping, override; then the radius.
+  const Window win{.side = side_, .cell_mm = geo.cell_mm, .x0_mm = col0_ * geo.cell_mm,
+                   .y0_mm = row0_ * geo.cell_mm, .z_ref_mm = quantise_mm(p_SR.z())};
+  bin_points(u.p_S, win, params_.cell_min_points, w, stats);
+  fit_planes(geo, params_.disc_min_cells, w);
+  local_elevations(params_.step_sigma_k, win.z_ref_mm, w, last_stats_);
+  steps(geo, w);
+  assess_cells(params_, w, last_assessment_, stats);
+  field_of_view(u.fov_S, stats);
+  elevation_max_count(geo, w, interior_, max_count_);
   merge_layers();
   forget_beyond_radius(p_SR);
   ++assessments_;

@@ -21,7 +21,8 @@ gtest_discover_tests(autonomy_path_selection_law_test
 mer_add_gtest(autonomy_gestalt_test LABELS unit
   SOURCES gestalt_test.cpp gestalt_scenes_test.cpp
   LIBS mer_autonomy mer_sim_terrain)
-target_include_directories(autonomy_gestalt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(autonomy_gestalt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                                         ${PROJECT_SOURCE_DIR}/autonomy/src)
 
 # GESTALT's laws (rapidcheck, fixed seed; fewer cases than path selection's: each builds maps
 # from tens of thousands of points). Replay: RC_PARAMS="reproduce=…" (printed by a failure).

@@ -8,11 +8,58 @@
 #include <limits>
 #include <vector>
 
+#include "disc_filter.hpp"  // autonomy/src: the internal disc helpers
 #include "gestalt_fixture.hpp"
 #include "mer/kernel/gate.hpp"
 
 namespace mer::autonomy::testing {
 namespace {
+
+// ---- the disc helpers, against the direct O(cells × disc) loops ---------------------------------
+
+TEST(DiscFilter, EqualsTheDirectLoopForEveryRadiusAndBoundary) {
+  constexpr int kSide = 23;
+  std::vector<int> in(kSide * kSide);
+  std::uint32_t x = 99;
+  for (int& v : in) {
+    x = x * 1664525U + 1013904223U;
+    v = static_cast<int>((x >> 16U) % 1000U);
+  }
+  std::vector<int> out;
+  std::vector<int> scratch;
+  for (const double radius : {0.0, 1.0, 1.5, 2.5, 4.0, 6.0, 6.5}) {
+    const detail::Disc disc = detail::Disc::of_radius(radius);
+    int cells = 0;
+    for (int dy = -disc.reach; dy <= disc.reach; ++dy) {
+      for (int dx = -disc.reach; dx <= disc.reach; ++dx) cells += dx * dx + dy * dy <= radius * radius;
+    }
+    EXPECT_EQ(disc.cells(), cells) << radius;
+    for (const int outside : {-1, 5000}) {  // a value that wins the min, then one that never does
+      detail::disc_filter(in, out, kSide, disc, outside, [](int a, int b) { return std::min(a, b); }, scratch);
+      std::vector<int> prefix;
+      detail::row_prefix_sums(in, kSide, prefix);
+      for (int r = 0; r < kSide; ++r) {
+        for (int c = 0; c < kSide; ++c) {
+          int expected_min = std::numeric_limits<int>::max();
+          int expected_sum = 0;
+          for (int dy = -disc.reach; dy <= disc.reach; ++dy) {
+            for (int dx = -disc.reach; dx <= disc.reach; ++dx) {
+              if (dx * dx + dy * dy > radius * radius) continue;
+              const int rr = r + dy;
+              const int cc = c + dx;
+              const bool inside = rr >= 0 && rr < kSide && cc >= 0 && cc < kSide;
+              expected_min = std::min(expected_min, inside ? in[static_cast<std::size_t>(rr * kSide + cc)] : outside);
+              if (inside) expected_sum += in[static_cast<std::size_t>(rr * kSide + cc)];
+            }
+          }
+          ASSERT_EQ(out[static_cast<std::size_t>(r * kSide + c)], expected_min) << radius << " " << r << "," << c;
+          ASSERT_EQ(detail::disc_sum(prefix, kSide, disc, r, c), expected_sum) << radius;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(detail::Disc::of_radius(6.5).cells(), 137);  // the rover disc at 20 cm
+}
 
 // ---- parameters ---------------------------------------------------------------------------------
 
@@ -275,6 +322,19 @@ kernel::GoodnessMap uniform_map(double x0, double y0, int side, bool known, std:
   return m;
 }
 
+// Perfect where the cell centre is within radius_m of the origin, unknown elsewhere.
+kernel::GoodnessMap known_within(double radius_m) {
+  kernel::GoodnessMap m = uniform_map(-5.0, -5.0, 50, false, 0);
+  for (std::size_t r = 0; r < m.rows; ++r) {
+    for (std::size_t c = 0; c < m.cols; ++c) {
+      const double x = -5.0 + (static_cast<double>(c) + 0.5) * 0.2;
+      const double y = -5.0 + (static_cast<double>(r) + 0.5) * 0.2;
+      if (std::hypot(x, y) <= radius_m) m.set(r, c, 255);
+    }
+  }
+  return m;
+}
+
 TEST(ObstacleVotes, AllUnknownBlocksEverything) {
   const NavParams nav = spirit_nav();
   const auto v = obstacle_votes(uniform_map(-5.0, -5.0, 50, false, 0), {}, nav, spirit_votes());
@@ -310,14 +370,7 @@ TEST(ObstacleVotes, UnknownBeyondTheStepCostsPreferenceUnderTheStepBlocks) {
   const ObstacleVoteParams vp = spirit_votes();
   // Known (perfect) only within 1.5 m of the rover: every 1 m step is known, the 3 m look-ahead
   // is not.
-  kernel::GoodnessMap m = uniform_map(-5.0, -5.0, 50, false, 0);
-  for (std::size_t r = 0; r < m.rows; ++r) {
-    for (std::size_t c = 0; c < m.cols; ++c) {
-      const double x = -5.0 + (static_cast<double>(c) + 0.5) * 0.2;
-      const double y = -5.0 + (static_cast<double>(r) + 0.5) * 0.2;
-      if (std::hypot(x, y) <= 1.5) m.set(r, c, 255);
-    }
-  }
+  const kernel::GoodnessMap m = known_within(1.5);
   const auto v = obstacle_votes(m, {}, nav, vp);
   ASSERT_TRUE(v.has_value());
   for (int i = 0; i < nav.arc_count + nav.point_turns; ++i) {
@@ -330,15 +383,7 @@ TEST(ObstacleVotes, UnknownBeyondTheStepCostsPreferenceUnderTheStepBlocks) {
 
   // Known only within 0.6 m: every arc's step reaches the unknown and blocks; point turns (the
   // rover's own cell) are still possible.
-  kernel::GoodnessMap near = uniform_map(-5.0, -5.0, 50, false, 0);
-  for (std::size_t r = 0; r < near.rows; ++r) {
-    for (std::size_t c = 0; c < near.cols; ++c) {
-      const double x = -5.0 + (static_cast<double>(c) + 0.5) * 0.2;
-      const double y = -5.0 + (static_cast<double>(r) + 0.5) * 0.2;
-      if (std::hypot(x, y) <= 0.6) near.set(r, c, 255);
-    }
-  }
-  const auto n = obstacle_votes(near, {}, nav, vp);
+  const auto n = obstacle_votes(known_within(0.6), {}, nav, vp);
   ASSERT_TRUE(n.has_value());
   for (int i = 0; i < nav.arc_count; ++i) EXPECT_EQ(n->votes[static_cast<std::size_t>(i)], 0.0);
   for (int j = 0; j < nav.point_turns; ++j) {

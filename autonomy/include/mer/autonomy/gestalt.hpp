@@ -183,7 +183,7 @@ class GestaltMap {
   [[nodiscard]] bool seen(int row, int col) const noexcept;
   [[nodiscard]] bool interior(int row, int col) const noexcept;
 
-  struct Impl;  // the per-update buffers (gestalt.cpp)
+  struct Impl;  // the per-update buffers (gestalt.cpp; named there by its stage functions)
 
  private:
   // Owns one Impl; copying a map gives the copy buffers of its own (their contents never
@@ -192,10 +192,10 @@ class GestaltMap {
    public:
     Scratch();
     ~Scratch();
-    Scratch(const Scratch& /*other*/);
-    Scratch& operator=(const Scratch& /*other*/) noexcept { return *this; }
-    Scratch(Scratch&&) noexcept;
-    Scratch& operator=(Scratch&&) noexcept;
+    Scratch(const Scratch& other);
+    Scratch& operator=(const Scratch& other) noexcept;
+    Scratch(Scratch&& other) noexcept;
+    Scratch& operator=(Scratch&& other) noexcept;
     Impl& operator*() const noexcept { return *impl_; }
 
    private:
@@ -206,6 +206,7 @@ class GestaltMap {
   [[nodiscard]] std::size_t index(int row, int col) const noexcept;
   void recentre(const math::Vec3& p_SR);
   void forget_beyond_radius(const math::Vec3& p_SR);
+  void field_of_view(std::span<const math::Vec2> fov_S, UpdateStats& stats);
   void merge_layers();
 
   GestaltParams params_;
