@@ -359,6 +359,38 @@ TEST(GestaltScene, WallAheadIsNoPathWithoutPointTurnsAndATurnWithThem) {
   expect_votes_agree_with_kernel(*v1, snapshot, {}, nav, vp);
 }
 
+// ---- skipping an assessment (the Extended Mission change) -------------------------------------
+
+TEST(GestaltScene, SkipOnlyWhenTheMapProvesEveryCandidateSafe) {
+  const NavParams nav = spirit_nav();
+  const ObstacleVoteParams vp = spirit_votes();
+  Scene flat;
+  // A panorama of flat ground: every step and every arc's look-ahead is known and perfect, at
+  // the stop and half a metre on.
+  GestaltMap map = GestaltMap::create(spirit_gestalt()).value();
+  assess(map, flat, panorama(0.0, 0.0), 0.0, 0.0, 0.0, {.spacing_m = 0.04});
+  map.move_to({0.5, 0.0, 0.0});
+  const auto here = obstacle_votes(map.snapshot(), {.x_m = 0.5, .y_m = 0.0, .heading_rad = 0.0}, nav, vp);
+  ASSERT_TRUE(here.has_value());
+  EXPECT_TRUE(proves_all_safe(*here, nav, vp));
+  map.note_skipped_assessment();
+  EXPECT_EQ(map.skipped_assessments(), 1U);
+  // A rock appears in the look-ahead of some arcs: no longer proven.
+  GestaltMap rocky = GestaltMap::create(spirit_gestalt()).value();
+  assess(rocky, rock_at(3.0, 0.1, 0.25, 0.35), panorama(0.0, 0.0), 0.0, 0.0, 0.0, {.spacing_m = 0.04});
+  const auto near_rock = obstacle_votes(rocky.snapshot(), {}, nav, vp);
+  ASSERT_TRUE(near_rock.has_value());
+  EXPECT_FALSE(proves_all_safe(*near_rock, nav, vp));
+  // One HAZCAM pair sees 120°: the tightest arcs' 3 m look-ahead leaves it, so a single forward
+  // view never proves every path (skips need the memory of earlier views).
+  GestaltMap forward = GestaltMap::create(spirit_gestalt()).value();
+  assess(forward, flat, hazcam(0.0, 0.0, 0.0), 0.0, 0.0, 0.0, {.spacing_m = 0.04});
+  const auto ahead = obstacle_votes(forward.snapshot(), {}, nav, vp);
+  ASSERT_TRUE(ahead.has_value());
+  EXPECT_FALSE(proves_all_safe(*ahead, nav, vp));
+  EXPECT_EQ(ahead->votes[static_cast<std::size_t>((nav.arc_count - 1) / 2)], 1.0);  // straight: all seen
+}
+
 // ---- TURN_TO_A_ROCK's elevation max count -----------------------------------------------------
 
 TEST(GestaltScene, ElevationMaxCountPeaksOnTheRock) {
