@@ -290,31 +290,6 @@ std::string_view name(GestaltError e) noexcept {
 
 // ---- the per-update work ------------------------------------------------------------------------
 
-// Buffers one update needs, sized once per map so an update allocates nothing after the first.
-struct GestaltMap::Impl {
-  std::vector<Moments> cell;        // per cell, this update's points (only cells with data)
-  std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
-  std::vector<std::int32_t> zmax;   // per cell, mm
-  std::vector<std::int32_t> zmin;
-  std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
-  std::vector<std::int32_t> data_prefix;
-  std::vector<Plane> plane;         // per cell: its rover disc's fit
-  std::vector<double> elev_hi;      // per cell with data: min(mean + k·σ, max), mm
-  std::vector<double> elev_lo;      // per cell with data: max(mean − k·σ, min), mm
-  std::vector<double> web_step;     // per cell with a plane: its WEB disc's step, mm (−inf: none)
-  std::vector<double> step;         // per cell: the largest WEB step in its rover disc, mm
-  std::vector<std::int64_t> top_key;     // per cell: elevation key for the max-count argmax
-  std::vector<std::int64_t> top_of_disc;
-  std::vector<std::int16_t> fresh_key;  // this update's goodness (+ reason); kUnknownKey: none
-  std::vector<std::uint8_t> mask;
-  std::vector<std::int16_t> shrunk, published;
-  std::vector<std::uint8_t> scratch8;
-  std::vector<std::int16_t> scratch16;
-  std::vector<double> scratch_d;
-  std::vector<std::int64_t> scratch64;
-  std::vector<std::int32_t> fresh_count;
-};
-
 namespace {
 
 struct Geometry {
@@ -345,6 +320,33 @@ Geometry geometry_of(const GestaltParams& p) {
 }
 
 }  // namespace
+
+// Buffers one update needs, reused from update to update, and the discs of the geometry.
+struct GestaltMap::Impl {
+  Geometry geo;                     // computed on the first update (side == 0 until then)
+  std::vector<Moments> cell;        // per cell, this update's points (only cells with data)
+  std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
+  std::vector<std::int32_t> zmax;   // per cell, mm
+  std::vector<std::int32_t> zmin;
+  std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
+  std::vector<std::int32_t> data_prefix;
+  std::vector<Plane> plane;         // per cell: its rover disc's fit
+  std::vector<double> elev_hi;      // per cell with data: min(mean + k·σ, max), mm
+  std::vector<double> elev_lo;      // per cell with data: max(mean − k·σ, min), mm
+  std::vector<double> web_step;     // per cell with a plane: its WEB disc's step, mm (−inf: none)
+  std::vector<double> step;         // per cell: the largest WEB step in its rover disc, mm
+  std::vector<std::int64_t> top_key;     // per cell: elevation key for the max-count argmax
+  std::vector<std::int64_t> top_of_disc;
+  std::vector<std::int16_t> fresh_key;  // this update's goodness (+ reason); kUnknownKey: none
+  std::vector<std::uint8_t> mask;
+  std::vector<std::int16_t> shrunk, published;
+  std::vector<std::uint8_t> scratch8;
+  std::vector<std::int16_t> scratch16;
+  std::vector<double> scratch_d;
+  std::vector<std::int64_t> scratch64;
+  std::vector<std::int32_t> fresh_count;
+};
+
 
 GestaltMap::GestaltMap(const GestaltParams& params)
     : params_(params), side_(params.side_cells()) {
@@ -724,7 +726,7 @@ void elevation_max_count(const Geometry& geo, Impl& w, const std::vector<std::ui
 //    goodness.
 void GestaltMap::field_of_view(std::span<const math::Vec2> fov_S, UpdateStats& stats) {
   Impl& w = *impl_;
-  const Geometry geo = geometry_of(params_);
+  const Geometry& geo = w.geo;
   for (int r = 0; r < side_; ++r) {
     for (int c = 0; c < side_; ++c) {
       const std::size_t i = index(r, c);
@@ -763,8 +765,9 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
     }
   }
   recentre(p_SR);
-  const Geometry geo = geometry_of(params_);
   Impl& w = *impl_;
+  if (w.geo.side == 0) w.geo = geometry_of(params_);
+  const Geometry& geo = w.geo;
   UpdateStats stats;
   stats.points = u.p_S.size();
   const Window win{.side = side_, .cell_mm = geo.cell_mm, .x0_mm = col0_ * geo.cell_mm,
@@ -793,7 +796,7 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
 // merged into the published map by the same clipping rule.
 void GestaltMap::merge_layers() {
   Impl& w = *impl_;
-  const Geometry geo = geometry_of(params_);
+  const Geometry& geo = w.geo;
   const int side = side_;
   const auto n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
   const auto min_key = [](std::int16_t a, std::int16_t b) { return std::min(a, b); };

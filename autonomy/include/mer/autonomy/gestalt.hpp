@@ -97,7 +97,7 @@ struct TerrainUpdate {
 enum class GestaltError : std::uint8_t { bad_pose, too_many_points, bad_polygon };
 [[nodiscard]] std::string_view name(GestaltError e) noexcept;
 
-// What one update did (deterministic: no timing here).
+// What one update did (deterministic: no timing here). Cell counts are before the radius cut.
 struct UpdateStats {
   std::size_t points = 0;          // given
   std::size_t points_binned = 0;   // inside the window, finite, within ±kMaxRelativeZ_m
