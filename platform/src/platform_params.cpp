@@ -63,6 +63,42 @@ constexpr std::array kNavParams = {
       "far end of the stereo search range (Table 3: 5 m Spirit, 10 m Opportunity)"),
   row(ParamGroup::nav, "nav.autonav_camera", ParamType::count, "-", {0.0, 1.0}, 0.0, 0.0, 1.0,
       "autonav camera pair: 0 = HAZCAM (Spirit), 1 = NAVCAM (Opportunity) (Table 3)"),
+  // NAV — GESTALT terrain assessment and obstacle votes (paper §5 "Terrain Assessment", "Robust
+  // Terrain Assessment"; autonomy/README.md "GESTALT" says what each does where the paper is
+  // silent). The grid size and cell are nav.grid_* above; the rover disc is the
+  // kernel's rover_disc_radius_m.
+  row(ParamGroup::nav, "nav.web_disc_radius_m", ParamType::real, "m", {0.1, 1.3}, 0.5, 0.5, 0.5,
+      "radius of the WEB-sized disc the Step filter takes max - min local elevation over"),
+  row(ParamGroup::nav, "nav.step_min_m", ParamType::real, "m", {0.0, 1.0}, 0.10, 0.10, 0.10,
+      "Step filter: steps up to this are perfect (goodness 255), linear to nav.step_max_m"),
+  row(ParamGroup::nav, "nav.step_max_m", ParamType::real, "m", {0.02, 1.0}, 0.20, 0.20, 0.20,
+      "Step filter: steps from this are obstacles, goodness 0 (paper: 20 cm for nominal driving)"),
+  row(ParamGroup::nav, "nav.step_sigma_k", ParamType::real, "-", {0.0, 5.0}, 2.0, 2.0, 2.0,
+      "Step filter: a cell's elevation is its mean + k sigma (max), mean - k sigma (min) (tall thin rocks)"),
+  row(ParamGroup::nav, "nav.tilt_min_deg", ParamType::real, "deg", {0.0, 45.0}, 15.0, 15.0, 15.0,
+      "Tilt filter: rover-disc plane tilts up to this are perfect (paper: design tilt < 15 deg)"),
+  row(ParamGroup::nav, "nav.tilt_max_deg", ParamType::real, "deg", {1.0, 60.0}, 30.0, 30.0, 30.0,
+      "Tilt filter: tilts from this are obstacles (paper: > 30 deg not recommended)"),
+  row(ParamGroup::nav, "nav.rough_min_m", ParamType::real, "m", {0.0, 0.5}, 0.05, 0.05, 0.05,
+      "Roughness filter: RMS plane residual (along the normal) up to this is perfect"),
+  row(ParamGroup::nav, "nav.rough_max_m", ParamType::real, "m", {0.01, 1.0}, 0.15, 0.15, 0.15,
+      "Roughness filter: residuals from this are obstacles"),
+  row(ParamGroup::nav, "nav.cell_min_points", ParamType::count, "-", {1.0, 1000.0}, 3.0, 3.0, 3.0,
+      "a cell with fewer XYZ points than this has no data"),
+  row(ParamGroup::nav, "nav.disc_min_cells", ParamType::count, "-", {3.0, 500.0}, 12.0, 12.0, 12.0,
+      "a rover disc with fewer cells of data is not assessed (partial discs at the FOV edge are)"),
+  row(ParamGroup::nav, "nav.goodness_layers", ParamType::count, "-", {1.0, 7.0}, 7.0, 7.0, 7.0,
+      "layered goodness maps kept: 7 = layers 0..6 (paper); 1 = layer 6 alone (no layering)"),
+  row(ParamGroup::nav, "nav.fov_edge_m", ParamType::real, "m", {0.0, 2.0}, 0.4, 0.4, 0.4,
+      "clipping: cells this close to the unseen keep the minimum of old and new goodness"),
+  row(ParamGroup::nav, "nav.map_radius_m", ParamType::real, "m", {1.0, 10.0}, 5.0, 5.0, 5.0,
+      "goodness information kept only within this radius of the rover (paper: 5 m)"),
+  row(ParamGroup::nav, "nav.lookahead_m", ParamType::real, "m", {0.1, 10.0}, 3.0, 3.0, 3.0,
+      "obstacle votes: path length evaluated per candidate (beyond the step: preference only)"),
+  row(ParamGroup::nav, "nav.unknown_vote", ParamType::real, "-", {0.0, 1.0}, 0.5, 0.5, 0.5,
+      "obstacle votes: an unknown cell beyond the step counts as this vote (under the step it blocks)"),
+  row(ParamGroup::nav, "nav.obstacle_vote_min", ParamType::real, "-", {0.0, 1.0}, 0.25, 0.25, 0.25,
+      "obstacle votes below this block the candidate; all blocked is NO_PATH"),
 };
 
 // IMG — image acquisition: the processing resolution (Table 3: 256×256 on both rovers) and the
