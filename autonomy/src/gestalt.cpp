@@ -368,6 +368,7 @@ GestaltMap::Scratch::Scratch() : impl_(std::make_unique<Impl>()) {}
 GestaltMap::Scratch::~Scratch() = default;
 // A copy gets buffers of its own (their contents never outlive an update).
 GestaltMap::Scratch::Scratch(const Scratch& /*other*/) : impl_(std::make_unique<Impl>()) {}
+// cppcheck-suppress operatorEqVarError  ; impl_ is deliberately kept: the buffers are ours
 GestaltMap::Scratch& GestaltMap::Scratch::operator=(const Scratch& other) noexcept {
   if (this == &other) return *this;
   return *this;  // keep our own buffers
@@ -797,8 +798,8 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
 void GestaltMap::merge_layers() {
   Impl& w = *impl_;
   const Geometry& geo = w.geo;
-  const int side = side_;
-  const auto n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
+  const int n_side = side_;
+  const auto n = static_cast<std::size_t>(n_side) * static_cast<std::size_t>(n_side);
   const auto min_key = [](std::int16_t a, std::int16_t b) { return std::min(a, b); };
   const auto max_key = [](std::int16_t a, std::int16_t b) { return std::max(a, b); };
 
@@ -808,7 +809,7 @@ void GestaltMap::merge_layers() {
     const Disc& disc = geo.shrink[l];
     const std::vector<std::int16_t>* shrunk = &w.fresh_key;
     if (disc.reach > 0) {
-      disc_filter(w.fresh_key, w.shrunk, side, disc, kUnknownKey, max_key, w.scratch16);
+      disc_filter(w.fresh_key, w.shrunk, n_side, disc, kUnknownKey, max_key, w.scratch16);
       shrunk = &w.shrunk;
     }
     std::vector<std::int16_t>& layer = layer_key_[l];
@@ -818,7 +819,7 @@ void GestaltMap::merge_layers() {
       layer[i] = interior_[i] != 0 ? fresh : std::min(layer[i], fresh);
     }
     if (disc.reach > 0) {
-      disc_filter(layer, grown_key_[l], side, geo.grow[l], kUnknownKey, min_key, w.scratch16);
+      disc_filter(layer, grown_key_[l], n_side, geo.grow[l], kUnknownKey, min_key, w.scratch16);
     } else {
       grown_key_[l] = layer;
     }
