@@ -1,15 +1,20 @@
 # autonomy/ — the untrusted intelligence (README.md). Built: NAV's path selection (arcs, point
 # turns, K-turn back-ups, waypoint + obstacle votes), the Limit Cycle Check, the
-# WaypointNavigator behind platform/navigator.hpp, and the MER stereo pipeline (the correlator is
-# ours; OpenCV only in the image-file adapter, tests and benchmarks). Not built yet: GESTALT,
-# visual odometry.
+# WaypointNavigator behind platform/navigator.hpp, GESTALT terrain assessment (points in,
+# goodness map out) and the MER stereo pipeline (the correlator is ours; OpenCV only in the
+# image-file adapter, tests and benchmarks). Not built yet: visual odometry.
 set(MER_AUTONOMY_PUBLIC_HEADERS
   include/mer/autonomy/path_selection.hpp
   include/mer/autonomy/navigator.hpp
+  include/mer/autonomy/gestalt.hpp
+  include/mer/autonomy/obstacle_votes.hpp
   include/mer/autonomy/stereo.hpp)
 set(MER_AUTONOMY_SOURCES
   src/path_selection.cpp
   src/navigator.cpp
+  src/disc_filter.hpp
+  src/gestalt.cpp
+  src/obstacle_votes.cpp
   src/stereo.cpp
   src/stereo_correlate.cpp
   src/stereo_correlate.hpp
