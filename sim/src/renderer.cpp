@@ -203,7 +203,7 @@ struct Texture {
   std::array<double, kWavelength_m.size()> offset{};
 
   explicit Texture(std::uint64_t seed) : lattice(static_cast<std::size_t>(kLattice) * kLattice) {
-    std::uint64_t s = splitmix64(seed ^ 0x7E47u);
+    std::uint64_t s = splitmix64(seed ^ 0x7E47U);
     for (float& v : lattice) {
       s = splitmix64(s);
       v = static_cast<float>(static_cast<double>(s >> 11U) * 0x1.0p-53 * 2.0 - 1.0);
@@ -586,27 +586,9 @@ Renderer::~Renderer() = default;
 
 const RenderSettings& Renderer::settings() const noexcept { return state_->settings; }
 
-tl::expected<void, platform::CameraError> Renderer::render(const platform::CameraModel& model_R,
-                                                           const RoverScene& scene, const Vec3& sun_W,
-                                                           std::uint64_t frame_key, RenderedImage& out) {
-  if (auto ok = platform::validate(model_R); !ok) return tl::unexpected(ok.error());
-  State& st = *state_;
-  const auto cached = st.rays_for(model_R);
-  if (!cached) return tl::unexpected(cached.error());
-  const State::Rays* rays = *cached;
-  const WorldIndex& world = *st.world;
-  const Terrain& terrain = world.terrain();
-  const RenderSettings& cfg = st.settings;
-  const int w = rays->width;
-  const int h = rays->height;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  const math::Pose3& X_WR = scene.X_WR;
-  const math::Mat3 R_WR = X_WR.linear();
-  const Vec3 camera_W = X_WR * model_R.c();
-  const Vec3 sun = sun_W.normalized();
-  const bool sun_up = sun.z() > 1e-3;
-
-  // 1. The objects each block of pixels may meet: rocks near the camera, the rover's parts.
+// One image's work: what the frame's rays may meet, the shadow casters, and the per-pixel trace
+// and shading, each a member so no one function carries the whole renderer.
+struct Renderer::Frame {
   enum class Kind : std::uint8_t { rock, wheel, arm, panel };
   struct Object {
     Vec3 c;
@@ -614,57 +596,84 @@ tl::expected<void, platform::CameraError> Renderer::render(const platform::Camer
     Kind kind;
     std::uint32_t index;
   };
+
+  State& st;
+  const State::Rays& rays;
+  const RoverScene& scene;
+  const WorldIndex& world;
+  const Terrain& terrain;
+  const RenderSettings& cfg;
+  const math::Pose3& X_WR;
+  math::Mat3 R_WR;
+  Vec3 camera_W;
+  Vec3 sun;
+  bool sun_up;
+  const std::vector<double>& heights;
+  std::size_t px;
+  double ox, oy, res;
   std::vector<Object> objects;
-  world.rocks_in_disc(camera_W.x(), camera_W.y(), cfg.rock_range_m, st.near_rocks);
-  objects.reserve(st.near_rocks.size() + 8);
-  for (const std::uint32_t k : st.near_rocks) objects.push_back({st.sphere_c[k], st.sphere_r[k], Kind::rock, k});
-  if (scene.visible) {
+  std::vector<std::vector<std::uint32_t>> per_block;
+  double shadow_len = 0.0;
+  Vec3 sun_xy;
+  double gx0 = 0.0, gy0 = 0.0;
+  std::size_t gn = 0;
+
+  Frame(State& state, const State::Rays& r, const RoverScene& sc, const Vec3& sun_W, const Vec3& c_R)
+      : st(state), rays(r), scene(sc), world(*state.world), terrain(state.world->terrain()), cfg(state.settings),
+        X_WR(sc.X_WR), R_WR(sc.X_WR.linear()), camera_W(sc.X_WR * c_R), sun(sun_W.normalized()),
+        sun_up(sun.z() > 1e-3), heights(terrain.heights()), px(terrain.points_x()), ox(terrain.spec().origin_x_m),
+        oy(terrain.spec().origin_y_m), res(state.res_m), sun_xy(sun.x(), sun.y(), 0.0) {}
+
+  // 1. The objects each block of pixels may meet: rocks near the camera, the rover's parts.
+  void gather_objects() {
+    world.rocks_in_disc(camera_W.x(), camera_W.y(), cfg.rock_range_m, st.near_rocks);
+    objects.reserve(st.near_rocks.size() + 8);
+    for (const std::uint32_t k : st.near_rocks) objects.push_back({st.sphere_c[k], st.sphere_r[k], Kind::rock, k});
+    if (!scene.visible) return;
     const double wheel_r = std::hypot(platform::rover::kWheelRadius_m, kWheelHalfWidth_m);
     for (std::uint32_t k = 0; k < 6; ++k) objects.push_back({scene.wheels[k].p_W, wheel_r, Kind::wheel, k});
     objects.push_back({X_WR * kStowedArm.centre_R, kStowedArm.half_R.norm(), Kind::arm, 0});
     objects.push_back({X_WR * kSolarPanel.centre_R, kSolarPanel.half_R.norm(), Kind::panel, 0});
   }
-  const auto nb = static_cast<std::size_t>(rays->blocks_x) * static_cast<std::size_t>(rays->blocks_y);
-  const int sbx = (rays->blocks_x + kSuperBlocks - 1) / kSuperBlocks;
-  std::vector<std::vector<std::uint32_t>> per_block(nb);
-  for (std::uint32_t o = 0; o < objects.size(); ++o) {
+
+  // The blocks of super-block s whose cone meets object o.
+  void bin_in_super_block(std::uint32_t o, std::size_t s, int sbx) {
     const Object& obj = objects[o];
-    for (std::size_t s = 0; s < rays->super_apex.size(); ++s) {
-      const Vec3 apex = X_WR * rays->super_apex[s];
-      const Vec3 axis = R_WR * rays->super_axis[s];
-      if (!sphere_in_cone(obj.c, obj.r + rays->super_spread_m[s], apex, axis, rays->super_cos[s], rays->super_sin[s])) {
-        continue;
-      }
-      const int sx = static_cast<int>(s) % sbx;
-      const int sy = static_cast<int>(s) / sbx;
-      for (int by = sy * kSuperBlocks; by < std::min(rays->blocks_y, (sy + 1) * kSuperBlocks); ++by) {
-        for (int bx = sx * kSuperBlocks; bx < std::min(rays->blocks_x, (sx + 1) * kSuperBlocks); ++bx) {
-          const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(rays->blocks_x) + static_cast<std::size_t>(bx);
-          if (sphere_in_cone(obj.c, obj.r + rays->block_spread_m[b], X_WR * rays->block_apex[b],
-                             R_WR * rays->block_axis[b], rays->block_cos[b], rays->block_sin[b])) {
-            per_block[b].push_back(o);
-          }
+    const int sx = static_cast<int>(s) % sbx;
+    const int sy = static_cast<int>(s) / sbx;
+    for (int by = sy * kSuperBlocks; by < std::min(rays.blocks_y, (sy + 1) * kSuperBlocks); ++by) {
+      for (int bx = sx * kSuperBlocks; bx < std::min(rays.blocks_x, (sx + 1) * kSuperBlocks); ++bx) {
+        const std::size_t b =
+            static_cast<std::size_t>(by) * static_cast<std::size_t>(rays.blocks_x) + static_cast<std::size_t>(bx);
+        if (sphere_in_cone(obj.c, obj.r + rays.block_spread_m[b], X_WR * rays.block_apex[b], R_WR * rays.block_axis[b],
+                           rays.block_cos[b], rays.block_sin[b])) {
+          per_block[b].push_back(o);
         }
       }
     }
   }
 
-  // 2. Shadow casters: per 0.5 m ground cell, the rocks whose shadow can reach it.
-  const double shadow_len = sun_up ? std::min(kMaxShadow_m, 1.0 / std::max(1e-3, sun.z())) : 0.0;
-  const Vec3 sun_xy(sun.x(), sun.y(), 0.0);
-  // Compressed rows (cell → rocks), rebuilt every frame into the state's buffers.
-  std::vector<std::uint32_t>& shadow_first = st.shadow_first;
-  std::vector<std::uint32_t>& shadow_items = st.shadow_items;
-  shadow_first.clear();
-  shadow_items.clear();
-  const double gx0 = camera_W.x() - cfg.rock_range_m - kMaxShadow_m;
-  const double gy0 = camera_W.y() - cfg.rock_range_m - kMaxShadow_m;
-  const auto gn = static_cast<std::size_t>(std::ceil(2.0 * (cfg.rock_range_m + kMaxShadow_m) / kShadowCell_m));
-  const auto cell_of = [&](double v, double v0) {
+  void bin_objects() {
+    per_block.assign(static_cast<std::size_t>(rays.blocks_x) * static_cast<std::size_t>(rays.blocks_y), {});
+    const int sbx = (rays.blocks_x + kSuperBlocks - 1) / kSuperBlocks;
+    for (std::uint32_t o = 0; o < objects.size(); ++o) {
+      for (std::size_t s = 0; s < rays.super_apex.size(); ++s) {
+        if (sphere_in_cone(objects[o].c, objects[o].r + rays.super_spread_m[s], X_WR * rays.super_apex[s],
+                           R_WR * rays.super_axis[s], rays.super_cos[s], rays.super_sin[s])) {
+          bin_in_super_block(o, s, sbx);
+        }
+      }
+    }
+  }
+
+  // 2. Shadow casters: per 0.5 m ground cell, the rocks whose shadow can reach it, as compressed
+  // rows (cell → rocks) in the state's buffers.
+  [[nodiscard]] std::size_t cell_of(double v, double v0) const {
     return static_cast<std::size_t>(std::clamp(std::floor((v - v0) / kShadowCell_m), 0.0, static_cast<double>(gn - 1)));
-  };
+  }
   // The cells rock k's shadow can fall on: its footprint swept away from the sun.
-  const auto shadow_cells_of = [&](std::uint32_t k, auto&& visit) {
+  template <typename Visit>
+  void shadow_cells_of(std::uint32_t k, Visit&& visit) const {
     const Aabb& b = world.rock(k).box;
     const double height = b.hi.z() - b.lo.z();
     const Vec3 shift = -sun_xy * std::min(shadow_len * height, kMaxShadow_m);
@@ -675,91 +684,93 @@ tl::expected<void, platform::CameraError> Renderer::render(const platform::Camer
     for (std::size_t cy = cell_of(y_lo, gy0); cy <= cell_of(y_hi, gy0); ++cy) {
       for (std::size_t cx = cell_of(x_lo, gx0); cx <= cell_of(x_hi, gx0); ++cx) visit(cy * gn + cx);
     }
-  };
-  if (cfg.shadows && sun_up) {
-    shadow_first.assign(gn * gn + 1, 0);
-    for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { ++shadow_first[c + 1]; });
-    for (std::size_t c = 0; c < gn * gn; ++c) shadow_first[c + 1] += shadow_first[c];
-    shadow_items.resize(shadow_first.back());
-    std::vector<std::uint32_t> fill(shadow_first.begin(), shadow_first.end() - 1);
-    for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { shadow_items[fill[c]++] = k; });
+  }
+  void build_shadow_grid() {
+    st.shadow_first.clear();
+    st.shadow_items.clear();
+    shadow_len = sun_up ? std::min(kMaxShadow_m, 1.0 / std::max(1e-3, sun.z())) : 0.0;
+    gx0 = camera_W.x() - cfg.rock_range_m - kMaxShadow_m;
+    gy0 = camera_W.y() - cfg.rock_range_m - kMaxShadow_m;
+    gn = static_cast<std::size_t>(std::ceil(2.0 * (cfg.rock_range_m + kMaxShadow_m) / kShadowCell_m));
+    if (!cfg.shadows || !sun_up) return;
+    std::vector<std::uint32_t>& first = st.shadow_first;
+    first.assign(gn * gn + 1, 0);
+    for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { ++first[c + 1]; });
+    for (std::size_t c = 0; c < gn * gn; ++c) first[c + 1] += first[c];
+    st.shadow_items.resize(first.back());
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { st.shadow_items[fill[c]++] = k; });
   }
 
-  // 3. One ray per pixel.
-  out.image.resize(w, h);
-  out.range_m.assign(n, kNaNf);
-  out.surface.assign(n, Surface::sky);
-  const double t_max = cfg.max_range_m;
-  const std::vector<double>& heights = terrain.heights();
-  const std::size_t px = terrain.points_x();
-  const double ox = terrain.spec().origin_x_m;
-  const double oy = terrain.spec().origin_y_m;
-  const double res = st.res_m;
+  // ---- terrain ---------------------------------------------------------------------------------
 
-  const auto trace_terrain_from = [&](const Vec3& o, const Vec3& d, double t_hi, Hit& hit) {
-    world.for_each_tile_along(o, d, t_hi, [&](std::size_t tx, std::size_t ty, double t0, double t1) {
-      if (t0 >= hit.t) return false;
-      const std::size_t tile_k = ty * world.tiles_x() + tx;
-      const double z0 = o.z() + t0 * d.z();
-      const double z1 = o.z() + t1 * d.z();
-      if (std::min(z0, z1) > st.tile_max_z[tile_k] + 1e-9) return !(d.z() >= 0.0 && z0 > st.terrain_max_height_m);
-      if (std::max(z0, z1) < st.tile_min_z[tile_k] - 1e-9 && t0 > 0.0) return true;  // under the tile
-      if (st.tile_planar[tile_k] != 0) {
-        const Plane& pl = st.tile_plane[tile_k];
-        const double denom = pl.n.dot(d);
-        if (denom >= 0.0) return true;
-        const double t = (pl.d - pl.n.dot(o)) / denom;
-        if (!(t >= std::max(0.0, t0 - 1e-9) && t <= std::min(t1 + 1e-9, hit.t))) return true;
-        hit.t = t;
-        hit.n = pl.n;
-        hit.surface = Surface::ground;
-        return false;
-      }
-      const TileBounds tb = world.tile(tx, ty);
-      bool found = false;
-      WorldIndex::walk_grid(tb.x0_m, tb.y0_m, res, tb.cells.cx1 - tb.cells.cx0 + 1, tb.cells.cy1 - tb.cells.cy0 + 1, o,
-                            d, std::min(t1 + 1e-9, hit.t), [&](std::size_t ix, std::size_t iy, double c0, double c1) {
-                              const std::size_t cx = tb.cells.cx0 + ix;
-                              const std::size_t cy = tb.cells.cy0 + iy;
-                              const double h00 = heights[cy * px + cx];
-                              const double h10 = heights[cy * px + cx + 1];
-                              const double h01 = heights[(cy + 1) * px + cx];
-                              const double h11 = heights[(cy + 1) * px + cx + 1];
-                              const double zc0 = o.z() + c0 * d.z();
-                              const double zc1 = o.z() + c1 * d.z();
-                              const double lo = std::min({h00, h10, h01, h11});
-                              const double hi = std::max({h00, h10, h01, h11});
-                              if (std::min(zc0, zc1) > hi + 1e-9 || std::max(zc0, zc1) < lo - 1e-9) return true;
-                              const double x0 = ox + static_cast<double>(cx) * res;
-                              const double y0 = oy + static_cast<double>(cy) * res;
-                              const Vec3 p00(x0, y0, h00);
-                              const Vec3 p10(x0 + res, y0, h10);
-                              const Vec3 p01(x0, y0 + res, h01);
-                              const Vec3 p11(x0 + res, y0 + res, h11);
-                              double t = 0.0;
-                              const double lo_t = std::max(0.0, c0 - 1e-7);
-                              const double hi_t = std::min(hit.t, c1 + 1e-7);
-                              if (ray_triangle(o, d, p00, p10, p01, lo_t, hi_t, t)) {
-                                hit.t = t;
-                                hit.n = (p10 - p00).cross(p01 - p00).normalized();
-                                hit.surface = Surface::ground;
-                                found = true;
-                              }
-                              if (ray_triangle(o, d, p10, p11, p01, lo_t, std::min(hit.t, hi_t), t)) {
-                                hit.t = t;
-                                hit.n = (p11 - p10).cross(p01 - p10).normalized();
-                                hit.surface = Surface::ground;
-                                found = true;
-                              }
-                              return !found;
-                            });
-      return !found;
-    });
-  };
+  // Two triangles of cell (cx, cy) for the ray's stretch [c0, c1]; true on a hit.
+  bool hit_in_cell(const Vec3& o, const Vec3& d, std::size_t cx, std::size_t cy, double c0, double c1, Hit& hit) const {
+    const double h00 = heights[cy * px + cx];
+    const double h10 = heights[cy * px + cx + 1];
+    const double h01 = heights[(cy + 1) * px + cx];
+    const double h11 = heights[(cy + 1) * px + cx + 1];
+    const double zc0 = o.z() + c0 * d.z();
+    const double zc1 = o.z() + c1 * d.z();
+    if (std::min(zc0, zc1) > std::max({h00, h10, h01, h11}) + 1e-9 ||
+        std::max(zc0, zc1) < std::min({h00, h10, h01, h11}) - 1e-9) {
+      return false;
+    }
+    const double x0 = ox + static_cast<double>(cx) * res;
+    const double y0 = oy + static_cast<double>(cy) * res;
+    const Vec3 p00(x0, y0, h00);
+    const Vec3 p10(x0 + res, y0, h10);
+    const Vec3 p01(x0, y0 + res, h01);
+    const Vec3 p11(x0 + res, y0 + res, h11);
+    double t = 0.0;
+    const double lo_t = std::max(0.0, c0 - 1e-7);
+    const double hi_t = std::min(hit.t, c1 + 1e-7);
+    bool found = false;
+    if (ray_triangle(o, d, p00, p10, p01, lo_t, hi_t, t)) {
+      hit = Hit{t, (p10 - p00).cross(p01 - p00).normalized(), Surface::ground, 0};
+      found = true;
+    }
+    if (ray_triangle(o, d, p10, p11, p01, lo_t, std::min(hit.t, hi_t), t)) {
+      hit = Hit{t, (p11 - p10).cross(p01 - p10).normalized(), Surface::ground, 0};
+      found = true;
+    }
+    return found;
+  }
+
+  // A planar tile: one ray–plane test within [t0, t1].
+  static bool hit_plane(const Plane& pl, const Vec3& o, const Vec3& d, double t0, double t1, Hit& hit) {
+    const double denom = pl.n.dot(d);
+    if (!(denom < 0.0)) return false;
+    const double t = (pl.d - pl.n.dot(o)) / denom;
+    if (!(t >= t0 && t <= t1)) return false;
+    hit = Hit{t, pl.n, Surface::ground, 0};
+    return true;
+  }
+
+  // One tile of the walk; false stops it (a hit, or nothing more to find).
+  bool visit_tile(const Vec3& o, const Vec3& d, std::size_t tx, std::size_t ty, double t0, double t1, Hit& hit) const {
+    if (t0 >= hit.t) return false;
+    const std::size_t tile_k = ty * world.tiles_x() + tx;
+    const double z0 = o.z() + t0 * d.z();
+    const double z1 = o.z() + t1 * d.z();
+    if (std::min(z0, z1) > st.tile_max_z[tile_k] + 1e-9) return !(d.z() >= 0.0 && z0 > st.terrain_max_height_m);
+    if (std::max(z0, z1) < st.tile_min_z[tile_k] - 1e-9 && t0 > 0.0) return true;  // under the tile
+    if (st.tile_planar[tile_k] != 0) {
+      return !hit_plane(st.tile_plane[tile_k], o, d, std::max(0.0, t0 - 1e-9), std::min(t1 + 1e-9, hit.t), hit);
+    }
+    const TileBounds tb = world.tile(tx, ty);
+    bool found = false;
+    WorldIndex::walk_grid(tb.x0_m, tb.y0_m, res, tb.cells.cx1 - tb.cells.cx0 + 1, tb.cells.cy1 - tb.cells.cy0 + 1, o, d,
+                          std::min(t1 + 1e-9, hit.t), [&](std::size_t ix, std::size_t iy, double c0, double c1) {
+                            found = hit_in_cell(o, d, tb.cells.cx0 + ix, tb.cells.cy0 + iy, c0, c1, hit);
+                            return !found;
+                          });
+    return !found;
+  }
 
   // The common case first: the ray meets a planar tile right where the skip put it.
-  const double tile_m = res * static_cast<double>(WorldIndex::kTileCells);
-  const auto hit_in_start_tile = [&](const Vec3& o, const Vec3& d, Hit& hit) {
+  bool hit_in_start_tile(const Vec3& o, const Vec3& d, Hit& hit) const {
+    const double tile_m = res * static_cast<double>(WorldIndex::kTileCells);
     const double fx = std::floor((o.x() - ox) / tile_m);
     const double fy = std::floor((o.y() - oy) / tile_m);
     if (!(fx >= 0.0 && fy >= 0.0 && fx < static_cast<double>(world.tiles_x()) && fy < static_cast<double>(world.tiles_y()))) {
@@ -767,24 +778,19 @@ tl::expected<void, platform::CameraError> Renderer::render(const platform::Camer
     }
     const std::size_t tile_k = static_cast<std::size_t>(fy) * world.tiles_x() + static_cast<std::size_t>(fx);
     if (st.tile_planar[tile_k] == 0) return false;
-    const Plane& pl = st.tile_plane[tile_k];
-    const double denom = pl.n.dot(d);
-    if (!(denom < 0.0)) return false;
-    const double t = (pl.d - pl.n.dot(o)) / denom;
-    if (!(t >= 0.0 && t < hit.t)) return false;
-    const Vec3 p = o + t * d;
+    Hit candidate = hit;
+    if (!hit_plane(st.tile_plane[tile_k], o, d, 0.0, hit.t, candidate) || !(candidate.t < hit.t)) return false;
+    const Vec3 p = o + candidate.t * d;
     // Strictly inside the tile's footprint (the last tiles may be smaller: their own bounds).
     const TileBounds tb = world.tile(static_cast<std::size_t>(fx), static_cast<std::size_t>(fy));
     if (!(p.x() > tb.x0_m && p.x() < tb.x1_m && p.y() > tb.y0_m && p.y() < tb.y1_m)) return false;
-    hit.t = t;
-    hit.n = pl.n;
-    hit.surface = Surface::ground;
+    hit = candidate;
     return true;
-  };
+  }
 
   // The walk starts where the ray comes down to the highest ground (nothing of the terrain is
   // above it), so a camera looking down from above the terrain skips the tiles in between.
-  const auto trace_terrain = [&](const Vec3& o_ray, const Vec3& d, double t_hi, Hit& hit) {
+  void trace_terrain(const Vec3& o_ray, const Vec3& d, double t_hi, Hit& hit) const {
     double t_skip = 0.0;
     if (o_ray.z() > st.terrain_max_height_m) {
       if (d.z() >= 0.0) return;
@@ -793,43 +799,65 @@ tl::expected<void, platform::CameraError> Renderer::render(const platform::Camer
     }
     const Vec3 o = o_ray + t_skip * d;
     hit.t -= t_skip;
-    if (!hit_in_start_tile(o, d, hit)) trace_terrain_from(o, d, t_hi - t_skip, hit);
+    if (!hit_in_start_tile(o, d, hit)) {
+      world.for_each_tile_along(o, d, t_hi - t_skip, [&](std::size_t tx, std::size_t ty, double t0, double t1) {
+        return visit_tile(o, d, tx, ty, t0, t1, hit);
+      });
+    }
     hit.t += t_skip;
-  };
+  }
 
-  const auto trace_rock = [&](std::uint32_t k, const Vec3& o, const Vec3& d, Hit& hit) {
+  // ---- rocks, the rover ------------------------------------------------------------------------
+
+  // A dome's smooth normal: its ellipsoid's, above the ground.
+  [[nodiscard]] Vec3 dome_normal(std::uint32_t k, const Vec3& p, const Vec3& facet) const {
+    const Rock& rock = terrain.rocks()[k];
+    const RockFrame& f = world.rock(k).frame;
+    if (rock.shape != RockShape::dome || !(p.z() > f.ground_z_m)) return facet;
+    const double a = 0.5 * rock.diameter_m;
+    const double c = std::max(1e-3, f.top_z_m - f.ground_z_m);
+    const Vec3 g((p.x() - rock.x_m) / (a * a), (p.y() - rock.y_m) / (a * a), (p.z() - f.ground_z_m) / (c * c));
+    return g.norm() > 1e-12 ? Vec3(g.normalized()) : facet;
+  }
+
+  void trace_rock(std::uint32_t k, const Vec3& o, const Vec3& d, Hit& hit) const {
     if (!ray_meets_box(o, d, world.rock(k).box, hit.t)) return;
     std::size_t count = 0;
     const Plane* planes = st.hull(k, count);
     double t = 0.0;
     std::size_t face = 0;
     if (!ray_hull(o, d, planes, count, 1e-9, hit.t, t, face)) return;
-    hit.t = t;
-    hit.surface = Surface::rock;
-    hit.rock = k;
-    hit.n = planes[face].n;
-    const Rock& rock = terrain.rocks()[k];
-    if (rock.shape == RockShape::dome) {
-      const RockFrame& f = world.rock(k).frame;
-      const Vec3 p = o + t * d;
-      if (p.z() > f.ground_z_m) {
-        const double a = 0.5 * rock.diameter_m;
-        const double c = std::max(1e-3, f.top_z_m - f.ground_z_m);
-        const Vec3 g((p.x() - rock.x_m) / (a * a), (p.y() - rock.y_m) / (a * a), (p.z() - f.ground_z_m) / (c * c));
-        if (g.norm() > 1e-12) hit.n = g.normalized();
-      }
-    }
-  };
+    hit = Hit{t, dome_normal(k, o + t * d, planes[face].n), Surface::rock, k};
+  }
 
-  const auto in_shadow = [&](const Vec3& p, const Vec3& normal, std::uint32_t self_rock, bool on_rock) {
-    if (shadow_first.empty()) return false;
+  void trace_object(const Object& obj, std::size_t i, const Vec3& o, const Vec3& d, Hit& hit) const {
+    double t = 0.0;
+    Vec3 normal = Vec3::Zero();
+    switch (obj.kind) {
+      case Kind::rock: trace_rock(obj.index, o, d, hit); return;
+      case Kind::wheel:
+        if (ray_wheel(o, d, scene.wheels[obj.index], hit.t, t, normal)) hit = Hit{t, normal, Surface::wheel, 0};
+        return;
+      case Kind::arm:
+        if (ray_box(rays.origin[i], rays.dir[i], kStowedArm, hit.t, t, normal)) hit = Hit{t, R_WR * normal, Surface::arm, 0};
+        return;
+      case Kind::panel:
+        if (ray_box(rays.origin[i], rays.dir[i], kSolarPanel, hit.t, t, normal)) {
+          hit = Hit{t, R_WR * normal, Surface::panel, 0};
+        }
+        return;
+    }
+  }
+
+  [[nodiscard]] bool in_shadow(const Vec3& p, const Vec3& normal, std::uint32_t self_rock, bool on_rock) {
+    if (st.shadow_first.empty()) return false;
     const double fx = std::floor((p.x() - gx0) / kShadowCell_m);
     const double fy = std::floor((p.y() - gy0) / kShadowCell_m);
     if (fx < 0.0 || fy < 0.0 || fx >= static_cast<double>(gn) || fy >= static_cast<double>(gn)) return false;
     const Vec3 start = p + 1e-4 * normal;
     const std::size_t c = static_cast<std::size_t>(fy) * gn + static_cast<std::size_t>(fx);
-    for (std::uint32_t at = shadow_first[c]; at < shadow_first[c + 1]; ++at) {
-      const std::uint32_t k = shadow_items[at];
+    for (std::uint32_t at = st.shadow_first[c]; at < st.shadow_first[c + 1]; ++at) {
+      const std::uint32_t k = st.shadow_items[at];
       if (on_rock && k == self_rock) continue;  // convex: a lit face never shadows itself
       if (!ray_meets_box(start, sun, world.rock(k).box, kInf)) continue;
       std::size_t count = 0;
@@ -839,77 +867,79 @@ tl::expected<void, platform::CameraError> Renderer::render(const platform::Camer
       if (ray_hull(start, sun, planes, count, 0.0, kInf, t, face)) return true;
     }
     return false;
-  };
+  }
 
-  const double sky_dn = cfg.exposure_dn * 0.62;
-  const std::uint64_t noise_base = splitmix64(st.seed ^ splitmix64(frame_key + 0x5EEDULL));
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      const Vec3 o = X_WR * rays->origin[i];
-      const Vec3 d = R_WR * rays->dir[i];
-      Hit hit;
-      hit.t = t_max;
-      trace_terrain(o, d, t_max, hit);
-      const std::size_t b = static_cast<std::size_t>(y / kBlock) * static_cast<std::size_t>(rays->blocks_x) +
-                            static_cast<std::size_t>(x / kBlock);
-      Vec3 n_R = Vec3::Zero();
-      for (const std::uint32_t oi : per_block[b]) {
-        const Object& obj = objects[oi];
-        switch (obj.kind) {
-          case Kind::rock: trace_rock(obj.index, o, d, hit); break;
-          case Kind::wheel: {
-            double t = 0.0;
-            Vec3 normal;
-            if (ray_wheel(o, d, scene.wheels[obj.index], hit.t, t, normal)) {
-              hit.t = t;
-              hit.n = normal;
-              hit.surface = Surface::wheel;
-            }
-            break;
-          }
-          case Kind::arm:
-          case Kind::panel: {
-            const RoverBox& box = obj.kind == Kind::arm ? kStowedArm : kSolarPanel;
-            double t = 0.0;
-            if (ray_box(rays->origin[i], rays->dir[i], box, hit.t, t, n_R)) {  // the ray in R
-              hit.t = t;
-              hit.n = R_WR * n_R;
-              hit.surface = obj.kind == Kind::arm ? Surface::arm : Surface::panel;
-            }
-            break;
-          }
-        }
-      }
-      const bool rover_part = is_rover(hit.surface);
-      double value = sky_dn * (1.0 + 0.15 * d.z());
-      if (hit.surface != Surface::sky && hit.t < t_max) {
-        const Vec3 p = o + hit.t * d;
-        Vec3 nrm = hit.n;
-        if (nrm.dot(d) > 0.0) nrm = -nrm;
-        const double cos_i = std::max(0.2, std::fabs(nrm.dot(d)));
-        const double footprint = hit.t * static_cast<double>(rays->ifov_rad[i]) / cos_i;
-        double albedo = 0.5;
-        switch (hit.surface) {
-          case Surface::ground: albedo = 0.50 * (1.0 + 2.0 * st.texture(p.x(), p.y(), footprint)); break;
-          case Surface::rock: albedo = 0.38 * (1.0 + 2.0 * st.texture(p.x() + 0.61 * p.z(), p.y() - 0.83 * p.z() + 31.0, footprint)); break;
-          case Surface::wheel: albedo = 0.30 * (1.0 + 0.6 * st.texture(p.x() + 57.0, p.y() + p.z(), footprint)); break;
-          case Surface::arm: albedo = 0.62; break;
-          case Surface::panel: albedo = 0.22; break;
-          case Surface::sky: break;
-        }
-        const double lambert = std::max(0.0, nrm.dot(sun));
-        // The rover's parts take no shadow test (the rocks around it rarely reach that high).
-        const bool lit = sun_up && lambert > 0.0 &&
-                         (rover_part || !(cfg.shadows && in_shadow(p, nrm, hit.rock, hit.surface == Surface::rock)));
-        const double direct = lit ? lambert : 0.0;
-        value = cfg.exposure_dn * albedo * (cfg.ambient + (1.0 - cfg.ambient) * direct);
-        out.range_m[i] = static_cast<float>(hit.t);
-        out.surface[i] = hit.surface;
-      }
-      if (cfg.noise) value += cfg.noise_dn * gaussian(noise_base + i);
-      out.image.data()[i] = static_cast<std::uint8_t>(std::clamp(value, 0.0, 255.0) + 0.5);  // rounds
+  // ---- shading -----------------------------------------------------------------------------------
+
+  [[nodiscard]] double albedo_at(Surface s, const Vec3& p, double footprint) const {
+    switch (s) {
+      case Surface::ground: return 0.50 * (1.0 + 2.0 * st.texture(p.x(), p.y(), footprint));
+      case Surface::rock: return 0.38 * (1.0 + 2.0 * st.texture(p.x() + 0.61 * p.z(), p.y() - 0.83 * p.z() + 31.0, footprint));
+      case Surface::wheel: return 0.30 * (1.0 + 0.6 * st.texture(p.x() + 57.0, p.y() + p.z(), footprint));
+      case Surface::arm: return 0.62;
+      case Surface::panel: return 0.22;
+      case Surface::sky: return 0.0;
     }
+    return 0.0;
+  }
+
+  // The DN (before noise) of pixel i whose ray (o, d) met `hit`.
+  [[nodiscard]] double shade(std::size_t i, const Vec3& o, const Vec3& d, const Hit& hit) {
+    const Vec3 p = o + hit.t * d;
+    Vec3 nrm = hit.n;
+    if (nrm.dot(d) > 0.0) nrm = -nrm;
+    const double cos_i = std::max(0.2, std::fabs(nrm.dot(d)));
+    const double footprint = hit.t * static_cast<double>(rays.ifov_rad[i]) / cos_i;
+    const double lambert = std::max(0.0, nrm.dot(sun));
+    // The rover's parts take no shadow test (the rocks around it rarely reach that high).
+    const bool lit = sun_up && lambert > 0.0 &&
+                     (is_rover(hit.surface) || !(cfg.shadows && in_shadow(p, nrm, hit.rock, hit.surface == Surface::rock)));
+    const double direct = lit ? lambert : 0.0;
+    return cfg.exposure_dn * albedo_at(hit.surface, p, footprint) * (cfg.ambient + (1.0 - cfg.ambient) * direct);
+  }
+
+  // 3. One pixel: its ray against the terrain, then the objects of its block; shaded, noisy, 8-bit.
+  void pixel(int x, int y, std::uint64_t noise_base, RenderedImage& out) {
+    const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(rays.width) + static_cast<std::size_t>(x);
+    const Vec3 o = X_WR * rays.origin[i];
+    const Vec3 d = R_WR * rays.dir[i];
+    const double t_max = cfg.max_range_m;
+    Hit hit;
+    hit.t = t_max;
+    trace_terrain(o, d, t_max, hit);
+    const std::size_t b =
+        static_cast<std::size_t>(y / kBlock) * static_cast<std::size_t>(rays.blocks_x) + static_cast<std::size_t>(x / kBlock);
+    for (const std::uint32_t oi : per_block[b]) trace_object(objects[oi], i, o, d, hit);
+    double value = cfg.exposure_dn * 0.62 * (1.0 + 0.15 * d.z());  // sky
+    if (hit.surface != Surface::sky && hit.t < t_max) {
+      value = shade(i, o, d, hit);
+      out.range_m[i] = static_cast<float>(hit.t);
+      out.surface[i] = hit.surface;
+    }
+    if (cfg.noise) value += cfg.noise_dn * gaussian(noise_base + i);
+    out.image.data()[i] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0)));
+  }
+};
+
+tl::expected<void, platform::CameraError> Renderer::render(const platform::CameraModel& model_R,
+                                                           const RoverScene& scene, const Vec3& sun_W,
+                                                           std::uint64_t frame_key, RenderedImage& out) {
+  if (auto ok = platform::validate(model_R); !ok) return tl::unexpected(ok.error());
+  State& st = *state_;
+  const auto cached = st.rays_for(model_R);
+  if (!cached) return tl::unexpected(cached.error());
+  const State::Rays& rays = **cached;
+  Frame frame(st, rays, scene, sun_W, model_R.c());
+  frame.gather_objects();
+  frame.bin_objects();
+  frame.build_shadow_grid();
+  const std::size_t n = static_cast<std::size_t>(rays.width) * static_cast<std::size_t>(rays.height);
+  out.image.resize(rays.width, rays.height);
+  out.range_m.assign(n, kNaNf);
+  out.surface.assign(n, Surface::sky);
+  const std::uint64_t noise_base = splitmix64(st.seed ^ splitmix64(frame_key + 0x5EEDULL));
+  for (int y = 0; y < rays.height; ++y) {
+    for (int x = 0; x < rays.width; ++x) frame.pixel(x, y, noise_base, out);
   }
   return {};
 }

@@ -292,12 +292,13 @@ void record_images(const std::vector<SavedPair>& pairs, RunRecord& rec) {
         break;
       }
     }
-    char stem[64];
-    std::snprintf(stem, sizeof stem, "%04zu_%s", k + 1, r.camera.c_str());
-    r.left_png = std::string(stem) + "_left.png";
-    r.right_png = std::string(stem) + "_right.png";
-    r.left_model = std::string(stem) + "_left.json";
-    r.right_model = std::string(stem) + "_right.json";
+    std::string stem = std::to_string(k + 1);
+    stem.insert(0, stem.size() < 4 ? 4 - stem.size() : 0, '0');  // 0001, 0002, ...
+    stem += "_" + r.camera;
+    r.left_png = stem + "_left.png";
+    r.right_png = stem + "_right.png";
+    r.left_model = stem + "_left.json";
+    r.right_model = stem + "_right.json";
     rec.images.push_back(std::move(r));
   }
 }

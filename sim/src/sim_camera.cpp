@@ -66,8 +66,8 @@ struct SimCameraDevice::World {
 };
 
 SimCameraDevice::SimCameraDevice() = default;
-SimCameraDevice::SimCameraDevice(SimCameraDevice&&) noexcept = default;
-SimCameraDevice& SimCameraDevice::operator=(SimCameraDevice&&) noexcept = default;
+SimCameraDevice::SimCameraDevice(SimCameraDevice&& other) noexcept = default;
+SimCameraDevice& SimCameraDevice::operator=(SimCameraDevice&& other) noexcept = default;
 SimCameraDevice::~SimCameraDevice() = default;
 
 tl::expected<std::unique_ptr<SimCameraDevice>, std::string> SimCameraDevice::create(SimCameraScene scene,

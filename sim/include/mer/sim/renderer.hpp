@@ -146,6 +146,7 @@ class Renderer {
 
  private:
   struct State;
+  struct Frame;
   std::unique_ptr<State> state_;
 };
 

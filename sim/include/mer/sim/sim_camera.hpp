@@ -69,8 +69,8 @@ class SimCameraDevice final : public platform::CameraDevice {
   // Errors: a camera's rig cannot be built from params (named).
   [[nodiscard]] static tl::expected<std::unique_ptr<SimCameraDevice>, std::string> create(
       SimCameraScene scene, const platform::ParamSet& params, std::uint64_t seed);
-  SimCameraDevice(SimCameraDevice&&) noexcept;
-  SimCameraDevice& operator=(SimCameraDevice&&) noexcept;
+  SimCameraDevice(SimCameraDevice&& other) noexcept;
+  SimCameraDevice& operator=(SimCameraDevice&& other) noexcept;
   ~SimCameraDevice() override;
 
   [[nodiscard]] tl::expected<platform::StereoFrame, platform::CameraDeviceError> acquire(
