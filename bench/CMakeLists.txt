@@ -25,6 +25,7 @@ mer_strict_flags(stereo_bench)
 # render_bench: the simulator's CPU renderer, one 256² image per iteration (NAVCAM, front and rear
 # HAZCAM), against issue 9's 10 ms target, as a ratio.
 add_executable(render_bench render_bench.cpp)
+target_include_directories(render_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/sim/support)
 target_link_libraries(render_bench PRIVATE mer_sim_render mer_platform benchmark::benchmark)
 mer_strict_flags(render_bench)
 

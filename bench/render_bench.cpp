@@ -23,6 +23,7 @@
 #include "mer/sim/renderer.hpp"
 #include "mer/sim/terrain.hpp"
 #include "mer/sim/world_index.hpp"
+#include "test_terrains.hpp"
 
 namespace {
 
@@ -30,22 +31,7 @@ using namespace mer;
 
 constexpr double kTarget_ms = 10.0;
 
-const sim::Terrain& field() {
-  static const sim::Terrain terrain = [] {
-    sim::TerrainSpec spec;
-    spec.origin_x_m = -10.0;
-    spec.origin_y_m = -15.0;
-    spec.size_x_m = 40.0;
-    spec.size_y_m = 30.0;
-    spec.resolution_m = 0.1;
-    spec.rocks = sim::GolombekRapp::from_k(0.07);
-    spec.clear_zones.push_back(sim::ClearZone{0.0, 0.0, 1.2});
-    auto t = sim::generate_terrain(spec, 7);
-    if (!t) std::abort();
-    return *std::move(t);
-  }();
-  return terrain;
-}
+const sim::Terrain& field() { return sim::test::vl1_render_field(); }
 
 const sim::WorldIndex& world() {
   static const sim::WorldIndex index(field());

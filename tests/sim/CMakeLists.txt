@@ -39,3 +39,8 @@ mer_add_gtest(sim_renderer_test LABELS sim unit SOURCES renderer_test.cpp LIBS m
 # (issue 9: >= 95 % within 1 px, the paper's yields, no point on the rover).
 mer_add_gtest(sim_rendered_stereo_test LABELS sim stereo SOURCES rendered_stereo_test.cpp
   LIBS mer_sim_render mer_autonomy)
+
+# Terrains the tests above share (support/test_terrains.hpp).
+foreach(_t sim_ground_truth_test sim_renderer_test sim_rendered_stereo_test)
+  target_include_directories(${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()

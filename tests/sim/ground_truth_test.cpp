@@ -25,6 +25,7 @@
 
 #include "mer/sim/rock_shape.hpp"
 #include "mer/platform/math.hpp"
+#include "support/test_terrains.hpp"
 
 namespace mer::sim {
 namespace {
@@ -32,18 +33,7 @@ namespace {
 constexpr double kMargin_m = 0.01;
 constexpr double kDeg = math::deg_to_rad(1.0);
 
-Terrain flat_terrain(std::vector<Rock> rocks, double size_m = 10.0) {
-  TerrainSpec spec;
-  spec.origin_x_m = -0.5 * size_m;
-  spec.origin_y_m = -0.5 * size_m;
-  spec.size_x_m = size_m;
-  spec.size_y_m = size_m;
-  spec.resolution_m = 0.1;
-  spec.rock_list = std::move(rocks);
-  auto t = generate_terrain(spec, 1);
-  EXPECT_TRUE(t.has_value());
-  return *std::move(t);
-}
+using test::flat_terrain;
 
 Rock rock_at(double x, double y, double d, double h, RockShape shape) {
   Rock r;

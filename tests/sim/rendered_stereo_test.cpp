@@ -21,6 +21,7 @@
 #include "mer/sim/renderer.hpp"
 #include "mer/sim/terrain.hpp"
 #include "mer/sim/world_index.hpp"
+#include "support/test_terrains.hpp"
 
 namespace mer::sim {
 namespace {
@@ -29,22 +30,7 @@ using math::Vec3;
 
 constexpr double kSolTime_h = 11.0;  // the default scenario's start
 
-const Terrain& vl1_field() {
-  static const Terrain terrain = [] {
-    TerrainSpec spec;
-    spec.origin_x_m = -10.0;
-    spec.origin_y_m = -15.0;
-    spec.size_x_m = 40.0;
-    spec.size_y_m = 30.0;
-    spec.resolution_m = 0.1;
-    spec.rocks = GolombekRapp::from_k(0.07);
-    spec.clear_zones.push_back(ClearZone{0.0, 0.0, 1.2});  // the rover's own place
-    auto t = generate_terrain(spec, 7);
-    if (!t) std::abort();
-    return *std::move(t);
-  }();
-  return terrain;
-}
+const Terrain& vl1_field() { return test::vl1_render_field(); }
 
 bool inside_rover(const RoverScene& scene, const Vec3& p_R) {
   constexpr double kMargin_m = 0.03;

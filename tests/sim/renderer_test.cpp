@@ -12,24 +12,15 @@
 #include "mer/platform/registry.hpp"
 #include "mer/sim/terrain.hpp"
 #include "mer/sim/world_index.hpp"
+#include "support/test_terrains.hpp"
 
 namespace mer::sim {
 namespace {
 
 using math::Vec3;
 
-Terrain flat_terrain(std::vector<Rock> rocks = {}, double size_m = 20.0) {
-  TerrainSpec spec;
-  spec.origin_x_m = -0.5 * size_m;
-  spec.origin_y_m = -0.5 * size_m;
-  spec.size_x_m = size_m;
-  spec.size_y_m = size_m;
-  spec.resolution_m = 0.1;
-  spec.rock_list = std::move(rocks);
-  auto t = generate_terrain(spec, 1);
-  EXPECT_TRUE(t.has_value());
-  return *std::move(t);
-}
+// The 20 m flat field these tests look at.
+Terrain flat_terrain(std::vector<Rock> rocks = {}) { return test::flat_terrain(std::move(rocks), 20.0); }
 
 // A pinhole (CAHV) camera at p looking along `look` with `up` roughly up, n×n pixels, focal f.
 platform::CameraModel pinhole(const Vec3& p, const Vec3& look, const Vec3& up, int n, double f) {
