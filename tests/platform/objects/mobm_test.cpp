@@ -66,7 +66,8 @@ TEST_F(MobmTest, ABlindGoalCommandPlansEachStepAndProposesTheChoice) {
   r.primitive = kernel::Primitive::arc(0.25, 1.0);
   r.candidate = 14;
   h.post(ObjectId::nav, r);
-  const auto* proposal = std::get_if<kernel::Proposal>(&to_kernel().back());
+  const auto inputs_1 = to_kernel();  // alive while proposal points into it
+  const auto* proposal = std::get_if<kernel::Proposal>(&inputs_1.back());
   ASSERT_NE(proposal, nullptr);
   EXPECT_DOUBLE_EQ(proposal->primitive.curvature_per_m, 0.25);
   const auto proposals = entries<ProposalLog>(log.drain());
@@ -82,7 +83,8 @@ TEST_F(MobmTest, ABlindGoalCommandPlansEachStepAndProposesTheChoice) {
 
   r.verdict = PlanVerdict::goal_reached;
   h.post(ObjectId::nav, r);
-  const auto* report = std::get_if<kernel::SubsystemReport>(&to_kernel().back());
+  const auto inputs_2 = to_kernel();  // alive while report points into it
+  const auto* report = std::get_if<kernel::SubsystemReport>(&inputs_2.back());
   ASSERT_NE(report, nullptr);
   EXPECT_EQ(report->report, kernel::Report::goal_reached);
 }
@@ -128,7 +130,8 @@ TEST_F(MobmTest, AVisodomArcStepsByTheImageStepImagesWithTheNavcamAndReturnsTheP
   EXPECT_EQ(requests[0].camera, CameraId::navcam);
   h.post(ObjectId::img, ImageReady{requests[0].serial, true, std::nullopt, pair(2)});
   EXPECT_EQ(h.sent<ImageRelease>(ObjectId::img).size(), 1U);  // visual odometry not built yet
-  const auto* p = std::get_if<kernel::Proposal>(&to_kernel().back());
+  const auto inputs_3 = to_kernel();  // alive while p points into it
+  const auto* p = std::get_if<kernel::Proposal>(&inputs_3.back());
   ASSERT_NE(p, nullptr);
   EXPECT_DOUBLE_EQ(p->primitive.length_m, 1.0);  // max_image_step_m (Spirit default)
   // The step done, the next is what remains, at most a step.
@@ -140,7 +143,8 @@ TEST_F(MobmTest, AVisodomArcStepsByTheImageStepImagesWithTheNavcamAndReturnsTheP
 
 TEST_F(MobmTest, ResolvesAnAbsoluteHeadingAgainstThePoseAndPassesCompletionsToCmd) {
   command(1, kernel::TurnInPlaceCmd{0.0}, /*heading=*/1.5);
-  const auto* g = std::get_if<kernel::GroundCommand>(&to_kernel().at(0));
+  const auto inputs_4 = to_kernel();  // alive while g points into it
+  const auto* g = std::get_if<kernel::GroundCommand>(&inputs_4.at(0));
   ASSERT_NE(g, nullptr);
   EXPECT_NEAR(std::get<kernel::TurnInPlaceCmd>(g->body).turn_rad, 1.0, 1e-12);  // 1.5 − 0.5
   kernel_says(kernel::Completion{1, kernel::Outcome::goal_error, kernel::FaultType::STOPPED, std::nullopt});
