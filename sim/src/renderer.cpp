@@ -278,6 +278,7 @@ std::vector<double> model_key(const platform::CameraModel& m) {
           put(g.o);
           put(g.r);
         }
+        // cppcheck-suppress duplicateCondition ; two different requires-expressions (O, R vs E)
         if constexpr (requires { g.e; }) {
           put(g.e);
           key.push_back(g.linearity);
@@ -405,7 +406,7 @@ struct Renderer::State {
     }
   }
 
-  State(const WorldIndex& w, std::uint64_t s, RenderSettings rs)
+  State(const WorldIndex& w, std::uint64_t s, const RenderSettings& rs)
       : world(&w), seed(s), settings(rs), texture(s) {
     const Terrain& terrain = w.terrain();
     res_m = terrain.spec().resolution_m;
@@ -578,7 +579,7 @@ bool sphere_in_cone(const Vec3& c, double r, const Vec3& o, const Vec3& a, doubl
 
 }  // namespace
 
-Renderer::Renderer(const WorldIndex& world, std::uint64_t seed, RenderSettings settings)
+Renderer::Renderer(const WorldIndex& world, std::uint64_t seed, const RenderSettings& settings)
     : state_(std::make_unique<State>(world, seed, settings)) {}
 Renderer::Renderer(Renderer&& other) noexcept = default;
 Renderer& Renderer::operator=(Renderer&& other) noexcept = default;

@@ -126,7 +126,7 @@ class Renderer {
  public:
   // Precondition: world (and its terrain) outlive the renderer. The seed fixes the ground's
   // texture and the sensor noise (take it from the scenario).
-  Renderer(const WorldIndex& world, std::uint64_t seed, RenderSettings settings = {});
+  Renderer(const WorldIndex& world, std::uint64_t seed, const RenderSettings& settings = {});
   Renderer(Renderer&& other) noexcept;
   Renderer& operator=(Renderer&& other) noexcept;
   Renderer(const Renderer&) = delete;
@@ -137,6 +137,8 @@ class Renderer {
   // render) of a rover placed as `scene` says, under the sun `sun_W` (unit, world frame).
   // frame_key makes each exposure's noise its own (the same key gives the same bits). Errors:
   // the model does not validate, or a pixel has no ray.
+  // Not const: it fills the ray cache and the per-frame buffers.
+  // cppcheck-suppress functionConst
   [[nodiscard]] tl::expected<void, platform::CameraError> render(const platform::CameraModel& model_R,
                                                                  const RoverScene& scene,
                                                                  const math::Vec3& sun_W,
