@@ -9,10 +9,16 @@ mer_add_gtest(sim_physics_test LABELS sim SOURCES physics_test.cpp LIBS mer_sim_
 mer_add_gtest(sim_outputs_test LABELS sim
   SOURCES outputs/text_test.cpp outputs/report_json_test.cpp outputs/telemetry_csv_test.cpp
           outputs/map_png_test.cpp outputs/report_html_test.cpp outputs/summary_test.cpp
-          outputs/output_dir_test.cpp
   LIBS mer_sim_outputs nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
 target_include_directories(sim_outputs_test PRIVATE "${PROJECT_SOURCE_DIR}/sim/src")
 target_compile_definitions(sim_outputs_test PRIVATE
+  MER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outputs/golden")
+# Publishing the outputs (outputs/output_dir.hpp): one complete set after a kill at any step, a
+# lock, signals, a tmpfs mount point (mounted by the test as root; skipped with one line otherwise).
+mer_add_gtest(sim_output_dir_test LABELS sim unit SOURCES outputs/output_dir_test.cpp
+  LIBS mer_sim_outputs nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+target_include_directories(sim_output_dir_test PRIVATE "${PROJECT_SOURCE_DIR}/sim/src")
+target_compile_definitions(sim_output_dir_test PRIVATE
   MER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outputs/golden")
 
 # The fault injector alone, against a recording sink (no simulator, no flight software).

@@ -1,13 +1,19 @@
-// outputs/output_dir.cpp — a set of files written into a directory all-or-nothing
-// (outputs/output_dir.hpp).
+// outputs/output_dir.cpp — a set of files published into a directory as one generation behind a
+// symlink flip (outputs/output_dir.hpp has the layout and the crash-consistency argument).
 #include "mer/sim/outputs/output_dir.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <optional>
+#include <set>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -18,6 +24,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr std::string_view kLockName = ".rover.lock";
+constexpr std::string_view kCurrentName = ".rover-current";
+constexpr std::string_view kSetPrefix = ".rover-set-";
+constexpr std::string_view kCurrentTmpPrefix = ".rover-current.tmp-";
+constexpr std::string_view kReserved = ".rover";
+
 std::string os_reason(int err) { return std::error_code(err, std::generic_category()).message(); }
 
 std::string quoted(const fs::path& p) {
@@ -27,9 +39,13 @@ std::string quoted(const fs::path& p) {
   return q;
 }
 
+tl::expected<void, std::string> fail(const std::string& what, const fs::path& p, int err) {
+  return tl::make_unexpected(what + " " + quoted(p) + ": " + os_reason(err));
+}
+
 tl::expected<void, std::string> write_file(const fs::path& path, std::string_view bytes) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return tl::make_unexpected("cannot create " + quoted(path) + ": " + os_reason(errno));
+  if (fd < 0) return fail("cannot create", path, errno);
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -37,136 +53,303 @@ tl::expected<void, std::string> write_file(const fs::path& path, std::string_vie
       if (errno == EINTR) continue;
       const int err = errno;
       ::close(fd);
-      return tl::make_unexpected("cannot write " + quoted(path) + ": " + os_reason(err));
+      return fail("cannot write", path, err);
     }
     done += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0) {
     const int err = errno;
     ::close(fd);
-    return tl::make_unexpected("cannot sync " + quoted(path) + ": " + os_reason(err));
+    return fail("cannot sync", path, err);
   }
-  if (::close(fd) != 0) {
-    return tl::make_unexpected("cannot close " + quoted(path) + ": " + os_reason(errno));
-  }
+  if (::close(fd) != 0) return fail("cannot close", path, errno);
   return {};
 }
 
-// Removes the temporary directory on every path out of write_outputs.
-class TempDir {
+// fsync of a directory: makes its entries (renames, links) durable.
+tl::expected<void, std::string> sync_dir(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return fail("cannot open", dir, errno);
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  // Some filesystems refuse fsync on a directory (EINVAL): their entries are as durable as it gets.
+  if (rc != 0 && err != EINVAL) return fail("cannot sync", dir, err);
+  return {};
+}
+
+std::vector<std::string> list_dir(const fs::path& dir) {
+  std::vector<std::string> names;
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return names;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string_view n = e->d_name;
+    if (n != "." && n != "..") names.emplace_back(n);
+  }
+  ::closedir(d);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::optional<std::string> read_link(const fs::path& p) {
+  std::string buf(4096, '\0');
+  const ssize_t n = ::readlink(p.c_str(), buf.data(), buf.size());
+  if (n < 0 || static_cast<std::size_t>(n) == buf.size()) return std::nullopt;
+  buf.resize(static_cast<std::size_t>(n));
+  return buf;
+}
+
+std::string link_text(const std::string& name) { return std::string(kCurrentName) + "/" + name; }
+
+// Blocks the terminating signals a user or a scheduler sends while a commit runs; they are
+// delivered (and act) when the commit is over.
+class SignalsHeld {
  public:
-  explicit TempDir(fs::path path) : path_(std::move(path)) {}
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
+  SignalsHeld() {
+    sigset_t block;
+    sigemptyset(&block);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&block, s);
+    pthread_sigmask(SIG_BLOCK, &block, &previous_);
+  }
+  ~SignalsHeld() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+ private:
+  sigset_t previous_{};
+};
+
+// A generation directory removed on destruction unless kept (published).
+class Generation {
+ public:
+  explicit Generation(fs::path path) : path_(std::move(path)) {}
+  Generation(const Generation&) = delete;
+  Generation& operator=(const Generation&) = delete;
+  ~Generation() {
+    if (keep_) return;
     std::error_code ignored;
     fs::remove_all(path_, ignored);
   }
   [[nodiscard]] const fs::path& path() const { return path_; }
+  [[nodiscard]] std::string name() const { return path_.filename().string(); }
+  void keep() { keep_ = true; }
 
  private:
   fs::path path_;
+  bool keep_ = false;
 };
 
-tl::expected<fs::path, std::string> make_temp_dir(const fs::path& parent, const std::string& name) {
-  std::string pattern = (parent / ("." + name + ".tmp-XXXXXX")).string();
+tl::expected<fs::path, std::string> make_generation(const fs::path& dir) {
+  std::string pattern = (dir / (std::string(kSetPrefix) + "XXXXXX")).string();
   std::vector<char> buf(pattern.begin(), pattern.end());
   buf.push_back('\0');
   if (::mkdtemp(buf.data()) == nullptr) {
-    return tl::make_unexpected("cannot create a temporary directory in " + quoted(parent) + ": " +
+    return tl::make_unexpected("cannot create a temporary directory in " + quoted(dir) + ": " +
                                os_reason(errno));
   }
   return fs::path(buf.data());
 }
 
-// The output directory, absolute and normalised, created with its parents.
-tl::expected<fs::path, std::string> prepare_target(const fs::path& dir) {
-  std::error_code ec;
-  fs::path target = fs::absolute(dir, ec);
-  if (ec) return tl::make_unexpected("cannot resolve " + quoted(dir) + ": " + ec.message());
-  target = target.lexically_normal();
-  if (!target.has_filename()) target = target.parent_path();
-  fs::create_directories(target, ec);
-  if (ec) return tl::make_unexpected("cannot create output directory " + quoted(target) + ": " + ec.message());
-  if (!fs::is_directory(target, ec)) {
-    return tl::make_unexpected("cannot use " + quoted(target) + " as output directory: " + os_reason(ENOTDIR));
+// Points DIR/.rover-current at `generation` in one rename(2) — the commit point — and syncs DIR.
+tl::expected<void, std::string> flip(const fs::path& dir, const std::string& generation) {
+  const fs::path tmp = dir / (std::string(kCurrentTmpPrefix) + std::to_string(::getpid()));
+  ::unlink(tmp.c_str());
+  if (::symlink(generation.c_str(), tmp.c_str()) != 0) return fail("cannot create", tmp, errno);
+  const fs::path current = dir / kCurrentName;
+  if (::rename(tmp.c_str(), current.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    return fail("cannot replace", current, err);
   }
-  return target;
+  return sync_dir(dir);
 }
 
-// Checks every target, and keeps a hard link to each existing older file (for rollback): which
-// files had an older version.
-tl::expected<std::vector<bool>, std::string> keep_old_files(const fs::path& target, const fs::path& temp,
-                                                            std::span<const OutputFile> files) {
-  std::vector<bool> had_old(files.size(), false);
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    const fs::path dest = target / files[i].name;
-    struct stat st {};
-    if (::lstat(dest.c_str(), &st) != 0) {
-      if (errno == ENOENT) continue;
-      return tl::make_unexpected("cannot inspect " + quoted(dest) + ": " + os_reason(errno));
-    }
-    if (!S_ISREG(st.st_mode)) {
-      return tl::make_unexpected("cannot replace " + quoted(dest) + ": it exists and is not a regular file");
-    }
-    const fs::path old = temp / (files[i].name + ".old");
-    if (::link(dest.c_str(), old.c_str()) != 0) {
-      return tl::make_unexpected("cannot keep the previous " + quoted(dest) + " for rollback: " + os_reason(errno));
-    }
-    had_old[i] = true;
-  }
-  return had_old;
-}
-
-// Renames each file into place; on a failure, puts back what was there.
-tl::expected<void, std::string> rename_all(const fs::path& target, const fs::path& temp,
-                                           std::span<const OutputFile> files, const std::vector<bool>& had_old) {
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    const fs::path src = temp / files[i].name;
-    const fs::path dest = target / files[i].name;
-    if (::rename(src.c_str(), dest.c_str()) == 0) continue;
-    std::string message = "cannot move " + quoted(src) + " to " + quoted(dest) + ": " + os_reason(errno);
-    for (std::size_t j = 0; j < i; ++j) {
-      const fs::path done = target / files[j].name;
-      const fs::path old = temp / (files[j].name + ".old");
-      const int rc = had_old[j] ? ::rename(old.c_str(), done.c_str()) : ::unlink(done.c_str());
-      if (rc != 0) message += "; rollback of " + quoted(done) + " failed: " + os_reason(errno);
-    }
-    return tl::make_unexpected(message);
+// Replaces DIR/NAME (absent or a plain file) by the symlink ".rover-current/NAME", atomically.
+tl::expected<void, std::string> install_link(const fs::path& dir, const std::string& name) {
+  const fs::path tmp = dir / (std::string(kCurrentTmpPrefix) + "link-" + std::to_string(::getpid()));
+  ::unlink(tmp.c_str());
+  const std::string text = link_text(name);
+  if (::symlink(text.c_str(), tmp.c_str()) != 0) return fail("cannot create", tmp, errno);
+  const fs::path dest = dir / name;
+  if (::rename(tmp.c_str(), dest.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    return fail("cannot replace", dest, err);
   }
   return {};
+}
+
+enum class Target { absent, linked, plain };
+
+void notify(const CommitObserver& observer, std::string_view step) {
+  if (observer) observer(step);
 }
 
 }  // namespace
 
-tl::expected<void, std::string> write_files(const fs::path& dir, std::span<const OutputFile> files) {
-  // 1. The output directory (with parents).
-  const auto target = prepare_target(dir);
-  if (!target) return tl::make_unexpected(target.error());
-  // 2. A fresh temporary directory next to it (same filesystem, so rename(2) works); inside it
-  // when the parent refuses (e.g. an existing DIR in a read-only parent).
-  auto temp_path = make_temp_dir(target->parent_path(), target->filename().string());
-  if (!temp_path) {
-    auto inside = make_temp_dir(*target, "outputs");
-    if (!inside) return tl::make_unexpected(temp_path.error() + "; and " + inside.error());
-    temp_path = std::move(inside);
+tl::expected<OutputDir, OutputDirError> OutputDir::open(const fs::path& dir) {
+  const auto unusable = [](std::string m) {
+    return tl::make_unexpected(OutputDirError{OutputDirErrorKind::unusable, std::move(m)});
+  };
+  std::error_code ec;
+  fs::path target = fs::absolute(dir, ec);
+  if (ec) return unusable("cannot resolve " + quoted(dir) + ": " + ec.message());
+  target = target.lexically_normal();
+  if (!target.has_filename()) target = target.parent_path();
+  fs::create_directories(target, ec);
+  if (ec) return unusable("cannot create output directory " + quoted(target) + ": " + ec.message());
+  if (!fs::is_directory(target, ec)) {
+    return unusable("cannot use " + quoted(target) + " as output directory: " + os_reason(ENOTDIR));
   }
-  const TempDir temp(*temp_path);
-  // 3. Write and sync every file there.
+  const fs::path lock_path = target / kLockName;
+  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) {
+    return unusable("cannot write in output directory " + quoted(target) + ": " + os_reason(errno));
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err == EWOULDBLOCK) {
+      return tl::make_unexpected(OutputDirError{
+          OutputDirErrorKind::busy, "output directory " + quoted(target) + " is in use by another run"});
+    }
+    return unusable("cannot lock " + quoted(lock_path) + ": " + os_reason(err));
+  }
+  // The lock file may be left from an earlier run in a directory that has since become
+  // read-only: prove that entries can still be created and removed.
+  auto probe = make_generation(target);
+  if (!probe) {
+    ::close(fd);
+    return unusable("cannot write in output directory " + quoted(target) + ": " + probe.error());
+  }
+  if (::rmdir(probe->c_str()) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return unusable("cannot remove " + quoted(*probe) + ": " + os_reason(err));
+  }
+  return OutputDir(std::move(target), fd);
+}
+
+OutputDir::OutputDir(OutputDir&& other) noexcept
+    : dir_(std::move(other.dir_)), lock_fd_(std::exchange(other.lock_fd_, -1)) {}
+
+OutputDir& OutputDir::operator=(OutputDir&& other) noexcept {
+  if (this != &other) {
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+    dir_ = std::move(other.dir_);
+    lock_fd_ = std::exchange(other.lock_fd_, -1);
+  }
+  return *this;
+}
+
+OutputDir::~OutputDir() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+}
+
+tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> files,
+                                                  const CommitObserver& observer) {
+  const SignalsHeld held;
+  // 1. Names, and what is at each target now; refuse before any change.
+  std::vector<Target> targets(files.size(), Target::absent);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string& name = files[i].name;
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+        name.starts_with(kReserved)) {
+      return tl::make_unexpected("cannot publish a file named '" + name + "' in " + quoted(dir_));
+    }
+    const fs::path dest = dir_ / name;
+    struct stat st {};
+    if (::lstat(dest.c_str(), &st) != 0) {
+      if (errno == ENOENT) continue;
+      return fail("cannot inspect", dest, errno);
+    }
+    if (S_ISLNK(st.st_mode) && read_link(dest) == link_text(name)) {
+      targets[i] = Target::linked;
+    } else if (S_ISREG(st.st_mode)) {
+      targets[i] = Target::plain;
+    } else {
+      return tl::make_unexpected("cannot replace " + quoted(dest) + ": it exists and is not a regular file");
+    }
+  }
+  // 2. Leftovers of a commit that was killed: every generation but the one in force.
+  const std::optional<std::string> in_force = read_link(dir_ / kCurrentName);
+  const auto remove_leftovers = [&](const std::optional<std::string>& keep) {
+    for (const std::string& n : list_dir(dir_)) {
+      const bool stale_set = n.starts_with(kSetPrefix) && n != keep;
+      if (stale_set || n.starts_with(kCurrentTmpPrefix)) {
+        std::error_code ignored;
+        fs::remove_all(dir_ / n, ignored);
+      }
+    }
+  };
+  remove_leftovers(in_force);
+  // 3. Plain files (an older layout, or put there by hand) become a generation first, so the
+  // next steps can replace them by links without anything visible changing.
+  if (std::any_of(targets.begin(), targets.end(), [](Target t) { return t == Target::plain; })) {
+    auto path = make_generation(dir_);
+    if (!path) return tl::make_unexpected(path.error());
+    Generation converted(*path);
+    if (in_force && in_force->starts_with(kSetPrefix)) {
+      for (const std::string& n : list_dir(dir_ / *in_force)) {
+        const fs::path src = dir_ / *in_force / n;
+        if (::link(src.c_str(), (converted.path() / n).c_str()) != 0) return fail("cannot link", src, errno);
+      }
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (targets[i] != Target::plain) continue;
+      const fs::path src = dir_ / files[i].name;
+      const fs::path dst = converted.path() / files[i].name;
+      ::unlink(dst.c_str());  // a plain file wins over a stale one in the generation
+      if (::link(src.c_str(), dst.c_str()) != 0) return fail("cannot link", src, errno);
+    }
+    if (auto ok = sync_dir(converted.path()); !ok) return ok;
+    if (auto ok = flip(dir_, converted.name()); !ok) return ok;
+    converted.keep();
+    notify(observer, "converted_generation");
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (targets[i] != Target::plain) continue;
+      if (auto ok = install_link(dir_, files[i].name); !ok) return ok;
+      targets[i] = Target::linked;
+      notify(observer, "converted_file");
+    }
+    if (auto ok = sync_dir(dir_); !ok) return ok;
+  }
+  // 4. The new generation, written and synced.
+  auto path = make_generation(dir_);
+  if (!path) return tl::make_unexpected(path.error());
+  Generation fresh(*path);
   for (const OutputFile& f : files) {
-    if (auto ok = write_file(temp.path() / f.name, f.bytes); !ok) return ok;
+    if (auto ok = write_file(fresh.path() / f.name, f.bytes); !ok) return ok;
   }
-  // 4. Check the targets; keep the older files for rollback. 5. Rename each into place.
-  const auto had_old = keep_old_files(*target, temp.path(), files);
-  if (!had_old) return tl::make_unexpected(had_old.error());
-  if (auto ok = rename_all(*target, temp.path(), files, *had_old); !ok) return ok;
-  // 6. Make the renames durable (best effort: a directory fsync failure is not an output error).
-  const int dfd = ::open(target->c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    static_cast<void>(::fsync(dfd));
-    ::close(dfd);
+  if (auto ok = sync_dir(fresh.path()); !ok) return ok;
+  notify(observer, "generation_written");
+  // 5. Links for new names (they resolve to nothing until the flip, as before).
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (targets[i] != Target::absent) continue;
+    if (auto ok = install_link(dir_, files[i].name); !ok) return ok;
+    notify(observer, "linked");
   }
-  return {};
+  // 6. The commit point.
+  if (auto ok = flip(dir_, fresh.name()); !ok) return ok;
+  fresh.keep();
+  notify(observer, "flipped");
+  // 7. Clean up: older generations, and our links to names the new set no longer has.
+  remove_leftovers(fresh.name());
+  std::set<std::string> published;
+  for (const OutputFile& f : files) published.insert(f.name);
+  for (const std::string& n : list_dir(dir_)) {
+    if (!n.starts_with(kReserved) && !published.contains(n) && read_link(dir_ / n) == link_text(n)) {
+      ::unlink((dir_ / n).c_str());
+    }
+  }
+  notify(observer, "cleaned");
+  return sync_dir(dir_);
+}
+
+tl::expected<void, std::string> write_files(const fs::path& dir, std::span<const OutputFile> files) {
+  auto out = OutputDir::open(dir);
+  if (!out) return tl::make_unexpected(out.error().message);
+  return out->commit(files);
 }
 
 }  // namespace mer::sim

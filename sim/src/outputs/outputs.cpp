@@ -5,8 +5,10 @@
 
 namespace mer::sim {
 
-tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrain& terrain,
-                                              const std::filesystem::path& dir) {
+namespace {
+
+tl::expected<std::vector<OutputFile>, std::string> output_files(const RunRecord& run, const Terrain& terrain,
+                                                                const std::filesystem::path& dir) {
   auto png = map_png(run, terrain);
   if (!png) {
     return tl::make_unexpected("cannot render map.png for '" + dir.string() + "': " + png.error());
@@ -17,7 +19,22 @@ tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrai
       {kOutputFileNames[2], std::string(reinterpret_cast<const char*>(png->data()), png->size())},
       {kOutputFileNames[3], report_html(run, *png)},
   };
-  return write_files(dir, files);
+  return files;
+}
+
+}  // namespace
+
+tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrain& terrain,
+                                              const std::filesystem::path& dir) {
+  const auto files = output_files(run, terrain, dir);  // rendered before DIR is touched
+  if (!files) return tl::make_unexpected(files.error());
+  return write_files(dir, *files);
+}
+
+tl::expected<void, std::string> write_outputs(const RunRecord& run, const Terrain& terrain, OutputDir& out) {
+  const auto files = output_files(run, terrain, out.path());
+  if (!files) return tl::make_unexpected(files.error());
+  return out.commit(*files);
 }
 
 }  // namespace mer::sim

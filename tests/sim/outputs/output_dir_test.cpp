@@ -7,12 +7,18 @@
 #include <fcntl.h>
 #include <linux/fs.h>
 #include <sys/ioctl.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -50,9 +56,26 @@ class OutputsWriteTest : public OutputsTest {
     ss << in.rdbuf();
     return ss.str();
   }
+  // The names a reader sees (the hidden .rover* bookkeeping of output_dir.hpp left out).
   static std::set<std::string> entries(const fs::path& p) {
     std::set<std::string> out;
-    for (const auto& e : fs::directory_iterator(p)) out.insert(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(p)) {
+      const std::string n = e.path().filename().string();
+      if (!n.starts_with(".rover")) out.insert(n);
+    }
+    return out;
+  }
+  // The hidden ones, generations counted rather than named.
+  static std::multiset<std::string> hidden(const fs::path& p) {
+    std::multiset<std::string> out;
+    for (const auto& e : fs::directory_iterator(p)) {
+      const std::string n = e.path().filename().string();
+      if (n.starts_with(".rover-set-")) {
+        out.insert(".rover-set-*");
+      } else if (n.starts_with(".rover")) {
+        out.insert(n);
+      }
+    }
     return out;
   }
   fs::path base;
@@ -226,6 +249,168 @@ TEST_F(OutputsWriteTest, ARenderingErrorWritesNothing) {
   ASSERT_FALSE(ok.has_value());
   EXPECT_NE(ok.error().find(out.string()), std::string::npos) << ok.error();
   EXPECT_FALSE(fs::exists(out));
+}
+
+// --- the published set: one generation behind one link (output_dir.hpp) ---
+
+std::vector<OutputFile> tagged_set(const std::string& tag) {
+  return {{"report.json", tag + "-report"}, {"telemetry.csv", tag + "-telemetry"},
+          {"map.png", tag + "-map"}, {"report.html", tag + "-html"}};
+}
+
+// The tag every file of `dir` carries when they all come from one set; "" for a mix or a missing
+// file (which is what a reader must never see).
+std::string set_tag(const fs::path& dir) {
+  std::string tag;
+  for (const OutputFile& f : tagged_set("x")) {
+    std::ifstream in(dir / f.name, std::ios::binary);
+    if (!in) return "";
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto dash = text.find('-');
+    if (dash == std::string::npos || text.substr(dash) != f.bytes.substr(1)) return "";
+    const std::string t = text.substr(0, dash);
+    if (!tag.empty() && t != tag) return "";
+    tag = t;
+  }
+  return tag;
+}
+
+TEST_F(OutputsWriteTest, PublishesTheSetBehindOneLinkAndKeepsOtherFiles) {
+  const fs::path out = base / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "notes.txt") << "mine";
+  ASSERT_TRUE(write_files(out, tagged_set("A")).has_value());
+  EXPECT_EQ(set_tag(out), "A");
+  EXPECT_EQ(hidden(out), (std::multiset<std::string>{".rover-current", ".rover-set-*", ".rover.lock"}));
+  EXPECT_TRUE(fs::is_symlink(out / "report.json"));
+  EXPECT_TRUE(fs::is_regular_file(out / "report.json"));  // what a reader opens
+  ASSERT_TRUE(write_files(out, tagged_set("B")).has_value());
+  EXPECT_EQ(set_tag(out), "B");
+  EXPECT_EQ(hidden(out), (std::multiset<std::string>{".rover-current", ".rover-set-*", ".rover.lock"}));
+  // A smaller set: the names it no longer has go; the user's file stays.
+  ASSERT_TRUE(write_files(out, std::vector<OutputFile>{{"report.json", "C"}}).has_value());
+  EXPECT_EQ(entries(out), (std::set<std::string>{"notes.txt", "report.json"}));
+  EXPECT_EQ(slurp(out / "notes.txt"), "mine");
+  EXPECT_EQ(entries(base), (std::set<std::string>{"out"}));  // nothing beside DIR, ever
+}
+
+TEST_F(OutputsWriteTest, RefusesReservedAndPathNames) {
+  const fs::path out = base / "out";
+  for (const char* name : {".rover-current", "a/b", "..", ""}) {
+    const auto ok = write_files(out, std::vector<OutputFile>{{name, "x"}});
+    EXPECT_FALSE(ok.has_value()) << name;
+  }
+  EXPECT_TRUE(entries(out).empty());
+}
+
+// A second OutputDir on the same directory (another run) is refused while the first is open.
+TEST_F(OutputsWriteTest, ASecondRunOnTheSameDirectoryIsRefusedAsBusy) {
+  const fs::path out = base / "out";
+  auto first = OutputDir::open(out);
+  ASSERT_TRUE(first.has_value()) << first.error().message;
+  const auto second = OutputDir::open(out);
+  ASSERT_FALSE(second.has_value());
+  EXPECT_EQ(second.error().kind, OutputDirErrorKind::busy);
+  EXPECT_NE(second.error().message.find(out.string()), std::string::npos) << second.error().message;
+  ASSERT_TRUE(first->commit(tagged_set("A")).has_value());
+  { const OutputDir released = std::move(*first); }
+  EXPECT_TRUE(OutputDir::open(out).has_value());
+}
+
+// The crash test: a child process commits set B over set A and is SIGKILLed after step k of the
+// commit, for every k; the directory must then show all of A or all of B, and the next commit
+// must succeed and leave one generation. Both starting layouts: a published set, and plain files
+// (written by an older version: the conversion path).
+TEST_F(OutputsWriteTest, KilledAtAnyStepOfACommitLeavesOneCompleteSet) {
+  for (const bool plain_start : {false, true}) {
+    int completed_without_kill = 0;
+    for (int kill_after = 1; kill_after <= 16 && completed_without_kill == 0; ++kill_after) {
+      const fs::path out = base / ("out_" + std::to_string(plain_start) + "_" + std::to_string(kill_after));
+      fs::create_directories(out);
+      if (plain_start) {
+        for (const OutputFile& f : tagged_set("A")) std::ofstream(out / f.name) << f.bytes;
+      } else {
+        ASSERT_TRUE(write_files(out, tagged_set("A")).has_value());
+      }
+      ASSERT_EQ(set_tag(out), "A");
+      const pid_t child = ::fork();
+      ASSERT_GE(child, 0);
+      if (child == 0) {
+        int steps = 0;
+        auto dir = OutputDir::open(out);
+        if (!dir) ::_exit(10);
+        const auto ok = dir->commit(tagged_set("B"), [&](std::string_view) {
+          if (++steps == kill_after) ::raise(SIGKILL);
+        });
+        ::_exit(ok ? 0 : 11);
+      }
+      int status = 0;
+      ASSERT_EQ(::waitpid(child, &status, 0), child);
+      const bool killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+      if (!killed) {
+        ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+        ++completed_without_kill;  // k is past the last step: every step was covered
+      }
+      const std::string tag = set_tag(out);
+      EXPECT_TRUE(tag == "A" || tag == "B") << "a mixed or missing set after a kill at step " << kill_after
+                                            << (plain_start ? " (plain start)" : "");
+      if (!killed) {
+        EXPECT_EQ(tag, "B");
+      }
+      ASSERT_TRUE(write_files(out, tagged_set("C")).has_value()) << "after a kill at step " << kill_after;
+      EXPECT_EQ(set_tag(out), "C");
+      EXPECT_EQ(hidden(out), (std::multiset<std::string>{".rover-current", ".rover-set-*", ".rover.lock"}))
+          << "leftovers after a kill at step " << kill_after;
+    }
+    EXPECT_EQ(completed_without_kill, 1) << "the commit has more than 15 steps: raise the bound";
+  }
+}
+
+// SIGTERM (and SIGINT, SIGHUP, SIGQUIT) arriving during a commit act after it: the process still
+// dies of the signal, with the new set complete.
+TEST_F(OutputsWriteTest, ATerminationSignalDuringACommitActsAfterIt) {
+  const fs::path out = base / "out";
+  ASSERT_TRUE(write_files(out, tagged_set("A")).has_value());
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto dir = OutputDir::open(out);
+    if (!dir) ::_exit(10);
+    const auto ok = dir->commit(tagged_set("B"), [](std::string_view step) {
+      if (step == "generation_written") ::kill(::getpid(), SIGTERM);
+    });
+    ::_exit(ok ? 0 : 11);  // not reached when the signal acts after the commit
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  EXPECT_EQ(set_tag(out), "B");
+}
+
+// --out on another filesystem than its parent (a tmpfs mounted here: a mount point, where the old
+// temp-directory-in-the-parent design failed with EXDEV after the whole run).
+TEST_F(OutputsWriteTest, WritesIntoAMountPoint) {
+  const fs::path mnt = base / "mnt";
+  fs::create_directories(mnt);
+  if (::mount("mer_outputs_test", mnt.c_str(), "tmpfs", 0, "size=16m") != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << "; needs root, CAP_SYS_ADMIN)";
+  }
+  struct Unmount {
+    fs::path p;
+    ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
+  } unmount{mnt};
+  auto ok = write_outputs(run, terrain, mnt);
+  ASSERT_TRUE(ok.has_value()) << ok.error();
+  EXPECT_EQ(slurp(mnt / "report.json"), report_json(run));
+  run.seed = 44;
+  ok = write_outputs(run, terrain, mnt);
+  ASSERT_TRUE(ok.has_value()) << ok.error();
+  EXPECT_EQ(json::parse(slurp(mnt / "report.json"))["seed"], 44);
+  EXPECT_EQ(entries(mnt), (std::set<std::string>{"report.json", "telemetry.csv", "map.png", "report.html"}));
+  // And through a symlink to it.
+  fs::create_symlink(mnt, base / "link");
+  ok = write_outputs(run, terrain, base / "link");
+  ASSERT_TRUE(ok.has_value()) << ok.error();
 }
 
 }  // namespace

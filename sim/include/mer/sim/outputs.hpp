@@ -43,9 +43,13 @@ inline constexpr std::array<const char*, 4> kOutputFileNames = {"report.json", "
 
 // Renders the four files in memory (a rendering error touches no file: the message names dir),
 // then write_files(dir, ...) (outputs/output_dir.hpp: created with parents if needed, no file ever
-// half-written, the previous set kept on failure).
+// half-written, a reader sees the old set or the new one, never a mix).
 [[nodiscard]] tl::expected<void, std::string> write_outputs(const RunRecord& run,
                                                             const Terrain& terrain,
                                                             const std::filesystem::path& dir);
+// The same into a directory opened (checked and locked) before the run: `rover drive` opens
+// --out before simulating so that an unusable or busy directory is bad input found up front.
+[[nodiscard]] tl::expected<void, std::string> write_outputs(const RunRecord& run,
+                                                            const Terrain& terrain, OutputDir& out);
 
 }  // namespace mer::sim
