@@ -17,6 +17,7 @@
 #include "mer/platform/math.hpp"
 #include "mer/platform/messages.hpp"
 #include "mer/platform/registry.hpp"
+#include "mer/sim/scenario_bounds.hpp"
 #include "mer/sim/sim_params.hpp"
 #include "yaml/strict_yaml.hpp"
 
@@ -150,6 +151,30 @@ double param_value(const Value& name_value, const Value& value, platform::ParamS
   return v;
 }
 
+// ---- bounds (scenario_bounds.hpp; the table in sim/README.md) ---------------------------------
+
+namespace bounds = mer::sim::bounds;
+
+double coordinate(const Value& v) { return v.in_range(-bounds::kSiteCoordinate_m, bounds::kSiteCoordinate_m); }
+
+double positive_at_most(const Value& v, double max_value) {
+  const double x = v.positive();
+  if (!(x <= max_value)) {
+    v.fail(Kind::out_of_range, "must be in (0, " + format_number(max_value) + "], got " + format_number(x));
+  }
+  return x;
+}
+
+double time_s(const Value& v) { return positive_at_most(v, bounds::kMaxTime_s); }
+
+std::vector<Value> list_at_most(const Value& v, std::size_t max_items, std::string_view what) {
+  if (v.node().IsSequence() && v.node().size() > max_items) {
+    v.fail(Kind::out_of_range, "lists " + std::to_string(v.node().size()) + " " + std::string(what) +
+                                   "; at most " + std::to_string(max_items) + " are allowed");
+  }
+  return v.list();
+}
+
 // {x, y, radius_m} and the extra keys of the kind of disc (hills, soils, keep-outs, the expected
 // end point all have this shape).
 struct Disc {
@@ -161,7 +186,8 @@ Disc disc(const Mapping& m, std::initializer_list<std::string_view> extra = {}) 
   std::vector<std::string_view> keys = {"x", "y", "radius_m"};
   keys.insert(keys.end(), extra.begin(), extra.end());
   m.allow(keys);
-  return Disc{m.require("x").finite(), m.require("y").finite(), m.require("radius_m").positive()};
+  return Disc{coordinate(m.require("x")), coordinate(m.require("y")),
+              positive_at_most(m.require("radius_m"), bounds::kMaxRadius_m)};
 }
 
 // ---- the schema ------------------------------------------------------------------------------
@@ -179,6 +205,10 @@ struct Loader {
     const Value name_value = top.require("name");
     out.name = name_value.string();
     if (out.name.empty()) name_value.fail(Kind::empty_value, "must not be empty");
+    if (out.name.size() > bounds::kMaxNameBytes) {
+      name_value.fail(Kind::out_of_range, "is " + std::to_string(out.name.size()) + " bytes long; at most " +
+                                              std::to_string(bounds::kMaxNameBytes) + " are allowed");
+    }
     if (const auto v = top.get("seed")) out.seed = v->unsigned_integer();
     if (const auto v = top.get("profile")) {
       profile = v->name_in<ProfileName>("profile", kProfileNames, [](std::string_view t) {
@@ -188,24 +218,31 @@ struct Loader {
     out.profile = profile;
     params = params_for(to_platform(profile));
     if (const auto v = top.get("params")) load_params(v->mapping());
-    if (const auto v = top.get("rover")) load_rover(v->mapping());
+    if (const auto v = top.get("rover")) {
+      load_rover(v->mapping());
+      out.rover.line = top.key_line("rover");
+    }
     load_terrain(top.require("terrain").mapping(), top.key_line("rover"));
     if (const auto v = top.get("sol")) load_sol(v->mapping());
 
-    for (const Value& c : top.require("sequence").non_empty_list("at least one command")) {
+    const Value sequence = top.require("sequence");
+    static_cast<void>(list_at_most(sequence, bounds::kMaxCommands, "commands"));
+    for (const Value& c : sequence.non_empty_list("at least one command")) {
       out.sequence.push_back(load_command(c.mapping(), false));
     }
     if (const auto v = top.get("realtime")) {
-      for (const Value& item : v->list()) {
+      for (const Value& item : list_at_most(*v, bounds::kMaxCommands, "real-time commands")) {
         const Mapping f = item.mapping();
         RealtimeCommand rt;
-        rt.at_s = f.require("at_s").non_negative();
+        rt.at_s = f.require("at_s").in_range(0.0, bounds::kMaxTime_s);
         rt.command = load_command(f, true);
         out.realtime.push_back(std::move(rt));
       }
     }
     if (const auto v = top.get("faults")) {
-      for (const Value& item : v->list()) out.faults.push_back(load_fault(item.mapping()));
+      for (const Value& item : list_at_most(*v, bounds::kMaxFaults, "faults")) {
+        out.faults.push_back(load_fault(item.mapping()));
+      }
     }
     if (const auto v = top.get("expect")) load_expect(v->mapping(), top.key_line("expect"));
     return std::move(out);
@@ -219,9 +256,11 @@ struct Loader {
 
   void load_rover(const Mapping& m) {
     m.allow({"x", "y", "heading_deg"});
-    if (const auto v = m.get("x")) out.rover.x_m = v->finite();
-    if (const auto v = m.get("y")) out.rover.y_m = v->finite();
-    if (const auto v = m.get("heading_deg")) out.rover.heading_rad = math::deg_to_rad(v->finite());
+    if (const auto v = m.get("x")) out.rover.x_m = coordinate(*v);
+    if (const auto v = m.get("y")) out.rover.y_m = coordinate(*v);
+    if (const auto v = m.get("heading_deg")) {
+      out.rover.heading_rad = math::deg_to_rad(v->in_range(-bounds::kMaxHeading_deg, bounds::kMaxHeading_deg));
+    }
   }
 
   void load_terrain(const Mapping& m, int rover_line) {
@@ -251,24 +290,31 @@ struct Loader {
     }
     if (const auto v = m.get("origin")) {
       const auto o = v->numbers<2>("[x, y] in metres");
+      for (std::size_t i = 0; i < 2; ++i) {
+        static_cast<void>(coordinate(Value(v->node()[i], v->path() + "[" + std::to_string(i) + "]")));
+      }
       t.origin_x_m = o[0];
       t.origin_y_m = o[1];
     } else {
       t.origin_x_m = out.rover.x_m - 5.0;
       t.origin_y_m = out.rover.y_m - 0.5 * t.size_y_m;
     }
-    const bool inside = out.rover.x_m >= t.origin_x_m && out.rover.x_m <= t.origin_x_m + t.size_x_m &&
-                        out.rover.y_m >= t.origin_y_m && out.rover.y_m <= t.origin_y_m + t.size_y_m;
+    // The simulated rover needs its wheelbase on the field: the start must lie
+    // kStartEdgeMargin_m inside every edge (so the field is at least twice that wide).
+    const double margin = bounds::kStartEdgeMargin_m;
+    const bool inside = out.rover.x_m >= t.origin_x_m + margin && out.rover.x_m <= t.origin_x_m + t.size_x_m - margin &&
+                        out.rover.y_m >= t.origin_y_m + margin && out.rover.y_m <= t.origin_y_m + t.size_y_m - margin;
     if (!inside) {
       yaml::fail_at(Kind::inconsistent, rover_line, "rover",
                     "start (" + format_number(out.rover.x_m) + ", " + format_number(out.rover.y_m) +
-                        ") is outside the terrain [" + format_number(t.origin_x_m) + ", " +
-                        format_number(t.origin_x_m + t.size_x_m) + "] x [" +
-                        format_number(t.origin_y_m) + ", " +
-                        format_number(t.origin_y_m + t.size_y_m) + "]");
+                        ") is not " + format_number(margin) + " m inside the terrain [" +
+                        format_number(t.origin_x_m) + ", " + format_number(t.origin_x_m + t.size_x_m) + "] x [" +
+                        format_number(t.origin_y_m) + ", " + format_number(t.origin_y_m + t.size_y_m) + "]");
     }
     if (const auto v = m.get("slope_deg")) t.slope_deg = v->in_range(0.0, 60.0);
-    if (const auto v = m.get("slope_direction_deg")) t.slope_direction_deg = v->finite();
+    if (const auto v = m.get("slope_direction_deg")) {
+      t.slope_direction_deg = v->in_range(-bounds::kMaxHeading_deg, bounds::kMaxHeading_deg);
+    }
     if (const auto v = m.get("rocks")) {
       const Mapping r = v->mapping();
       r.allow({"model", "k"});
@@ -278,20 +324,33 @@ struct Loader {
                       "unknown rock model " + excerpt(model->string()) + " (models: golombek-rapp)");
         }
       }
-      t.rocks = GolombekRapp::from_k(r.require("k").in_range(0.0, 0.5));
+      const Value k = r.require("k");
+      t.rocks = GolombekRapp::from_k(k.in_range(0.0, 0.5));
+      // The generator's bound (kMaxGeneratedRocks), checked here at the user's key: the mean count.
+      const double mean = t.size_x_m * t.size_y_m * t.rocks.expected_count_at_least(t.rocks.d_min_m);
+      const double allowed = 0.5 * static_cast<double>(kMaxGeneratedRocks);
+      if (!(mean <= allowed)) {
+        k.fail(Kind::out_of_range, "k = " + format_number(t.rocks.k) + " on a " + format_number(t.size_x_m) + " x " +
+                                       format_number(t.size_y_m) + " m field means about " +
+                                       format_number(std::round(mean)) + " generated rocks; at most " +
+                                       format_number(allowed) + " are allowed (use a smaller field or k)");
+      }
     }
     if (const auto v = m.get("rock_list")) {
-      for (const Value& item : v->list()) t.rock_list.push_back(load_rock(item.mapping()));
+      for (const Value& item : list_at_most(*v, bounds::kMaxRockList, "rocks")) {
+        t.rock_list.push_back(load_rock(item.mapping()));
+      }
     }
     if (const auto v = m.get("hills")) {
-      for (const Value& item : v->list()) {
+      for (const Value& item : list_at_most(*v, bounds::kMaxHills, "hills")) {
         const Mapping h = item.mapping();
         const Disc d = disc(h, {"height_m"});
-        t.hills.push_back(Hill{d.x_m, d.y_m, d.radius_m, h.require("height_m").finite()});
+        const double height = h.require("height_m").in_range(-bounds::kMaxHillHeight_m, bounds::kMaxHillHeight_m);
+        t.hills.push_back(Hill{d.x_m, d.y_m, d.radius_m, height});
       }
     }
     if (const auto v = m.get("soils")) {
-      for (const Value& item : v->list()) {
+      for (const Value& item : list_at_most(*v, bounds::kMaxSoils, "soil patches")) {
         const Mapping s = item.mapping();
         const Disc d = disc(s, {"slip"});
         t.soils.push_back(SoilPatch{d.x_m, d.y_m, d.radius_m, s.require("slip").in_range(0.0, 1.0)});
@@ -302,10 +361,10 @@ struct Loader {
   static Rock load_rock(const Mapping& r) {
     r.allow({"x", "y", "diameter_m", "height_m", "shape"});
     Rock rock;
-    rock.x_m = r.require("x").finite();
-    rock.y_m = r.require("y").finite();
-    rock.diameter_m = r.require("diameter_m").positive();
-    rock.height_m = r.require("height_m").positive();
+    rock.x_m = coordinate(r.require("x"));
+    rock.y_m = coordinate(r.require("y"));
+    rock.diameter_m = positive_at_most(r.require("diameter_m"), bounds::kMaxRockDiameter_m);
+    rock.height_m = positive_at_most(r.require("height_m"), bounds::kMaxRockHeight_m);
     if (const auto s = r.get("shape")) {
       static constexpr std::array<std::string_view, 2> kShapes = {"dome", "block"};
       rock.shape = s->name_in<RockShape>("rock shape", kShapes, [](std::string_view t) {
@@ -360,7 +419,8 @@ struct Loader {
         TurnInPlaceCommand t;
         const int which = f.one_of("heading_deg", "by_deg");
         t.absolute = which == 0;
-        t.angle_rad = math::deg_to_rad(f.get(which == 0 ? "heading_deg" : "by_deg")->finite());
+        const double limit = which == 0 ? bounds::kMaxHeading_deg : bounds::kMaxTurn_deg;
+        t.angle_rad = math::deg_to_rad(f.get(which == 0 ? "heading_deg" : "by_deg")->in_range(-limit, limit));
         c.body = t;
         break;
       }
@@ -403,18 +463,18 @@ struct Loader {
         break;
       case CommandKind::wait:
         allow({"duration_s"});
-        c.body = WaitCommand{f.require("duration_s").positive()};
+        c.body = WaitCommand{time_s(f.require("duration_s"))};
         break;
     }
     if (!realtime) {
-      if (const auto v = f.get("timeout_s")) c.timeout_s = v->positive();
+      if (const auto v = f.get("timeout_s")) c.timeout_s = v->in_range(bounds::kMinTimeout_s, bounds::kMaxTime_s);
     }
     return c;
   }
 
   static ArcCommand load_arc(const Mapping& f, const std::string& cmd) {
     ArcCommand a;
-    a.length_m = f.require("length_m").finite();
+    a.length_m = f.require("length_m").in_range(-bounds::kMaxArcLength_m, bounds::kMaxArcLength_m);
     switch (f.one_of("radius_m", "curvature_per_m", /*neither_ok=*/true)) {
       case 0: {
         const Value r = *f.get("radius_m");
@@ -422,10 +482,16 @@ struct Loader {
         if (radius == 0.0) {
           r.fail(Kind::out_of_range, "must not be 0 (a zero radius is a turn in place: use TURN_IN_PLACE)");
         }
+        if (!(std::fabs(radius) >= 1.0 / bounds::kMaxCurvature_per_m)) {
+          r.fail(Kind::out_of_range, "must be at least " + format_number(1.0 / bounds::kMaxCurvature_per_m) +
+                                         " m in size, got " + format_number(radius));
+        }
         a.curvature_per_m = 1.0 / radius;
         break;
       }
-      case 1: a.curvature_per_m = f.get("curvature_per_m")->finite(); break;
+      case 1:
+        a.curvature_per_m = f.get("curvature_per_m")->in_range(-bounds::kMaxCurvature_per_m, bounds::kMaxCurvature_per_m);
+        break;
       default: a.curvature_per_m = 0.0; break;
     }
     if (const auto m = f.get("mode")) {
@@ -436,9 +502,9 @@ struct Loader {
 
   static GoToWaypointCommand load_go_to_waypoint(const Mapping& f, const std::string& cmd) {
     GoToWaypointCommand g;
-    g.x_m = f.require("x").finite();
-    g.y_m = f.require("y").finite();
-    if (const auto v = f.get("tolerance_m")) g.tolerance_m = v->positive();
+    g.x_m = coordinate(f.require("x"));
+    g.y_m = coordinate(f.require("y"));
+    if (const auto v = f.get("tolerance_m")) g.tolerance_m = positive_at_most(*v, bounds::kMaxTolerance_m);
     if (const auto m = f.get("mode")) {
       g.mode = mode_value(*m, cmd, {"blind_goto", "visodom_goto", "autonav", "autonav_visodom"});
     }
@@ -463,6 +529,7 @@ struct Loader {
       k.clear = true;
       return k;
     }
+    static_cast<void>(list_at_most(*f.get("add"), bounds::kMaxKeepoutZones, "zones"));
     for (const Value& zone : f.get("add")->non_empty_list("at least one zone {x, y, radius_m}")) {
       const Disc d = disc(zone.mapping());
       k.add.push_back(kernel::Keepout{d.x_m, d.y_m, d.radius_m});
@@ -495,7 +562,7 @@ struct Loader {
     s.line = f.self().line();
     s.kind = f.require("kind").name_in<FaultKind>("fault kind", kFaultKindNames, parse_fault_kind);
     if (f.one_of("at_s", "at_step") == 0) {
-      s.at_s = f.get("at_s")->non_negative();
+      s.at_s = f.get("at_s")->in_range(0.0, bounds::kMaxTime_s);
     } else {
       const Value n = *f.get("at_step");
       const std::uint64_t step = n.unsigned_integer(1);
@@ -508,12 +575,14 @@ struct Loader {
       s.target = v->string();
       check_target(s.kind, s.target, *v);
     }
-    if (const auto v = f.get("duration_s")) s.duration_s = v->positive();
+    if (const auto v = f.get("duration_s")) s.duration_s = time_s(*v);
     if (const auto v = f.get("magnitude")) {
       switch (s.kind) {
         case FaultKind::imu_bias:
-        case FaultKind::imu_spike: s.magnitude = v->finite(); break;
-        case FaultKind::message_delay: s.magnitude = v->positive(); break;
+          s.magnitude = v->in_range(-bounds::kMaxImuBias_deg_per_s, bounds::kMaxImuBias_deg_per_s);
+          break;
+        case FaultKind::imu_spike: s.magnitude = v->in_range(-bounds::kMaxImuSpike_deg, bounds::kMaxImuSpike_deg); break;
+        case FaultKind::message_delay: s.magnitude = positive_at_most(*v, bounds::kMaxMessageDelay_s); break;
         case FaultKind::motor_stall:
         case FaultKind::motor_overheat:
         case FaultKind::encoder_loss:

@@ -180,7 +180,7 @@ tl::expected<std::vector<Rock>, TerrainError> generate_golombek_rapp_rocks(
   const double expected = size_x_m * size_y_m * model.expected_count_at_least(model.d_min_m);
   if (!(expected <= static_cast<double>(kMaxGeneratedRocks) * 0.5)) {
     return fail("expected generated rocks", expected,
-                "exceeds half of kMaxGeneratedRocks; use a smaller area or k");
+                "exceeds " + std::to_string(kMaxGeneratedRocks / 2) + " rocks; use a smaller area or k");
   }
 
   // Inverse-CDF table: node j at t_j = ln d_min + j dt; tail[j] = N(>= D_j), decreasing to 0.
@@ -196,7 +196,7 @@ tl::expected<std::vector<Rock>, TerrainError> generate_golombek_rapp_rocks(
 
   const std::size_t count = draw_poisson(engine, expected, kMaxGeneratedRocks);
   if (count > kMaxGeneratedRocks) {
-    return fail("generated rocks", static_cast<double>(count), "exceeds kMaxGeneratedRocks");
+    return fail("generated rocks", static_cast<double>(count), "exceeds " + std::to_string(kMaxGeneratedRocks) + " rocks");
   }
   rocks.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -245,12 +245,13 @@ std::optional<TerrainError> check_field(const TerrainSpec& spec) {
     return error("terrain.size_m[1]", spec.size_y_m, "must be in (0, 1e5]");
   }
   if (!positive(spec.resolution_m)) {
-    return error("terrain.resolution_m", spec.resolution_m, "must be finite and > 0");
+    return error("sim.heightfield_m", spec.resolution_m, "must be finite and > 0");
   }
   const double grid_points = (std::floor(spec.size_x_m / spec.resolution_m) + 2.0) *
                              (std::floor(spec.size_y_m / spec.resolution_m) + 2.0);
   if (!(grid_points <= static_cast<double>(kMaxGridPoints))) {
-    return error("terrain.resolution_m", spec.resolution_m, "makes more than kMaxGridPoints heights");
+    return error("sim.heightfield_m", spec.resolution_m,
+                 "makes more than " + std::to_string(kMaxGridPoints) + " grid points on this field");
   }
   if (!in_closed(spec.slope_deg, 0.0, 60.0)) {
     return error("terrain.slope_deg", spec.slope_deg, "must be in [0, 60]");

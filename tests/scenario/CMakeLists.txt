@@ -7,6 +7,10 @@ mer_add_gtest(scenario_load_test LABELS scenario unit
 target_compile_definitions(scenario_load_test PRIVATE
   MER_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# The documented bounds of every number and list, and the reader's refusals (CR line endings,
+# deep nesting, a FIFO): each at the user's line and key.
+mer_add_gtest(scenario_bounds_test LABELS scenario unit SOURCES scenario_bounds_test.cpp LIBS mer_sim_scenario)
+
 # The generic strict YAML reader alone (an internal header of sim/src).
 mer_add_gtest(strict_yaml_test LABELS scenario unit SOURCES strict_yaml_test.cpp LIBS mer_sim_yaml)
 

@@ -12,6 +12,12 @@
 #include <limits>
 #include <system_error>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <yaml-cpp/depthguard.h>
+
 #include "mer/sim/utf8.hpp"
 
 namespace mer::sim::yaml {
@@ -54,6 +60,11 @@ std::pair<std::size_t, std::string> first_binary_byte(std::string_view text) {
       std::array<char, 8> hex{};
       std::snprintf(hex.data(), hex.size(), "0x%02x", static_cast<unsigned>(c.code_point));
       return {i, std::string("control character ") + hex.data()};
+    }
+    // A CR not followed by LF: old Mac line endings, which yaml-cpp reads as one long line (a
+    // CR-only file looked empty).
+    if (c.code_point == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n')) {
+      return {i, "a carriage return without a line feed (CR line endings; use LF or CRLF)"};
     }
     i += c.length;
   }
@@ -357,6 +368,11 @@ tl::expected<YAML::Node, InputError> parse_document(std::string_view text, const
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own text for this is "bad file".
+    return error(InputErrorKind::too_deep, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+                 "lists or mappings nested " + std::to_string(e.depth()) +
+                     " levels deep; a scenario nests a few levels");
   } catch (const YAML::Exception& e) {
     // e.msg is yaml-cpp's text without its own "yaml-cpp: error at line ..." prefix.
     return error(InputErrorKind::yaml_syntax, e.mark.line >= 0 ? e.mark.line + 1 : 0,
@@ -385,12 +401,24 @@ tl::expected<std::string, InputError> read_file(const std::string& path) {
   auto error = [&](InputErrorKind kind, std::string message) {
     return tl::unexpected(InputError{kind, path, 0, "", std::move(message)});
   };
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return error(InputErrorKind::unreadable, "is a directory, not a scenario file");
+  // Opened without blocking and checked to be a regular file before any read: a FIFO with no
+  // writer, a terminal or a device would block or never end.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return error(InputErrorKind::unreadable, std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const bool dir = S_ISDIR(st.st_mode);
+    ::close(fd);
+    return error(InputErrorKind::unreadable, dir ? "is a directory, not a scenario file"
+                                                 : "is not a regular file (a FIFO, socket or device); a "
+                                                   "scenario is a file");
   }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return error(InputErrorKind::unreadable, std::string("cannot open: ") + std::strerror(errno));
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  std::FILE* f = ::fdopen(fd, "rb");
+  if (f == nullptr) {
+    ::close(fd);
+    return error(InputErrorKind::unreadable, std::string("cannot open: ") + std::strerror(errno));
+  }
   std::string text;
   std::array<char, 65536> buffer{};
   bool too_large = false;

@@ -32,8 +32,9 @@ enum class InputErrorKind : std::uint8_t {
   not_allowed,        // a known name or key this place refuses (a mode for this command, ...)
   conflicting_keys,   // two keys of which at most one may be given
   inconsistent,       // values that contradict each other (a TOD limit before the start, ...)
+  too_deep,           // lists or mappings nested deeper than the YAML reader goes
 };
-inline constexpr std::size_t kInputErrorKindCount = 17;
+inline constexpr std::size_t kInputErrorKindCount = 18;
 
 [[nodiscard]] constexpr std::string_view name(InputErrorKind k) noexcept {
   switch (k) {
@@ -54,6 +55,7 @@ inline constexpr std::size_t kInputErrorKindCount = 17;
     case InputErrorKind::not_allowed: return "not_allowed";
     case InputErrorKind::conflicting_keys: return "conflicting_keys";
     case InputErrorKind::inconsistent: return "inconsistent";
+    case InputErrorKind::too_deep: return "too_deep";
   }
   return "?";
 }

@@ -128,6 +128,7 @@ struct RoverStart {
   double x_m = 0.0;
   double y_m = 0.0;
   double heading_rad = 0.0;
+  int line = 0;  // where `rover:` is in the file (0: absent, the default start)
 };
 
 struct SolSpec {
