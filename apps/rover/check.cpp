@@ -8,6 +8,8 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "mer/sim/outputs/text.hpp"
+#include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
 
 namespace mer::rover {
@@ -33,8 +35,13 @@ int run_check(Args args) {
       std::fprintf(stderr, "%s\n", scenario.error().text().c_str());
       return kExitBadInput;
     }
-    std::printf("OK %s: %s, %zu commands, %zu faults\n", std::string(arg).c_str(),
-                scenario->name.c_str(), scenario->sequence.size(), scenario->faults.size());
+    // What `rover drive` refuses after loading (the start-up), found by the same code.
+    if (const auto started = sim::check_start(*scenario, {}); !started) {
+      std::fprintf(stderr, "%s\n", sim::terminal_safe(started.error().text()).c_str());
+      return started.error().bad_input() ? kExitBadInput : kExitInternalError;
+    }
+    std::printf("OK %s: %s, %zu commands, %zu faults\n", sim::terminal_safe(arg).c_str(),
+                sim::terminal_safe(scenario->name).c_str(), scenario->sequence.size(), scenario->faults.size());
   }
   return kExitOk;
 }
@@ -56,8 +63,11 @@ const Subcommand kCheckCommand{
     "duplicate and unknown keys, wrong types, missing required keys, NaN/.inf, out-of-range\n"
     "values, parameter overrides against each parameter's range for the profile, unknown\n"
     "commands, driving modes (and modes a command does not take), fault kinds, motors, cameras\n"
-    "and message routes, times of day, and the `expect:` block. Limits that are parameters\n"
-    "(e.g. an arc radius under min_turn_radius_m) are the kernel's at run time, not errors here.\n"
+    "and message routes, times of day, the `expect:` block, and every number against its\n"
+    "documented range (sim/README.md \"Bounds of a scenario\"). Then the start-up `rover drive`\n"
+    "would do: the terrain, the rover placed and settled at its start, the flight software (a\n"
+    "second or so). Limits that are parameters (e.g. an arc radius under min_turn_radius_m) are\n"
+    "the kernel's at run time, not errors here.\n"
     "\n"
     "options:\n"
     "  -h, --help   this text\n"

@@ -115,16 +115,23 @@ int run_drive(Args args) {
     std::fprintf(stderr, "%s\n", scenario.error().text().c_str());
     return kExitBadInput;
   }
+  // --out is checked (created, writable, not in use by another run) and locked before simulating.
+  auto out = sim::OutputDir::open(out_dir);
+  if (!out) return bad("--out: " + sim::terminal_safe(out.error().message));
   if (options.progress) {
-    std::fprintf(stderr, "rover: %s (%s), seed %llu\n", scenario->name.c_str(), scenario->file.c_str(),
-                 static_cast<unsigned long long>(options.seed.value_or(scenario->seed)));
+    const std::string name = sim::terminal_safe(scenario->name);
+    const std::string file = sim::terminal_safe(scenario->file);
+    const unsigned long long seed = options.seed.value_or(scenario->seed);
+    options.started = [name, file, seed] {
+      std::fprintf(stderr, "rover: %s (%s), seed %llu\n", name.c_str(), file.c_str(), seed);
+    };
   }
   auto run = sim::run_scenario(*scenario, options);
   if (!run) {
     std::fprintf(stderr, "rover drive: %s\n", run.error().text().c_str());
     return run.error().bad_input() ? kExitBadInput : kExitInternalError;
   }
-  if (auto written = sim::write_outputs(run->record, run->terrain, out_dir); !written) {
+  if (auto written = sim::write_outputs(run->record, run->terrain, *out); !written) {
     std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
     return kExitInternalError;
   }

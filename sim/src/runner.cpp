@@ -291,7 +291,12 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   if (!hw_config) return tl::unexpected(hw_config.error());
   auto hw_or = SimHardware::create(world, scenario.rover.x_m, scenario.rover.y_m, scenario.rover.heading_rad,
                                    *hw_config, seed ^ 0x9E3779B97F4A7C15ULL);
-  if (!hw_or) return tl::unexpected(RunError{RunErrorKind::simulator, "", 0, "simulator: " + hw_or.error()});
+  if (!hw_or) {
+    // What the hardware refuses is the scenario's start (its place on the field, its ground):
+    // bad input, reported at `rover:`.
+    return tl::unexpected(RunError{RunErrorKind::start_refused, scenario.file, scenario.rover.line,
+                                   "rover: the simulated rover cannot start there: " + hw_or.error()});
+  }
   SimHardware& hw = **hw_or;
   // The oracle's inputs: the world (its index, shared with the image renderer to come), the rover
   // model and the ground's keep-outs from the scenario. Never the flight software's state.
@@ -322,6 +327,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   Sol sol{hw, fsw, truth, injector, sink, recorder, realtime,
           static_cast<std::uint64_t>(std::llround(platform::kCycle_s / hw_config->physics.dt_s))};
   WallTimes wall;
+  if (options.started) options.started();
   const double t = run_loop(sol, options, hard_stop_s(scenario, options), wall, wall0);
   recorder.finish(t);
 
@@ -343,6 +349,17 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
     }
   }
   return result;
+}
+
+tl::expected<void, RunError> check_start(const Scenario& scenario, const RunOptions& options) {
+  RunOptions once = options;
+  once.max_sol_s = 0.0;  // the loop ends after its first cycle
+  once.progress = false;
+  once.telemetry = false;
+  once.started = nullptr;
+  auto run = run_scenario(scenario, once);
+  if (!run) return tl::unexpected(run.error());
+  return {};
 }
 
 }  // namespace mer::sim

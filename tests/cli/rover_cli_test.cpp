@@ -1,10 +1,15 @@
 // rover_cli_test.cpp — runs the built `rover` binary (MER_ROVER_EXE) and checks the command-line
 // contract of SPEC.md: exit codes (0 ok, 2 bad input), what goes to stdout and what to stderr.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -221,6 +226,114 @@ TEST(RoverCli, DriveRejectsBadOptionsNamingThem) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
     EXPECT_EQ(r.out, "") << args;
+  }
+}
+
+// --- issue 13: --out checked before simulating, one line per refusal, escaped names ---
+
+// A scratch directory for one test, with a scenario file written into it.
+struct Scratch {
+  explicit Scratch(const std::string& test) {
+    dir = std::filesystem::path(::testing::TempDir()) / ("mer_cli_" + std::to_string(::getpid()) + "_" + test);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    std::string quoted(1, '\'');  // (not "'" + ...: g++ 12 warns falsely, -Wrestrict)
+    quoted += (dir / name).string();
+    quoted += '\'';
+    return quoted;
+  }
+  std::filesystem::path dir;
+};
+
+// Found before the run (the default scenario would simulate for minutes): exit 2, one line
+// naming --out, nothing on stdout.
+TEST(RoverCli, DriveUnusableOutIsBadInputBeforeSimulating) {
+  const Scratch s("unusable_out");
+  static_cast<void>(s.write("file", "x"));
+  for (const std::string& out : {(s.dir / "file" / "sub").string(), (s.dir / "file").string(),
+                                std::string("/proc/mer-cli-out")}) {
+    const RoverResult r = rover("drive --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1U) << r.err;
+    EXPECT_EQ(r.err.rfind("rover drive: --out: ", 0), 0U) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+// Another run holds the directory (its lock): refused before simulating, exit 2.
+TEST(RoverCli, DriveOnADirectoryInUseIsBadInput) {
+  const Scratch s("busy_out");
+  const std::string lock = (s.dir / ".rover.lock").string();
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const RoverResult r = rover("drive --out '" + s.dir.string() + "'");
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(lines(r.err).size(), 1U) << r.err;
+  EXPECT_TRUE(contains(r.err, "in use")) << r.err;
+}
+
+// A refusal the runner finds (a fault it cannot inject) is the only stderr line: no progress
+// line before it; `rover check` finds it too (it used to say OK), and a refused drive leaves no
+// output directory behind.
+TEST(RoverCli, RunnerRefusalsAreOneLineAndCheckFindsThem) {
+  const Scratch s("runner_refusal");
+  const std::string file = s.write("f.yaml",
+                                   "name: refused\nterrain: {size_m: [10, 6]}\nsequence: [{cmd: CAL_STEERING}]\n"
+                                   "faults:\n  - {at_s: 1, kind: pot_bad, target: steer_rf}\n");
+  const std::string out = (s.dir / "out").string();
+  const RoverResult drive = rover("drive " + file + " --out '" + out + "'");
+  EXPECT_EQ(drive.exit_code, 2) << drive.err;
+  ASSERT_EQ(lines(drive.err).size(), 1U) << drive.err;
+  EXPECT_TRUE(contains(drive.err, "f.yaml:5:")) << drive.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const RoverResult check = rover("check " + file);
+  EXPECT_EQ(check.exit_code, 2) << check.out;
+  EXPECT_EQ(lines(check.err).size(), 1U) << check.err;
+  EXPECT_TRUE(contains(check.err, "f.yaml:5:")) << check.err;
+}
+
+// A name with an escape sequence and a newline (legal in a double-quoted YAML string) reaches the
+// terminal as one line without control characters.
+TEST(RoverCli, TheScenarioNameReachesTheTerminalEscaped) {
+  const Scratch s("escaped_name");
+  const std::string file = s.write(
+      "n.yaml", "name: \"a\\e[31mred\\nline\"\nterrain: {size_m: [10, 6]}\nsequence: [{cmd: CAL_STEERING}]\n");
+  const RoverResult check = rover("check " + file);
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_EQ(lines(check.out).size(), 1U) << check.out;
+  EXPECT_EQ(check.out.find('\x1b'), std::string::npos) << check.out;
+}
+
+// Starts the physics engineer may simulate or refuse (a tall rock, a hill spike under the rover):
+// never an internal error, and `rover check` agrees with what `rover drive` would do at start-up.
+TEST(RoverCli, HardStartsAreSimulatedOrRefusedNeverAnInternalError) {
+  const Scratch s("hard_starts");
+  const std::vector<std::string> files = {
+      s.write("rock.yaml", "name: rock\nterrain:\n  size_m: [10, 6]\n"
+                           "  rock_list: [{x: 0, y: 0, diameter_m: 1.5, height_m: 1.2, shape: block}]\n"
+                           "rover: {x: 0, y: 0}\nsequence: [{cmd: CAL_STEERING}]\n"),
+      s.write("spike.yaml", "name: spike\nterrain:\n  size_m: [10, 6]\n"
+                            "  hills: [{x: 0, y: 0, radius_m: 0.3, height_m: 100}]\n"
+                            "rover: {x: 0, y: 0}\nsequence: [{cmd: CAL_STEERING}]\n"),
+  };
+  for (const std::string& file : files) {
+    const RoverResult check = rover("check " + file);
+    EXPECT_TRUE(check.exit_code == 0 || check.exit_code == 2) << file << ": " << check.exit_code << " " << check.err;
+    if (check.exit_code == 2) {
+      EXPECT_EQ(lines(check.err).size(), 1U) << check.err;
+      EXPECT_TRUE(contains(check.err, ".yaml:5:")) << check.err;  // at rover:
+    }
   }
 }
 

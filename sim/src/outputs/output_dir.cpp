@@ -196,6 +196,11 @@ tl::expected<OutputDir, OutputDirError> OutputDir::open(const fs::path& dir) {
   if (ec) return unusable("cannot resolve " + quoted(dir) + ": " + ec.message());
   target = target.lexically_normal();
   if (!target.has_filename()) target = target.parent_path();
+  fs::path created;  // the topmost directory that does not exist yet
+  for (fs::path p = target; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
+    created = p;
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(target, ec);
   if (ec) return unusable("cannot create output directory " + quoted(target) + ": " + ec.message());
   if (!fs::is_directory(target, ec)) {
@@ -227,23 +232,40 @@ tl::expected<OutputDir, OutputDirError> OutputDir::open(const fs::path& dir) {
     ::close(fd);
     return unusable("cannot remove " + quoted(*probe) + ": " + os_reason(err));
   }
-  return OutputDir(std::move(target), fd);
+  return OutputDir(std::move(target), fd, std::move(created));
 }
 
 OutputDir::OutputDir(OutputDir&& other) noexcept
-    : dir_(std::move(other.dir_)), lock_fd_(std::exchange(other.lock_fd_, -1)) {}
+    : dir_(std::move(other.dir_)),
+      lock_fd_(std::exchange(other.lock_fd_, -1)),
+      created_(std::move(other.created_)),
+      committed_(other.committed_) {}
 
 OutputDir& OutputDir::operator=(OutputDir&& other) noexcept {
   if (this != &other) {
-    if (lock_fd_ >= 0) ::close(lock_fd_);
+    release();
     dir_ = std::move(other.dir_);
     lock_fd_ = std::exchange(other.lock_fd_, -1);
+    created_ = std::move(other.created_);
+    committed_ = other.committed_;
   }
   return *this;
 }
 
-OutputDir::~OutputDir() {
-  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+OutputDir::~OutputDir() { release(); }
+
+void OutputDir::release() noexcept {
+  if (lock_fd_ < 0) return;
+  if (!committed_ && !created_.empty()) {
+    // Nothing was published in directories this open made: take them away again (rmdir only
+    // removes empty ones, so anything put there meanwhile stays).
+    ::unlink((dir_ / kLockName).c_str());
+    for (fs::path p = dir_;; p = p.parent_path()) {
+      if (::rmdir(p.c_str()) != 0 || p == created_ || p == p.parent_path()) break;
+    }
+  }
+  ::close(lock_fd_);  // releases the flock
+  lock_fd_ = -1;
 }
 
 tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> files,
@@ -332,6 +354,7 @@ tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> fi
   // 6. The commit point.
   if (auto ok = flip(dir_, fresh.name()); !ok) return ok;
   fresh.keep();
+  committed_ = true;
   notify(observer, "flipped");
   // 7. Clean up: older generations, and our links to names the new set no longer has.
   remove_leftovers(fresh.name());

@@ -300,7 +300,7 @@ TEST_F(OutputsWriteTest, RefusesReservedAndPathNames) {
     const auto ok = write_files(out, std::vector<OutputFile>{{name, "x"}});
     EXPECT_FALSE(ok.has_value()) << name;
   }
-  EXPECT_TRUE(entries(out).empty());
+  EXPECT_FALSE(fs::exists(out));  // created by the open, removed again
 }
 
 // A second OutputDir on the same directory (another run) is refused while the first is open.
@@ -315,6 +315,19 @@ TEST_F(OutputsWriteTest, ASecondRunOnTheSameDirectoryIsRefusedAsBusy) {
   ASSERT_TRUE(first->commit(tagged_set("A")).has_value());
   { const OutputDir released = std::move(*first); }
   EXPECT_TRUE(OutputDir::open(out).has_value());
+}
+
+// A run refused after --out was opened (bad input found by the runner) leaves nothing: the
+// directories open created go again; an existing directory keeps only its lock file.
+TEST_F(OutputsWriteTest, AnOpenWithoutACommitLeavesNothingItCreated) {
+  { const auto dropped = OutputDir::open(base / "new" / "deeper");
+    ASSERT_TRUE(dropped.has_value()) << dropped.error().message;
+    EXPECT_TRUE(fs::is_directory(base / "new" / "deeper")); }
+  EXPECT_EQ(entries(base), std::set<std::string>{});
+  fs::create_directories(base / "old");
+  { const auto dropped = OutputDir::open(base / "old"); }
+  EXPECT_EQ(entries(base), (std::set<std::string>{"old"}));
+  EXPECT_TRUE(entries(base / "old").empty());
 }
 
 // The crash test: a child process commits set B over set A and is SIGKILLed after step k of the

@@ -22,6 +22,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct RunOptions {
   bool progress = false;                           // progress lines on stderr
   double max_sol_s = 30'000.0;                     // hard stop (simulated seconds)
   bool telemetry = true;                           // keep 8 Hz telemetry rows in the record
+  // Called once, after every start-up check passed and before the first cycle (so a refusal is
+  // never preceded by a "started" line); may be empty.
+  std::function<void()> started;
 };
 
 // Why a run could not start, as a value: what kind of problem, where (the scenario file and line
@@ -51,7 +55,8 @@ enum class RunErrorKind : std::uint8_t {
   bad_terrain,      // the terrain cannot be generated from the spec
   bad_time_step,    // sim.dt_s does not divide the 8 Hz cycle
   bad_flight_software_config,  // the parameters do not make a valid flight software
-  simulator,        // the simulated hardware failed to start (an internal error)
+  start_refused,    // the simulated rover cannot be placed and settled at the scenario's start
+  simulator,        // an internal failure of the simulator (exit 1); none is known today
 };
 
 struct RunError {
@@ -77,6 +82,12 @@ struct RunResult {
 
 [[nodiscard]] tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario,
                                                             const RunOptions& options);
+
+// Everything run_scenario refuses before its sol runs — parameters, faults, the terrain, the
+// rover placed and settled at its start, the flight software — by the same code: a start-up and
+// one 8 Hz cycle, no outputs. What `rover check` runs after loading, so it finds everything
+// `rover drive` would refuse. Costs the terrain generation and the 1 s settle.
+[[nodiscard]] tl::expected<void, RunError> check_start(const Scenario& scenario, const RunOptions& options);
 
 
 }  // namespace mer::sim

@@ -64,7 +64,9 @@ using CommitObserver = std::function<void(std::string_view step)>;
 class OutputDir {
  public:
   // Creates DIR (with parents) if missing, proves it writable by creating its lock file, and
-  // locks it. Nothing else in DIR is touched.
+  // locks it. Nothing else in DIR is touched. Destroyed without a successful commit, it removes
+  // what open created (the directories, when still empty but for the lock file), so a run refused
+  // after open leaves nothing behind.
   [[nodiscard]] static tl::expected<OutputDir, OutputDirError> open(const std::filesystem::path& dir);
 
   OutputDir(OutputDir&& other) noexcept;
@@ -82,9 +84,13 @@ class OutputDir {
   [[nodiscard]] const std::filesystem::path& path() const { return dir_; }
 
  private:
-  OutputDir(std::filesystem::path dir, int lock_fd) : dir_(std::move(dir)), lock_fd_(lock_fd) {}
+  OutputDir(std::filesystem::path dir, int lock_fd, std::filesystem::path created)
+      : dir_(std::move(dir)), lock_fd_(lock_fd), created_(std::move(created)) {}
+  void release() noexcept;
   std::filesystem::path dir_;
   int lock_fd_ = -1;
+  std::filesystem::path created_;  // the topmost directory open created; empty: none
+  bool committed_ = false;
 };
 
 // OutputDir::open(dir) then commit(files), with open's refusal as the message.
