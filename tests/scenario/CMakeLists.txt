@@ -62,3 +62,4 @@ mer_scenario_check_test(stops_at_first_bad 2 "unknown_key.yaml:7"
 mer_scenario_check_test(no_arguments 2 "no scenario file given")
 mer_scenario_check_test(unknown_option 2 "unknown option '--strict'" --strict)
 mer_scenario_check_test(help 0 "usage: rover check SCENARIO..." --help)
+add_subdirectory(fuzz)
