@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -335,6 +336,30 @@ TEST(RoverCli, HardStartsAreSimulatedOrRefusedNeverAnInternalError) {
       EXPECT_TRUE(contains(check.err, ".yaml:5:")) << check.err;  // at rover:
     }
   }
+}
+
+// The largest imu_bias the bounds allow (1000 deg/s; 1e300 made the pose estimate NaN and
+// report.json carried null where SPEC.md promises numbers): every null left is a `fault` or a
+// `veto` (SPEC.md: TYPE|null).
+TEST(RoverCli, TheLargestImuBiasKeepsReportNumbersFinite) {
+  const Scratch s("imu_bias_bound");
+  const std::string file = s.write("bias.yaml",
+                                   "name: bias\nterrain: {size_m: [12, 8]}\nrover: {x: 0, y: 0}\n"
+                                   "sequence: [{cmd: ARC, length_m: 1}, {cmd: TURN_IN_PLACE, by_deg: 20}]\n"
+                                   "faults: [{at_s: 0, kind: imu_bias, magnitude: 1000}]\n");
+  const std::string out = (s.dir / "out").string();
+  const auto [code, text] = capture("drive " + file + " --quiet --out '" + out + "'", "2>&1");
+  ASSERT_EQ(code, 0) << text;
+  std::ifstream in(s.dir / "out" / "report.json");
+  const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto count = [&](const std::string& part) {
+    std::size_t n = 0;
+    for (std::size_t at = report.find(part); at != std::string::npos; at = report.find(part, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_GT(count("\"final_pose_estimated\""), 0U);
+  EXPECT_EQ(count(": null"), count("\"fault\": null") + count("\"veto\": null")) << report;
+  EXPECT_EQ(count("nan"), 0U);
 }
 
 }  // namespace
