@@ -299,43 +299,12 @@ struct Loader {
       t.origin_x_m = out.rover.x_m - 5.0;
       t.origin_y_m = out.rover.y_m - 0.5 * t.size_y_m;
     }
-    // The simulated rover needs its wheelbase on the field: the start must lie
-    // kStartEdgeMargin_m inside every edge (so the field is at least twice that wide).
-    const double margin = bounds::kStartEdgeMargin_m;
-    const bool inside = out.rover.x_m >= t.origin_x_m + margin && out.rover.x_m <= t.origin_x_m + t.size_x_m - margin &&
-                        out.rover.y_m >= t.origin_y_m + margin && out.rover.y_m <= t.origin_y_m + t.size_y_m - margin;
-    if (!inside) {
-      yaml::fail_at(Kind::inconsistent, rover_line, "rover",
-                    "start (" + format_number(out.rover.x_m) + ", " + format_number(out.rover.y_m) +
-                        ") is not " + format_number(margin) + " m inside the terrain [" +
-                        format_number(t.origin_x_m) + ", " + format_number(t.origin_x_m + t.size_x_m) + "] x [" +
-                        format_number(t.origin_y_m) + ", " + format_number(t.origin_y_m + t.size_y_m) + "]");
-    }
+    check_start_inside(t, rover_line);
     if (const auto v = m.get("slope_deg")) t.slope_deg = v->in_range(0.0, 60.0);
     if (const auto v = m.get("slope_direction_deg")) {
       t.slope_direction_deg = v->in_range(-bounds::kMaxHeading_deg, bounds::kMaxHeading_deg);
     }
-    if (const auto v = m.get("rocks")) {
-      const Mapping r = v->mapping();
-      r.allow({"model", "k"});
-      if (const auto model = r.get("model")) {
-        if (model->string() != "golombek-rapp") {
-          model->fail(Kind::unknown_name,
-                      "unknown rock model " + excerpt(model->string()) + " (models: golombek-rapp)");
-        }
-      }
-      const Value k = r.require("k");
-      t.rocks = GolombekRapp::from_k(k.in_range(0.0, 0.5));
-      // The generator's bound (kMaxGeneratedRocks), checked here at the user's key: the mean count.
-      const double mean = t.size_x_m * t.size_y_m * t.rocks.expected_count_at_least(t.rocks.d_min_m);
-      const double allowed = 0.5 * static_cast<double>(kMaxGeneratedRocks);
-      if (!(mean <= allowed)) {
-        k.fail(Kind::out_of_range, "k = " + format_number(t.rocks.k) + " on a " + format_number(t.size_x_m) + " x " +
-                                       format_number(t.size_y_m) + " m field means about " +
-                                       format_number(std::round(mean)) + " generated rocks; at most " +
-                                       format_number(allowed) + " are allowed (use a smaller field or k)");
-      }
-    }
+    if (const auto v = m.get("rocks")) load_rock_model(v->mapping(), t);
     if (const auto v = m.get("rock_list")) {
       for (const Value& item : list_at_most(*v, bounds::kMaxRockList, "rocks")) {
         t.rock_list.push_back(load_rock(item.mapping()));
@@ -355,6 +324,42 @@ struct Loader {
         const Disc d = disc(s, {"slip"});
         t.soils.push_back(SoilPatch{d.x_m, d.y_m, d.radius_m, s.require("slip").in_range(0.0, 1.0)});
       }
+    }
+  }
+
+  void check_start_inside(const TerrainSpec& t, int rover_line) const {
+    // The simulated rover needs its wheelbase on the field: the start must lie
+    // kStartEdgeMargin_m inside every edge (so the field is at least twice that wide).
+    const double margin = bounds::kStartEdgeMargin_m;
+    const bool inside = out.rover.x_m >= t.origin_x_m + margin && out.rover.x_m <= t.origin_x_m + t.size_x_m - margin &&
+                        out.rover.y_m >= t.origin_y_m + margin && out.rover.y_m <= t.origin_y_m + t.size_y_m - margin;
+    if (!inside) {
+      yaml::fail_at(Kind::inconsistent, rover_line, "rover",
+                    "start (" + format_number(out.rover.x_m) + ", " + format_number(out.rover.y_m) +
+                        ") is not " + format_number(margin) + " m inside the terrain [" +
+                        format_number(t.origin_x_m) + ", " + format_number(t.origin_x_m + t.size_x_m) + "] x [" +
+                        format_number(t.origin_y_m) + ", " + format_number(t.origin_y_m + t.size_y_m) + "]");
+    }
+  }
+
+  static void load_rock_model(const Mapping& r, TerrainSpec& t) {
+    r.allow({"model", "k"});
+    if (const auto model = r.get("model")) {
+      if (model->string() != "golombek-rapp") {
+        model->fail(Kind::unknown_name,
+                    "unknown rock model " + excerpt(model->string()) + " (models: golombek-rapp)");
+      }
+    }
+    const Value k = r.require("k");
+    t.rocks = GolombekRapp::from_k(k.in_range(0.0, 0.5));
+    // The generator's bound (kMaxGeneratedRocks), checked here at the user's key: the mean count.
+    const double mean = t.size_x_m * t.size_y_m * t.rocks.expected_count_at_least(t.rocks.d_min_m);
+    const double allowed = 0.5 * static_cast<double>(kMaxGeneratedRocks);
+    if (!(mean <= allowed)) {
+      k.fail(Kind::out_of_range, "k = " + format_number(t.rocks.k) + " on a " + format_number(t.size_x_m) + " x " +
+                                     format_number(t.size_y_m) + " m field means about " +
+                                     format_number(std::round(mean)) + " generated rocks; at most " +
+                                     format_number(allowed) + " are allowed (use a smaller field or k)");
     }
   }
 

@@ -4,13 +4,13 @@
 
 #include <dirent.h>
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <optional>
 #include <set>
@@ -268,22 +268,24 @@ void OutputDir::release() noexcept {
   lock_fd_ = -1;
 }
 
-tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> files,
-                                                  const CommitObserver& observer) {
-  const SignalsHeld held;
-  // 1. Names, and what is at each target now; refuse before any change.
+namespace {
+
+// What is at each target now; refuses, before any change, names that are not plain file names
+// and targets that are neither absent, a plain file nor this layout's link.
+tl::expected<std::vector<Target>, std::string> classify_targets(const fs::path& dir,
+                                                                std::span<const OutputFile> files) {
   std::vector<Target> targets(files.size(), Target::absent);
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string& name = files[i].name;
     if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
         name.starts_with(kReserved)) {
-      return tl::make_unexpected("cannot publish a file named '" + name + "' in " + quoted(dir_));
+      return tl::make_unexpected("cannot publish a file named '" + name + "' in " + quoted(dir));
     }
-    const fs::path dest = dir_ / name;
+    const fs::path dest = dir / name;
     struct stat st {};
     if (::lstat(dest.c_str(), &st) != 0) {
       if (errno == ENOENT) continue;
-      return fail("cannot inspect", dest, errno);
+      return tl::make_unexpected(fail("cannot inspect", dest, errno).error());
     }
     if (S_ISLNK(st.st_mode) && read_link(dest) == link_text(name)) {
       targets[i] = Target::linked;
@@ -293,53 +295,83 @@ tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> fi
       return tl::make_unexpected("cannot replace " + quoted(dest) + ": it exists and is not a regular file");
     }
   }
-  // 2. Leftovers of a commit that was killed: every generation but the one in force.
+  return targets;
+}
+
+// Removes what killed commits left: every generation but `keep`, and temporary links.
+void remove_leftovers(const fs::path& dir, const std::optional<std::string>& keep) {
+  for (const std::string& n : list_dir(dir)) {
+    const bool stale_set = n.starts_with(kSetPrefix) && n != keep;
+    if (stale_set || n.starts_with(kCurrentTmpPrefix)) {
+      std::error_code ignored;
+      fs::remove_all(dir / n, ignored);
+    }
+  }
+}
+
+// Plain files (an older layout, or put there by hand) become a generation first, so that they
+// can then be replaced by links without anything visible changing.
+tl::expected<void, std::string> convert_plain_files(const fs::path& dir, const std::optional<std::string>& in_force,
+                                                    std::span<const OutputFile> files, std::vector<Target>& targets,
+                                                    const CommitObserver& observer) {
+  auto made = make_generation(dir);
+  if (!made) return tl::make_unexpected(made.error());
+  Generation converted(*made);
+  if (in_force && in_force->starts_with(kSetPrefix)) {
+    for (const std::string& n : list_dir(dir / *in_force)) {
+      const fs::path src = dir / *in_force / n;
+      if (::link(src.c_str(), (converted.path() / n).c_str()) != 0) return fail("cannot link", src, errno);
+    }
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (targets[i] != Target::plain) continue;
+    const fs::path src = dir / files[i].name;
+    const fs::path dst = converted.path() / files[i].name;
+    ::unlink(dst.c_str());  // a plain file wins over a stale one in the generation
+    if (::link(src.c_str(), dst.c_str()) != 0) return fail("cannot link", src, errno);
+  }
+  if (auto ok = sync_dir(converted.path()); !ok) return ok;
+  if (auto ok = flip(dir, converted.name()); !ok) return ok;
+  converted.keep();
+  notify(observer, "converted_generation");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (targets[i] != Target::plain) continue;
+    if (auto ok = install_link(dir, files[i].name); !ok) return ok;
+    targets[i] = Target::linked;
+    notify(observer, "converted_file");
+  }
+  return sync_dir(dir);
+}
+
+// Our links to names the new set no longer has.
+void remove_unpublished_links(const fs::path& dir, std::span<const OutputFile> files) {
+  std::set<std::string> published;
+  for (const OutputFile& f : files) published.insert(f.name);
+  for (const std::string& n : list_dir(dir)) {
+    if (!n.starts_with(kReserved) && !published.contains(n) && read_link(dir / n) == link_text(n)) {
+      ::unlink((dir / n).c_str());
+    }
+  }
+}
+
+}  // namespace
+
+tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> files,
+                                                  const CommitObserver& observer) {
+  const SignalsHeld held;
+  // 1. What is there; refuse before any change. 2. Leftovers of killed commits.
+  auto targets = classify_targets(dir_, files);
+  if (!targets) return tl::make_unexpected(targets.error());
   const std::optional<std::string> in_force = read_link(dir_ / kCurrentName);
-  const auto remove_leftovers = [&](const std::optional<std::string>& keep) {
-    for (const std::string& n : list_dir(dir_)) {
-      const bool stale_set = n.starts_with(kSetPrefix) && n != keep;
-      if (stale_set || n.starts_with(kCurrentTmpPrefix)) {
-        std::error_code ignored;
-        fs::remove_all(dir_ / n, ignored);
-      }
-    }
-  };
-  remove_leftovers(in_force);
-  // 3. Plain files (an older layout, or put there by hand) become a generation first, so the
-  // next steps can replace them by links without anything visible changing.
-  if (std::any_of(targets.begin(), targets.end(), [](Target t) { return t == Target::plain; })) {
-    auto path = make_generation(dir_);
-    if (!path) return tl::make_unexpected(path.error());
-    Generation converted(*path);
-    if (in_force && in_force->starts_with(kSetPrefix)) {
-      for (const std::string& n : list_dir(dir_ / *in_force)) {
-        const fs::path src = dir_ / *in_force / n;
-        if (::link(src.c_str(), (converted.path() / n).c_str()) != 0) return fail("cannot link", src, errno);
-      }
-    }
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      if (targets[i] != Target::plain) continue;
-      const fs::path src = dir_ / files[i].name;
-      const fs::path dst = converted.path() / files[i].name;
-      ::unlink(dst.c_str());  // a plain file wins over a stale one in the generation
-      if (::link(src.c_str(), dst.c_str()) != 0) return fail("cannot link", src, errno);
-    }
-    if (auto ok = sync_dir(converted.path()); !ok) return ok;
-    if (auto ok = flip(dir_, converted.name()); !ok) return ok;
-    converted.keep();
-    notify(observer, "converted_generation");
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      if (targets[i] != Target::plain) continue;
-      if (auto ok = install_link(dir_, files[i].name); !ok) return ok;
-      targets[i] = Target::linked;
-      notify(observer, "converted_file");
-    }
-    if (auto ok = sync_dir(dir_); !ok) return ok;
+  remove_leftovers(dir_, in_force);
+  // 3. Plain files into a generation of their own.
+  if (std::any_of(targets->begin(), targets->end(), [](Target t) { return t == Target::plain; })) {
+    if (auto ok = convert_plain_files(dir_, in_force, files, *targets, observer); !ok) return ok;
   }
   // 4. The new generation, written and synced.
-  auto path = make_generation(dir_);
-  if (!path) return tl::make_unexpected(path.error());
-  Generation fresh(*path);
+  auto made = make_generation(dir_);
+  if (!made) return tl::make_unexpected(made.error());
+  Generation fresh(*made);
   for (const OutputFile& f : files) {
     if (auto ok = write_file(fresh.path() / f.name, f.bytes); !ok) return ok;
   }
@@ -347,7 +379,7 @@ tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> fi
   notify(observer, "generation_written");
   // 5. Links for new names (they resolve to nothing until the flip, as before).
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (targets[i] != Target::absent) continue;
+    if ((*targets)[i] != Target::absent) continue;
     if (auto ok = install_link(dir_, files[i].name); !ok) return ok;
     notify(observer, "linked");
   }
@@ -356,15 +388,9 @@ tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> fi
   fresh.keep();
   committed_ = true;
   notify(observer, "flipped");
-  // 7. Clean up: older generations, and our links to names the new set no longer has.
-  remove_leftovers(fresh.name());
-  std::set<std::string> published;
-  for (const OutputFile& f : files) published.insert(f.name);
-  for (const std::string& n : list_dir(dir_)) {
-    if (!n.starts_with(kReserved) && !published.contains(n) && read_link(dir_ / n) == link_text(n)) {
-      ::unlink((dir_ / n).c_str());
-    }
-  }
+  // 7. Clean up: older generations, and links to names the new set no longer has.
+  remove_leftovers(dir_, fresh.name());
+  remove_unpublished_links(dir_, files);
   notify(observer, "cleaned");
   return sync_dir(dir_);
 }

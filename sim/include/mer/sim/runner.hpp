@@ -22,7 +22,6 @@
 #include <functional>
 #include <optional>
 #include <string>
-#include <functional>
 #include <utility>
 #include <vector>
 
