@@ -150,26 +150,13 @@ tl::expected<fs::path, std::string> make_generation(const fs::path& dir) {
   return fs::path(buf.data());
 }
 
-// Points DIR/.rover-current at `generation` in one rename(2) — the commit point — and syncs DIR.
-tl::expected<void, std::string> flip(const fs::path& dir, const std::string& generation) {
+// Makes DIR/NAME a symlink to `target` in one rename(2) of a fresh link over it (through a
+// temporary name among the hidden leftovers a next commit removes).
+tl::expected<void, std::string> replace_with_link(const fs::path& dir, const std::string& name,
+                                                  const std::string& target) {
   const fs::path tmp = dir / (std::string(kCurrentTmpPrefix) + std::to_string(::getpid()));
   ::unlink(tmp.c_str());
-  if (::symlink(generation.c_str(), tmp.c_str()) != 0) return fail("cannot create", tmp, errno);
-  const fs::path current = dir / kCurrentName;
-  if (::rename(tmp.c_str(), current.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return fail("cannot replace", current, err);
-  }
-  return sync_dir(dir);
-}
-
-// Replaces DIR/NAME (absent or a plain file) by the symlink ".rover-current/NAME", atomically.
-tl::expected<void, std::string> install_link(const fs::path& dir, const std::string& name) {
-  const fs::path tmp = dir / (std::string(kCurrentTmpPrefix) + "link-" + std::to_string(::getpid()));
-  ::unlink(tmp.c_str());
-  const std::string text = link_text(name);
-  if (::symlink(text.c_str(), tmp.c_str()) != 0) return fail("cannot create", tmp, errno);
+  if (::symlink(target.c_str(), tmp.c_str()) != 0) return fail("cannot create", tmp, errno);
   const fs::path dest = dir / name;
   if (::rename(tmp.c_str(), dest.c_str()) != 0) {
     const int err = errno;
@@ -177,6 +164,17 @@ tl::expected<void, std::string> install_link(const fs::path& dir, const std::str
     return fail("cannot replace", dest, err);
   }
   return {};
+}
+
+// Points DIR/.rover-current at `generation` — the commit point — and syncs DIR.
+tl::expected<void, std::string> flip(const fs::path& dir, const std::string& generation) {
+  if (auto ok = replace_with_link(dir, std::string(kCurrentName), generation); !ok) return ok;
+  return sync_dir(dir);
+}
+
+// Replaces DIR/NAME (absent or a plain file) by the symlink ".rover-current/NAME", atomically.
+tl::expected<void, std::string> install_link(const fs::path& dir, const std::string& name) {
+  return replace_with_link(dir, name, link_text(name));
 }
 
 enum class Target { absent, linked, plain };
