@@ -7,6 +7,10 @@ mer_add_gtest(scenario_load_test LABELS scenario unit
 target_compile_definitions(scenario_load_test PRIVATE
   MER_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# The documented bounds of every number and list, and the reader's refusals (CR line endings,
+# deep nesting, a FIFO): each at the user's line and key.
+mer_add_gtest(scenario_bounds_test LABELS scenario unit SOURCES scenario_bounds_test.cpp LIBS mer_sim_scenario)
+
 # The generic strict YAML reader alone (an internal header of sim/src).
 mer_add_gtest(strict_yaml_test LABELS scenario unit SOURCES strict_yaml_test.cpp LIBS mer_sim_yaml)
 
@@ -58,3 +62,4 @@ mer_scenario_check_test(stops_at_first_bad 2 "unknown_key.yaml:7"
 mer_scenario_check_test(no_arguments 2 "no scenario file given")
 mer_scenario_check_test(unknown_option 2 "unknown option '--strict'" --strict)
 mer_scenario_check_test(help 0 "usage: rover check SCENARIO..." --help)
+add_subdirectory(fuzz)
