@@ -197,7 +197,7 @@ TEST(TerrainValidation, RejectsOutOfRangeInputWithTheField) {
   spec.resolution_m = std::nan("");
   result = generate_terrain(spec, 0);
   ASSERT_FALSE(result);
-  EXPECT_NE(result.error().message.find("resolution_m"), std::string::npos);
+  EXPECT_NE(result.error().message.find("sim.heightfield_m"), std::string::npos) << result.error().message;
 
   spec = TerrainSpec{};
   spec.rocks = GolombekRapp::from_k(-0.1);
@@ -208,10 +208,11 @@ TEST(TerrainValidation, RejectsOutOfRangeInputWithTheField) {
   spec = TerrainSpec{};
   spec.size_x_m = 1e5;
   spec.size_y_m = 1e5;
-  spec.resolution_m = 0.01;  // far beyond kMaxGridPoints
+  spec.resolution_m = 0.01;  // far beyond kMaxGridPoints: the message names the parameter and the cap
   result = generate_terrain(spec, 0);
   ASSERT_FALSE(result);
-  EXPECT_NE(result.error().message.find("kMaxGridPoints"), std::string::npos);
+  EXPECT_NE(result.error().message.find(std::to_string(kMaxGridPoints) + " grid points"), std::string::npos)
+      << result.error().message;
 }
 
 // ---- Golombek–Rapp model ----------------------------------------------------------------------
