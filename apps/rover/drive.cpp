@@ -30,6 +30,8 @@ namespace {
 
 constexpr int kExitExpectationMissed = 3;
 
+int bad(const std::string& message) { return bad_input("drive", message); }
+
 struct DriveArgs {
   std::optional<std::string> scenario_path;
   std::string out_dir = "rover-out";
@@ -107,7 +109,7 @@ tl::expected<std::vector<sim::OutputFile>, std::string> image_files(const sim::R
 int run_drive(Args args) {
   DriveArgs d;
   d.options.progress = true;
-  if (auto err = parse_args(args, d)) return bad_input("drive", *err);
+  if (auto err = parse_args(args, d)) return bad(*err);
   const std::optional<std::string>& scenario_path = d.scenario_path;
   const std::string& out_dir = d.out_dir;
   sim::RunOptions& options = d.options;
@@ -117,9 +119,16 @@ int run_drive(Args args) {
     std::fprintf(stderr, "%s\n", scenario.error().text().c_str());
     return kExitBadInput;
   }
+  // --out is checked (created, writable, not in use by another run) and locked before simulating.
+  auto out = sim::OutputDir::open(out_dir);
+  if (!out) return bad("--out: " + sim::terminal_safe(out.error().message));
   if (options.progress) {
-    std::fprintf(stderr, "rover: %s (%s), seed %llu\n", scenario->name.c_str(), scenario->file.c_str(),
-                 static_cast<unsigned long long>(options.seed.value_or(scenario->seed)));
+    const std::string name = sim::terminal_safe(scenario->name);
+    const std::string file = sim::terminal_safe(scenario->file);
+    const unsigned long long seed = options.seed.value_or(scenario->seed);
+    options.started = [name, file, seed] {
+      std::fprintf(stderr, "rover: %s (%s), seed %llu\n", name.c_str(), file.c_str(), seed);
+    };
   }
   auto run = sim::run_scenario(*scenario, options);
   if (!run) {
@@ -133,12 +142,12 @@ int run_drive(Args args) {
       std::fprintf(stderr, "rover drive: %s\n", files.error().c_str());
       return kExitInternalError;
     }
-    if (auto written = sim::write_files(std::filesystem::path(out_dir) / "images", *files); !written) {
+    if (auto written = sim::write_files(out->path() / "images", *files); !written) {
       std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
       return kExitInternalError;
     }
   }
-  if (auto written = sim::write_outputs(run->record, run->terrain, out_dir); !written) {
+  if (auto written = sim::write_outputs(run->record, run->terrain, *out); !written) {
     std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
     return kExitInternalError;
   }
