@@ -93,7 +93,7 @@ void MotorController::finish_step(double applied_torque_nm, double q_rad, double
   const bool stalling = !at_goal_ && std::fabs(qdot_rps) < params_.stall_rate_rps &&
                         std::fabs(torque_nm_) >= 0.95 * params_.torque_max_nm;
   stall_timer_s_ = stalling ? stall_timer_s_ + dt_s : 0.0;
-  stalled_ = stall_timer_s_ > params_.stall_time_s;
+  stalled_ = stall_timer_s_ > params_.stall_time_s + 1e-9;  // whole steps: no rounding at the boundary
 }
 
 }  // namespace mer::sim

@@ -7,6 +7,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 
 #include "mer/sim/rock_shape.hpp"
 
@@ -31,7 +33,12 @@ constexpr int kLinkCount = 14;
 constexpr std::array<int, 10> kMotorLink = {8, 9, 10, 11, 12, 13, kUprightLF, kUprightLR, kUprightRF, kUprightRR};
 
 constexpr double kCycle_s = 0.125;
-constexpr double kMaxSlip = 0.95;  // a wheel in soil always keeps 5 % of its rolling
+constexpr double kRockTile_m = 4.0;
+constexpr double kContactProcessing_m = 0.001;  // edge of the square tiles rocks are grouped into
+constexpr double kMaxSlip = 0.95;   // a wheel always keeps 5 % of its rolling
+constexpr double kMaxTractionSlip = 0.5;  // beyond it Bullet's Coulomb limit takes over: the wheel spins
+constexpr double kMinSlip = -0.5;
+constexpr double kSlipMinSpeed_mps = 0.005;  // slower than this along the heading: no travel direction   // a skidding wheel rolls at most 1.5 times its motor's turn
 // Collision filter groups: the rover's parts collide with static things only.
 constexpr int kRoverGroup = btBroadphaseProxy::CharacterFilter;
 constexpr int kStaticGroup = btBroadphaseProxy::StaticFilter;
@@ -53,6 +60,42 @@ void fnv_mix(std::uint64_t& h, double value) {
   }
 }
 
+// The world, with one change: after collision detection, every wheel–ground manifold keeps only
+// its deepest point. A sphere on the height field touches several triangles near the same spot
+// (on flat ground the neighbours' edge points lie within a millimetre of the surface): ~1.8 points
+// a wheel, each three solver rows whose set-up (an articulated-body solve per row) was the largest
+// cost of a step. One sphere on a locally planar surface has one contact; the height field is
+// smooth (rocks are separate bodies), so the deepest point is that contact.
+class RoverWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void set_ground(const btCollisionObject* ground) { ground_ = ground; }
+  void performDiscreteCollisionDetection() override {
+    btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
+    btDispatcher* d = getDispatcher();
+    for (int i = 0; i < d->getNumManifolds(); ++i) {
+      btPersistentManifold* man = d->getManifoldByIndexInternal(i);
+      if (man->getNumContacts() < 2) continue;
+      const btCollisionObject* other = man->getBody0() == ground_ ? man->getBody1()
+                                       : man->getBody1() == ground_ ? man->getBody0()
+                                                                    : nullptr;
+      if (other == nullptr) continue;
+      const auto* wheel = btMultiBodyLinkCollider::upcast(other);
+      if (wheel == nullptr || wheel->m_link < kWheel0) continue;
+      int deepest = 0;
+      for (int k = 1; k < man->getNumContacts(); ++k) {
+        if (man->getContactPoint(k).getDistance() < man->getContactPoint(deepest).getDistance()) deepest = k;
+      }
+      const btManifoldPoint keep = man->getContactPoint(deepest);
+      man->clearManifold();
+      man->addManifoldPoint(keep);
+    }
+  }
+
+ private:
+  const btCollisionObject* ground_ = nullptr;
+};
+
 }  // namespace
 
 RoverPhysics::RoverPhysics(const Terrain& terrain, const PhysicsConfig& config)
@@ -61,6 +104,9 @@ RoverPhysics::RoverPhysics(const Terrain& terrain, const PhysicsConfig& config)
 RoverPhysics::~RoverPhysics() {
   if (world_) {
     if (differential_) world_->removeMultiBodyConstraint(differential_.get());
+    for (std::size_t i = 0; i < stops_.size(); ++i) {
+      if (stop_active_[i]) world_->removeMultiBodyConstraint(stops_[i].get());
+    }
     for (auto& m : motors_) {
       if (m) world_->removeMultiBodyConstraint(m.get());
     }
@@ -95,6 +141,20 @@ tl::expected<std::unique_ptr<RoverPhysics>, std::string> RoverPhysics::create(
     return tl::unexpected("sim.heightfield_m: " + std::to_string(config.heightfield_m) +
                           " is not in [0.01, 0.5] m");
   }
+  if (!(std::isfinite(config.wheel_armature_kgm2) && config.wheel_armature_kgm2 >= 0.0 &&
+        std::isfinite(config.steer_armature_kgm2) && config.steer_armature_kgm2 >= 0.0)) {
+    return tl::unexpected(std::string("armature inertia must be finite and >= 0"));
+  }
+  if (!(std::isfinite(config.shear_slip) && config.shear_slip >= 0.0 && config.shear_slip <= 1.0)) {
+    return tl::unexpected("sim.shear_slip: " + std::to_string(config.shear_slip) + " is not in [0, 1]");
+  }
+  if (!(std::isfinite(config.slip_filter_s) && config.slip_filter_s >= 0.0 && config.slip_filter_s <= 10.0)) {
+    return tl::unexpected("slip_filter_s: " + std::to_string(config.slip_filter_s) + " is not in [0, 10] s");
+  }
+  if (!(std::isfinite(config.rest_window_s) && config.rest_window_s > 0.0 && std::isfinite(config.rest_tolerance_m) &&
+        config.rest_tolerance_m > 0.0 && std::isfinite(config.rest_tolerance_rad) && config.rest_tolerance_rad > 0.0)) {
+    return tl::unexpected(std::string("rest window and tolerances must be finite and > 0"));
+  }
   if (!(std::isfinite(config.settle_s) && config.settle_s >= 0.0 && config.settle_s <= 60.0)) {
     return tl::unexpected("settle_s: " + std::to_string(config.settle_s) + " is not in [0, 60] s");
   }
@@ -120,17 +180,18 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                                      collision_config_.get());
+  auto world = std::make_unique<RoverWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                            collision_config_.get());
+  RoverWorld* rover_world = world.get();
+  world_ = std::move(world);
   world_->setGravity(btVector3(0.0, 0.0, -m.mars_gravity_mps2));
   world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = config_.solver_iterations;
-  // Two friction rows per contact (the multibody solver otherwise adds one, in an arbitrary
-  // direction), and honour the directions/conveyor targets the contact callback sets.
-  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING |
-                       SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;  // no extra cone/torsional rows (cost)
-  gContactAddedCallback = &RoverPhysics::on_contact_added;
+  // Two friction rows per contact (the multibody solver otherwise adds one), along
+  // btPlaneSpace1 of the normal (the multibody solver always chooses them so); no implicit
+  // cone/torsional rows (they made turns in place lose ~35 % of their heading, and cost).
+  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
 
   // --- ground: the terrain resampled onto the chosen grid ---
   const TerrainSpec& spec = terrain_.spec();
@@ -172,39 +233,59 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   ground_->setRestitution(0.0);
   ground_->setActivationState(ISLAND_SLEEPING);  // static: its AABB is computed once
   world_->addCollisionObject(ground_.get(), kStaticGroup, btBroadphaseProxy::AllFilter ^ kStaticGroup);
+  rover_world->set_ground(ground_.get());
 
-  // --- rocks, in terrain order: one static compound of convex hulls ---
-  // One collision object for all rocks: its dynamic AABB tree finds the few children near a
-  // wheel, and the per-step loops over collision objects (AABB updates, island bookkeeping) stay
-  // short. With one object per rock, a 130 x 40 m VL-I field (about 7,000 rocks) spent over half of
-  // each physics step in those loops.
+  // --- rocks: static compounds of convex hulls, one per kRockTile_m square tile ---
+  // A compound finds the children near a wheel through its AABB tree, but its collision
+  // algorithm walks every child on every step (btCompoundCollisionAlgorithm::processCollision
+  // refreshes and prunes one child algorithm slot per child): with all 7,000 rocks of a 130 x 40 m
+  // VL-I field in one compound that walk was 31 % of the physics. One object per rock instead
+  // spent over half of each step in the per-object loops (AABB updates, islands). Tiles of 4 m
+  // keep both short: ~200 objects, ~100 children each; the broadphase pairs a wheel with the one
+  // to four tiles under it. Tiles are built row by row, rocks within a tile in terrain order.
   if (!terrain_.rocks().empty()) {
-    auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(terrain_.rocks().size()));
-    for (const Rock& rock : terrain_.rocks()) {
-      const std::vector<Vertex> vertices = rock_hull_vertices(rock, terrain_);
-      auto hull = std::make_unique<btConvexHullShape>();
-      for (const Vertex& v : vertices) {
-        hull->addPoint(btVector3(v[0] - rock.x_m, v[1] - rock.y_m, v[2]), false);
-      }
-      hull->recalcLocalAabb();
-      hull->setMargin(0.002);
-      btTransform pose;
-      pose.setIdentity();
-      pose.setOrigin(btVector3(rock.x_m, rock.y_m, 0.0));
-      compound->addChildShape(pose, hull.get());
-      rock_shapes_.push_back(std::move(hull));
+    const auto tiles_x = static_cast<std::size_t>(std::ceil(spec.size_x_m / kRockTile_m)) + 1;
+    const auto tiles_y = static_cast<std::size_t>(std::ceil(spec.size_y_m / kRockTile_m)) + 1;
+    const auto tile_of = [&](double v, double origin, std::size_t count) {
+      const double t = std::floor((v - origin) / kRockTile_m);
+      return static_cast<std::size_t>(std::clamp(t, 0.0, static_cast<double>(count - 1)));
+    };
+    std::vector<std::vector<std::size_t>> members(tiles_x * tiles_y);
+    for (std::size_t r = 0; r < terrain_.rocks().size(); ++r) {
+      const Rock& rock = terrain_.rocks()[r];
+      members[tile_of(rock.y_m, spec.origin_y_m, tiles_y) * tiles_x + tile_of(rock.x_m, spec.origin_x_m, tiles_x)]
+          .push_back(r);
     }
-    auto object = std::make_unique<btCollisionObject>();
-    object->setCollisionShape(compound.get());
-    btTransform identity;
-    identity.setIdentity();
-    object->setWorldTransform(identity);
-    object->setFriction(config_.friction);
-    object->setRestitution(0.0);
-    object->setActivationState(ISLAND_SLEEPING);  // static: its AABB is computed once
-    world_->addCollisionObject(object.get(), kStaticGroup, btBroadphaseProxy::AllFilter ^ kStaticGroup);
-    rock_shapes_.push_back(std::move(compound));
-    rocks_.push_back(std::move(object));
+    for (const std::vector<std::size_t>& tile : members) {
+      if (tile.empty()) continue;
+      auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(tile.size()));
+      for (const std::size_t r : tile) {
+        const Rock& rock = terrain_.rocks()[r];
+        const std::vector<Vertex> vertices = rock_hull_vertices(rock, terrain_);
+        auto hull = std::make_unique<btConvexHullShape>();
+        for (const Vertex& v : vertices) {
+          hull->addPoint(btVector3(v[0] - rock.x_m, v[1] - rock.y_m, v[2]), false);
+        }
+        hull->recalcLocalAabb();
+        hull->setMargin(0.002);
+        btTransform pose;
+        pose.setIdentity();
+        pose.setOrigin(btVector3(rock.x_m, rock.y_m, 0.0));
+        compound->addChildShape(pose, hull.get());
+        rock_shapes_.push_back(std::move(hull));
+      }
+      auto object = std::make_unique<btCollisionObject>();
+      object->setCollisionShape(compound.get());
+      btTransform identity;
+      identity.setIdentity();
+      object->setWorldTransform(identity);
+      object->setFriction(config_.friction);
+      object->setRestitution(0.0);
+      object->setActivationState(ISLAND_SLEEPING);  // static: its AABB is computed once
+      world_->addCollisionObject(object.get(), kStaticGroup, btBroadphaseProxy::AllFilter ^ kStaticGroup);
+      rock_shapes_.push_back(std::move(compound));
+      rocks_.push_back(std::move(object));
+    }
   }
 
   // Only active (moving) objects get their AABBs updated each step; the rocks sleep (above).
@@ -272,10 +353,13 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
     } else if (i < kWheel0) {
       mass = m.upright_mass_kg;
       inertia = box_inertia(mass, 0.06, 0.06, 0.25);
+      inertia.setZ(inertia.z() + config_.steer_armature_kgm2);  // the steering motor's rotor, reflected
       axis = btVector3(0, 0, 1);
     } else {
       mass = m.wheel_mass_kg;
-      inertia = btVector3(mass * (3 * r * r + w * w) / 12.0, mass * r * r / 2.0, mass * (3 * r * r + w * w) / 12.0);
+      // About the axle: the wheel plus its drive motor's rotor, reflected through the gear train.
+      inertia = btVector3(mass * (3 * r * r + w * w) / 12.0, mass * r * r / 2.0 + config_.wheel_armature_kgm2,
+                          mass * (3 * r * r + w * w) / 12.0);
     }
     rover_->setupRevolute(i, mass, inertia, parent[ui], identity, axis, pivot_R[ui] - parent_com,
                           com_R[ui] - pivot_R[ui], true);
@@ -289,11 +373,28 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   const btVector3 ex = (h - n * h.dot(n)).normalized();
   const btVector3 ey = n.cross(ex);
   const btMatrix3x3 R_WR(ex.x(), ey.x(), n.x(), ex.y(), ey.y(), n.y(), ex.z(), ey.z(), n.z());
+  // High enough that no wheel starts inside the ground or a rock, nor the body inside a rock
+  // (a rock under a wheel or a spike under the body: the rover is dropped onto it and settles
+  // there, tilted or perched, rather than starting interpenetrated).
   double z_R = -1e300;
   for (std::size_t i = 0; i < 6; ++i) {
     const btVector3 c = R_WR * to_bt(m.wheel_centre_m[i]);
-    const double ground = terrain_.height_at(x_m + c.x(), y_m + c.y());
+    double ground = terrain_.height_at(x_m + c.x(), y_m + c.y());
+    for (const Rock& rock : terrain_.rocks()) {
+      if (std::hypot(rock.x_m - x_m - c.x(), rock.y_m - y_m - c.y()) < 0.5 * rock.diameter_m + r) {
+        ground = std::fmax(ground, rock_frame(rock, terrain_).top_z_m);
+      }
+    }
     z_R = std::fmax(z_R, ground + r - c.z() + 0.003);
+  }
+  const double bottom_R = m.body.centre_m[2] - m.body.half_m[2];
+  for (const Rock& rock : terrain_.rocks()) {
+    const btVector3 d = R_WR.transpose() * btVector3(rock.x_m - x_m, rock.y_m - y_m, 0.0);
+    const double reach = 0.5 * rock.diameter_m;
+    if (std::fabs(d.x() - m.body.centre_m[0]) < m.body.half_m[0] + reach &&
+        std::fabs(d.y() - m.body.centre_m[1]) < m.body.half_m[1] + reach) {
+      z_R = std::fmax(z_R, rock_frame(rock, terrain_).top_z_m - bottom_R + 0.003);
+    }
   }
   const btVector3 p_WR(x_m, y_m, z_R);
   btQuaternion q_WR;
@@ -326,9 +427,11 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
     wheel->setCollisionShape(wheel_shape_.get());
     wheel->setFriction(1.0);  // combined friction = product = config friction
     wheel->setRestitution(0.0);
+    // Only touching points (within 1 mm) become solver rows: a sphere on the height field also
+    // finds the neighbouring triangles' edges a fraction of a millimetre away (see RoverWorld).
+    wheel->setContactProcessingThreshold(kContactProcessing_m);
     wheel->setUserPointer(this);
     wheel->setUserIndex(k);
-    wheel->setCollisionFlags(wheel->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
     rover_->getLink(kWheel0 + k).m_collider = wheel.get();
     colliders_.push_back(std::move(wheel));
   }
@@ -372,29 +475,39 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
                                                               btVector3(0, 0, 0), btVector3(0, 0, 0),
                                                               btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
   differential_->setGearRatio(1.0);  // qdot_L + qdot_R = 0
-  differential_->setErp(0.2);
+  // Position correction of the differential: about 20 % of the error per 1/100 s (erp 0.5 at 1/40 s,
+  // 0.25 at 1/80 s; |q_L + q_R| stays below 4e-3 rad climbing a 15 cm rock at 1/40 s).
+  differential_->setErp(std::clamp(20.0 * config_.dt_s, 0.1, 0.8));
   differential_->setMaxAppliedImpulse(1e4 * config_.dt_s);
   world_->addMultiBodyConstraint(differential_.get());
+  constexpr std::array<int, 4> kSuspension = {kRockerL, kRockerR, kBogieL, kBogieR};
+  for (std::size_t i = 0; i < stops_.size(); ++i) {
+    const double limit = (i < 2 ? m.rocker_stop_deg : m.bogie_stop_deg) * std::numbers::pi / 180.0;
+    stops_[i] = std::make_unique<btMultiBodyJointLimitConstraint>(rover_.get(), kSuspension[i], -limit, limit);
+    stops_[i]->finalizeMultiDof();
+  }
 
-  // Settle with every motor holding.
+  // Settle with every motor holding (no rest freeze while settling).
+  const bool freeze = config_.rest_freeze;
+  config_.rest_freeze = false;
   for (std::size_t i = 0; i < motors_.size(); ++i) set_motor(i, 0.0, config_.settle_hold_torque_nm);
   const auto settle_steps = static_cast<std::uint64_t>(std::llround(config_.settle_s / config_.dt_s));
   for (std::uint64_t i = 0; i < settle_steps; ++i) step();
   settle_steps_ = steps_;
-  for (std::size_t i = 0; i < motors_.size(); ++i) set_motor(i, 0.0, 0.0);
+  config_.rest_freeze = freeze;
   const BodyKinematics b = body();
-  if (settle_steps > 0 && std::hypot(b.v_WB[0], b.v_WB[1], b.v_WB[2]) > 0.05) {
-    return tl::unexpected("rover did not settle at (" + std::to_string(x_m) + ", " + std::to_string(y_m) +
-                          "): body speed " + std::to_string(std::hypot(b.v_WB[0], b.v_WB[1], b.v_WB[2])) +
-                          " m/s after " + std::to_string(config_.settle_s) + " s");
+  settle_speed_mps_ = std::hypot(b.v_WB[0], b.v_WB[1], b.v_WB[2]);
+  if (!std::isfinite(settle_speed_mps_)) {
+    return tl::unexpected("the simulated rover's state became non-finite while settling at (" + std::to_string(x_m) +
+                          ", " + std::to_string(y_m) + ")");
   }
-  for (std::size_t i = 0; i < motors_.size(); ++i) set_motor(i, 0.0, config_.settle_hold_torque_nm);
   return {};
 }
 
 void RoverPhysics::set_motor(std::size_t motor, double velocity_rps, double max_torque_nm) {
   btMultiBodyJointMotor& mot = *motors_.at(motor);
-  // A wheel in loose soil of slip s rolls (1 − s) of what its motor turns.
+  motor_velocity_rps_[motor] = velocity_rps;
+  // A slipping wheel rolls (1 − s) of what its motor turns.
   const double roll = motor < 6 ? 1.0 - slip_[motor] : 1.0;
   mot.setVelocityTarget(velocity_rps * roll, 1.0);
   const double tau = std::fmax(0.0, max_torque_nm);
@@ -403,6 +516,15 @@ void RoverPhysics::set_motor(std::size_t motor, double velocity_rps, double max_
 }
 
 void RoverPhysics::step() {
+  ++steps_;
+  if (resting_) {
+    if (std::all_of(locked_.begin(), locked_.end(), [](bool l) { return l; })) {
+      ++skipped_steps_;
+      return;
+    }
+    resting_ = false;  // a motor is driven again: resume from the frozen state
+    rest_count_ = 0;
+  }
   // A locked joint's motor holds the locked angle (ERP term: any error is driven back next step);
   // a free one has no position term.
   for (std::size_t i = 0; i < locked_.size(); ++i) {
@@ -413,19 +535,94 @@ void RoverPhysics::step() {
       motors_[i]->setPositionTarget(0.0, 0.0);
     }
   }
+  update_stops();
   world_->stepSimulation(config_.dt_s, 0, config_.dt_s);
-  ++steps_;
   for (std::size_t i = 0; i < locked_.size(); ++i) {
     if (!rigid_[i]) continue;
     rover_->setJointPos(kMotorLink[i], locked_rad_[i]);
     rover_->setJointVel(kMotorLink[i], 0.0);
   }
+  update_traction_slip();
   for (std::size_t k = 0; k < 6; ++k) {
     const double s = slip_[k];
     slip_angle_rad_[k] += config_.dt_s * rover_->getJointVel(kWheel0 + static_cast<int>(k)) * s / (1.0 - s);
     const btVector3 c = colliders_[k + 1]->getWorldTransform().getOrigin();
-    slip_[k] = std::clamp(terrain_.slip_at(c.x(), c.y()), 0.0, kMaxSlip);
+    const double soil = std::clamp(terrain_.slip_at(c.x(), c.y()), 0.0, kMaxSlip);
+    slip_[k] = std::clamp(1.0 - (1.0 - soil) * (1.0 - traction_slip_), kMinSlip, kMaxSlip);
   }
+  update_rest();
+}
+
+void RoverPhysics::update_traction_slip() {
+  // The traction a slope demands per unit normal load: tan of the rover's pitch along its
+  // direction of travel (uphill travel > 0, downhill < 0, across the slope or turning in place 0).
+  const btMatrix3x3 R = btMatrix3x3(rover_->getWorldToBaseRot().inverse());
+  const btVector3 forward = R.getColumn(0);
+  const double v_forward = rover_->getBaseVel().dot(forward);
+  double rho = 0.0;
+  if (std::fabs(v_forward) > kSlipMinSpeed_mps) {
+    const double rise = std::clamp(forward.z(), -1.0, 1.0);
+    const double run = std::sqrt(std::fmax(1.0 - rise * rise, 1e-12));
+    rho = (v_forward > 0.0 ? rise : -rise) / run;
+  }
+  const double alpha = config_.slip_filter_s > 0.0 ? std::fmin(1.0, config_.dt_s / config_.slip_filter_s) : 1.0;
+  traction_ratio_ += alpha * (rho - traction_ratio_);
+  // Janosi–Hanamoto: |rho| / mu = 1 − exp(−|s| / s0).
+  const double use = std::fmin(std::fabs(traction_ratio_) / config_.friction, 0.999);
+  const double s = config_.shear_slip * std::log(1.0 / (1.0 - use));
+  traction_slip_ = std::clamp(traction_ratio_ >= 0.0 ? s : -s, kMinSlip, kMaxTractionSlip);
+}
+
+void RoverPhysics::update_stops() {
+  // A hard stop costs two solver rows; it joins the world within 5 deg of its limit and leaves
+  // 8 deg from it (the rover's suspension rarely comes near, so most steps pay nothing).
+  constexpr std::array<int, 4> kSuspension = {kRockerL, kRockerR, kBogieL, kBogieR};
+  constexpr double kEngage = 5.0 * std::numbers::pi / 180.0;
+  constexpr double kRelease = 8.0 * std::numbers::pi / 180.0;
+  for (std::size_t i = 0; i < stops_.size(); ++i) {
+    const double limit =
+        (i < 2 ? config_.model.rocker_stop_deg : config_.model.bogie_stop_deg) * std::numbers::pi / 180.0;
+    const double margin = limit - std::fabs(rover_->getJointPos(kSuspension[i]));
+    if (!stop_active_[i] && margin < kEngage) {
+      world_->addMultiBodyConstraint(stops_[i].get());
+      stop_active_[i] = true;
+    } else if (stop_active_[i] && margin > kRelease) {
+      world_->removeMultiBodyConstraint(stops_[i].get());
+      stop_active_[i] = false;
+    }
+  }
+}
+
+void RoverPhysics::update_rest() {
+  const bool all_locked = std::all_of(locked_.begin(), locked_.end(), [](bool l) { return l; });
+  if (!config_.rest_freeze || !all_locked) {
+    rest_count_ = 0;
+    return;
+  }
+  const btVector3 p = rover_->getBasePos();
+  const btQuaternion q = rover_->getWorldToBaseRot();
+  const std::array<double, 11> now = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(),
+                                      rover_->getJointPos(kRockerL), rover_->getJointPos(kRockerR),
+                                      rover_->getJointPos(kBogieL), rover_->getJointPos(kBogieR)};
+  if (rest_count_ > 0) {
+    const double moved = std::hypot(now[0] - rest_anchor_[0], now[1] - rest_anchor_[1], now[2] - rest_anchor_[2]);
+    const btQuaternion q0(rest_anchor_[3], rest_anchor_[4], rest_anchor_[5], rest_anchor_[6]);
+    const double turned = q0.angleShortestPath(q);
+    double joints = 0.0;
+    for (std::size_t i = 7; i < 11; ++i) joints = std::fmax(joints, std::fabs(now[i] - rest_anchor_[i]));
+    if (!(moved <= config_.rest_tolerance_m && turned <= config_.rest_tolerance_rad &&
+          joints <= config_.rest_tolerance_rad)) {
+      rest_count_ = 0;
+    }
+  }
+  if (rest_count_ == 0) rest_anchor_ = now;
+  ++rest_count_;
+  if (static_cast<double>(rest_count_) * config_.dt_s < config_.rest_window_s) return;
+  // At rest: stop the world where it is.
+  resting_ = true;
+  rover_->setBaseVel(btVector3(0, 0, 0));
+  rover_->setBaseOmega(btVector3(0, 0, 0));
+  for (int i = 0; i < kLinkCount; ++i) rover_->setJointVel(i, 0.0);
 }
 
 void RoverPhysics::set_locked(std::size_t motor, bool locked, bool rigid) {
@@ -512,7 +709,10 @@ std::size_t RoverPhysics::wheel_contact_count() const {
     const auto* a = btMultiBodyLinkCollider::upcast(man->getBody0());
     const auto* b = btMultiBodyLinkCollider::upcast(man->getBody1());
     const bool wheel = (a != nullptr && a->m_link >= kWheel0) || (b != nullptr && b->m_link >= kWheel0);
-    if (wheel) count += static_cast<std::size_t>(man->getNumContacts());
+    if (!wheel) continue;
+    for (int k = 0; k < man->getNumContacts(); ++k) {
+      if (man->getContactPoint(k).getDistance() <= man->getContactProcessingThreshold()) ++count;
+    }
   }
   return count;
 }
@@ -528,39 +728,6 @@ std::uint64_t RoverPhysics::state_hash() const {
   fnv_mix(h, q.w());
   for (int i = 0; i < kLinkCount; ++i) fnv_mix(h, rover_->getJointPos(i));
   return h;
-}
-
-bool RoverPhysics::on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* obj0, int, int,
-                                    const btCollisionObjectWrapper* obj1, int, int) {
-  const auto* a = btMultiBodyLinkCollider::upcast(obj0->getCollisionObject());
-  const auto* b = btMultiBodyLinkCollider::upcast(obj1->getCollisionObject());
-  const btMultiBodyLinkCollider* wheel = nullptr;
-  bool wheel_is_a = false;
-  if (a != nullptr && a->getUserIndex() >= 0) {
-    wheel = a;
-    wheel_is_a = true;
-  } else if (b != nullptr && b->getUserIndex() >= 0) {
-    wheel = b;
-  }
-  if (wheel == nullptr || wheel->getUserPointer() == nullptr) return false;
-  static_cast<const RoverPhysics*>(wheel->getUserPointer())->shape_wheel_contact(cp, *wheel, wheel_is_a);
-  return false;
-}
-
-void RoverPhysics::shape_wheel_contact(btManifoldPoint& cp, const btMultiBodyLinkCollider& wheel,
-                                       bool wheel_is_a) const {
-  // normalWorldOnB points from B to A; n_up points from the ground into the wheel.
-  const btVector3 n_up = wheel_is_a ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
-  const btVector3 axle = wheel.getWorldTransform().getBasis().getColumn(1);
-  btVector3 forward = axle.cross(n_up);
-  if (forward.length2() < 1e-8) return;  // contact on the wheel's side face: leave Bullet's rows
-  forward.normalize();
-  const btVector3 lateral = n_up.cross(forward);
-  cp.m_lateralFrictionDir1 = forward;
-  cp.m_lateralFrictionDir2 = lateral;
-  cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
-  // (Bullet 3.24's multibody solver ignores m_contactMotion1/2 — its friction rows always target
-  // zero relative velocity — so loose soil is modelled in step()/set_motor() instead.)
 }
 
 }  // namespace mer::sim

@@ -20,7 +20,10 @@ tl::expected<std::unique_ptr<SimHardware>, std::string> SimHardware::create(cons
                                                                             double y_m, double heading_rad,
                                                                             const SimHardwareConfig& config,
                                                                             std::uint64_t seed) {
-  auto physics = RoverPhysics::create(terrain, x_m, y_m, heading_rad, config.physics);
+  PhysicsConfig physics_config = config.physics;
+  physics_config.wheel_armature_kgm2 = reflected_inertia_kgm2(config.wheel_motor);
+  physics_config.steer_armature_kgm2 = reflected_inertia_kgm2(config.steer_motor);
+  auto physics = RoverPhysics::create(terrain, x_m, y_m, heading_rad, physics_config);
   if (!physics) return tl::unexpected(physics.error());
   return std::unique_ptr<SimHardware>(new SimHardware(std::move(*physics), config, seed));
 }

@@ -12,6 +12,7 @@
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/geometry.hpp"
 #include "mer/sim/sim_hardware.hpp"
+#include "sim_drive_support.hpp"
 
 namespace {
 
@@ -23,108 +24,7 @@ using mer::sim::SimHardware;
 using mer::sim::SimHardwareConfig;
 using mer::sim::Terrain;
 using mer::sim::TerrainSpec;
-
-constexpr double kPi = std::numbers::pi;
-constexpr double kWheelRadius = 0.125;
-constexpr double kWheelRate = 0.3;  // rad/s = 3.75 cm/s
-
-Terrain make_terrain(const TerrainSpec& spec) {
-  auto t = mer::sim::generate_terrain(spec, 1);
-  EXPECT_TRUE(t.has_value());
-  return *t;
-}
-
-TerrainSpec flat_spec() {
-  TerrainSpec spec;
-  spec.size_x_m = 12.0;
-  spec.size_y_m = 10.0;
-  spec.resolution_m = 0.1;
-  return spec;
-}
-
-std::unique_ptr<SimHardware> make_hardware(const Terrain& terrain, double x, double y, double heading,
-                                           std::uint64_t seed = 7) {
-  auto hw = SimHardware::create(terrain, x, y, heading, SimHardwareConfig{}, seed);
-  EXPECT_TRUE(hw.has_value()) << (hw ? "" : hw.error());
-  return hw ? std::move(*hw) : nullptr;
-}
-
-double yaw_of(const mer::sim::TrueRoverState& s) {
-  const auto& q = s.q_WR;
-  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
-}
-
-struct DriveResult {
-  HardwareFrame last{};
-  int cycles = 0;
-  double peak_current_a[6] = {};
-  double max_wheel_rise_m[6] = {};
-  double max_differential_rad = 0.0;
-  bool finished = false;
-};
-
-// Steers the corners to `steer` (wheels held), then rolls each wheel by `travel_rad` at
-// `rate_rps`, until every wheel reports at_goal (or max_cycles).
-DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>& steer, const std::array<double, 6>& travel_rad,
-                            const std::array<double, 6>& rate_rps, int max_cycles) {
-  DriveResult out;
-  ActuatorFrame cmd;
-  HardwareFrame in = hw.exchange(cmd);  // read the encoders
-  for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad, 0.3};
-  for (std::size_t k = 0; k < 4; ++k) cmd.motors[6 + k] = {true, steer[k], 0.2};
-  for (int c = 0; c < 100; ++c) {
-    in = hw.exchange(cmd);
-    bool all = true;
-    for (std::size_t k = 0; k < 4; ++k) all = all && in.motors[6 + k].at_goal;
-    if (all) break;
-  }
-  const double z0[6] = {hw.truth().wheel_centre_W[0][2], hw.truth().wheel_centre_W[1][2], hw.truth().wheel_centre_W[2][2],
-                        hw.truth().wheel_centre_W[3][2], hw.truth().wheel_centre_W[4][2], hw.truth().wheel_centre_W[5][2]};
-  for (std::size_t k = 0; k < 6; ++k) {
-    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rps[k]};
-  }
-  for (out.cycles = 0; out.cycles < max_cycles; ++out.cycles) {
-    in = hw.exchange(cmd);
-    const auto& t = hw.truth();
-    out.max_differential_rad = std::max(out.max_differential_rad, std::fabs(t.rocker_left_rad + t.rocker_right_rad));
-    // MOT's view: the drive is over when every wheel's rate-limited setpoint has reached its
-    // goal; then one more second lets the position loops close (coupled through the ground,
-    // the six wheels need not all end inside the 0.01 rad dead band).
-    bool all = true;
-    for (std::size_t k = 0; k < 6; ++k) {
-      out.peak_current_a[k] = std::max(out.peak_current_a[k], in.motors[k].current_a);
-      out.max_wheel_rise_m[k] = std::max(out.max_wheel_rise_m[k], t.wheel_centre_W[k][2] - z0[k]);
-      all = all && hw.controller(k).setpoint_rad() == cmd.motors[k].goal_rad;
-    }
-    if (all) {
-      for (int c = 0; c < 8; ++c) in = hw.exchange(cmd);
-      out.finished = true;
-      break;
-    }
-  }
-  out.last = in;
-  if (!out.finished) {
-    for (std::size_t k = 0; k < 10; ++k) {
-      std::printf("  unfinished: motor %zu goal %.4f position %.4f current %.3f\n", k, cmd.motors[k].goal_rad,
-                  in.motors[k].position_rad, in.motors[k].current_a);
-    }
-  }
-  return out;
-}
-
-DriveResult drive_straight(SimHardware& hw, double distance_m, int max_cycles) {
-  std::array<double, 6> travel{}, rate{};
-  travel.fill(distance_m / kWheelRadius);
-  rate.fill(kWheelRate);
-  return steer_and_drive(hw, {0, 0, 0, 0}, travel, rate, max_cycles);
-}
-
-// Progress along the start heading, and lateral offset, of the R origin.
-std::array<double, 2> progress(const mer::sim::TrueRoverState& start, const mer::sim::TrueRoverState& end) {
-  const double h = yaw_of(start);
-  const double dx = end.p_WR[0] - start.p_WR[0], dy = end.p_WR[1] - start.p_WR[1];
-  return {dx * std::cos(h) + dy * std::sin(h), -dx * std::sin(h) + dy * std::cos(h)};
-}
+using namespace mer::sim::test;
 
 TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
   const Terrain terrain = make_terrain(flat_spec());
@@ -314,16 +214,25 @@ TEST(SimPhysics, ClimbsAFifteenCentimetreRock) {
               "|qL+qR| max %.2e\n",
               p[0], r.max_wheel_rise_m[0], r.max_wheel_rise_m[1], r.max_wheel_rise_m[2], r.peak_current_a[0],
               r.peak_current_a[3], r.max_differential_rad);
+  for (std::size_t k = 0; k < 3; ++k) {
+    std::printf("  left wheel %zu climbing: mean current %.3f A, its right twin %.3f A\n", k, r.climbing_mean_a[k],
+                r.twin_mean_a[k]);
+  }
   ASSERT_TRUE(r.finished);
   EXPECT_GT(p[0], 1.8);
   // Every left wheel went over the dome (not around it); how high depends on its lateral offset.
   EXPECT_GT(r.max_wheel_rise_m[0], 0.12);
   for (std::size_t k = 1; k < 3; ++k) EXPECT_GT(r.max_wheel_rise_m[k], 0.07) << "left wheel " << k;
   EXPECT_LT(r.max_wheel_rise_m[3], 0.03);  // the right side stays on the ground
-  // The climbing wheel draws real torque (> 3 N·m above no-load), and no wheel pair fights (with
-  // unbounded position feedback lf peaked at 1.1 A against 0.5 A, mostly wheels fighting).
-  EXPECT_GT(r.peak_current_a[0], 0.3);
-  for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(r.peak_current_a[k], 1.0) << "wheel " << k;
+  // A climbing wheel works harder than its twin on the flat side: with the wheel's own inertia
+  // only (no reflected rotor inertia) the joint motors could not deliver more than ~2.5 N m under
+  // Bullet's PGS solver, and every wheel drew the same ~0.3 A whatever it did.
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_GT(r.climbing_mean_a[k], 1.3 * r.twin_mean_a[k]) << "left wheel " << k;
+    EXPECT_GT(r.climbing_mean_a[k], 0.3) << "left wheel " << k;
+  }
+  // Nothing reaches the current limit (2.05 A, a stall).
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(r.peak_current_a[k], 1.9) << "wheel " << k;
   EXPECT_LT(r.max_differential_rad, 5e-3);
 }
 

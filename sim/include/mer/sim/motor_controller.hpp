@@ -38,6 +38,10 @@ namespace mer::sim {
 struct MotorParams {
   double gear_ratio = 1500.0;
   double kt_nm_per_a = 0.0234;    // motor torque constant
+  // Rotor inertia (assumed: a 20–25 mm brushed DC motor, ~1e-6 kg m^2). Through the gear train
+  // the joint sees J_rotor * N^2 (2.25 kg m^2 at a wheel, 4 kg m^2 at a steering joint), more
+  // than the wheel itself (0.02 kg m^2); RoverPhysics adds it to the joint (its "armature").
+  double rotor_inertia_kgm2 = 1.0e-6;
   double gear_efficiency = 0.6;
   double no_load_current_a = 0.15;
   double torque_max_nm = 40.0;    // at the joint (current limit)
@@ -60,6 +64,10 @@ struct MotorParams {
 
 [[nodiscard]] MotorParams wheel_motor_params();
 [[nodiscard]] MotorParams steer_motor_params();
+// The rotor inertia reflected to the joint: J_rotor * N^2.
+[[nodiscard]] inline double reflected_inertia_kgm2(const MotorParams& p) {
+  return p.rotor_inertia_kgm2 * p.gear_ratio * p.gear_ratio;
+}
 
 struct MotorStepCommand {
   double velocity_rps = 0.0;   // joint velocity target for the step

@@ -45,6 +45,10 @@ struct RoverModel {
   double upright_mass_kg = 1.5;
   double wheel_mass_kg = 2.5;
   double mars_gravity_mps2 = 3.71;
+  // Mechanical hard stops of the suspension joints (assumed; the paper gives none): beyond the
+  // kernel's software limits (rocker 25 deg, bogie 30 deg by default), so SUSPENSION trips first.
+  double rocker_stop_deg = 45.0;
+  double bogie_stop_deg = 55.0;
   // A rock whose exposed height exceeds this is a mobility hazard for a wheel (paper §1:
   // "rocks taller than a wheel are considered mobility hazards": one wheel diameter).
   double step_limit_m = 0.25;
