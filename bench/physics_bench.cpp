@@ -1,11 +1,14 @@
 // bench/physics_bench.cpp — cost of the simulated rover hardware: one 0.125 s SimHardware::exchange()
-// (10 Bullet steps at the default dt 1/80 s, the 1 kHz controllers, sensors) while driving straight
-// at 0.3 rad/s over a 30 x 12 m field with low hills and Golombek–Rapp rocks (k = 0.07), against
-// the height-field resolution (5, 10, 20 cm) and the wheel shape (sphere, cylinder).
-// Counters: us_per_step (wall µs per physics step) and rtf (simulated s per wall s).
+// (Bullet steps, the 1 kHz controllers, sensors) while driving straight at 0.3 rad/s over a
+// 30 x 12 m field with low hills and Golombek–Rapp rocks (k = 0.07), against the height-field
+// resolution (5, 10, 20 cm), the wheel shape (sphere, cylinder), the solver iterations and the
+// steps per 8 Hz cycle (5 = dt 1/40 s, the default; 10 = 1/80 s, the old default; 30 = 1/240 s,
+// the accuracy reference). Counters: us_per_step (wall µs per physics step), ms_per_sim_s (wall
+// ms of physics per simulated second: comparable across time steps) and rtf (simulated s per wall
+// s). Read the CPU column on a shared machine.
 //
 //   build/<dir>/bench/physics_bench
-//   build/<dir>/bench/physics_bench --benchmark_filter='Exchange/10/0'
+//   build/<dir>/bench/physics_bench --benchmark_filter='Exchange/10/0/15/5'
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -30,6 +33,7 @@ void BM_Exchange(benchmark::State& state) {
   config.physics.heightfield_m = static_cast<double>(state.range(0)) / 100.0;
   config.physics.wheel_shape = state.range(1) == 0 ? mer::sim::WheelShape::sphere : mer::sim::WheelShape::cylinder;
   config.physics.solver_iterations = static_cast<int>(state.range(2));
+  config.physics.dt_s = 0.125 / static_cast<double>(state.range(3));
   auto hw = mer::sim::SimHardware::create(*terrain, 2.0, 6.0, 0.0, config, 1);
   if (!hw) {
     state.SkipWithError(hw.error().c_str());
@@ -44,18 +48,21 @@ void BM_Exchange(benchmark::State& state) {
   const double steps = static_cast<double>(state.iterations()) * (*hw)->physics().steps_per_cycle();
   state.counters["us_per_step"] = benchmark::Counter(steps * 1e-6, benchmark::Counter::kIsRate |
                                                                        benchmark::Counter::kInvert);
+  state.counters["ms_per_sim_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 0.125 * 1e-3,
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()) * 0.125,
                                              benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
-// Args: height-field cm, wheel shape (0 sphere, 1 cylinder), solver iterations.
+// Args: height-field cm, wheel shape (0 sphere, 1 cylinder), solver iterations, steps per cycle.
 BENCHMARK(BM_Exchange)
     ->Name("Exchange")
-    ->ArgsProduct({{5, 10, 20}, {0, 1}, {10}})
-    ->Args({10, 0, 5})
-    ->Args({10, 0, 20})
+    ->ArgsProduct({{5, 10, 20}, {0, 1}, {15}, {5}})
+    ->Args({10, 0, 10, 5})
+    ->Args({10, 0, 10, 10})
+    ->Args({10, 0, 20, 30})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(200);
 

@@ -1,6 +1,9 @@
 // rover_physics.cpp — see rover_physics.hpp.
 #include "mer/sim/rover_physics.hpp"
 
+#include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btCollisionCreateFunc.h>
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -21,6 +24,16 @@
 #include "mer/sim/rock_shape.hpp"
 
 namespace mer::sim {
+
+// The height field as a triangulated grid in the world frame: vertex (ix, iy) at
+// (x0 + ix res, y0 + iy res, h[iy nx + ix]); every cell split by the diagonal from (ix, iy+1) to
+// (ix+1, iy), as btHeightfieldTerrainShape (flipQuadEdges false) and the FCL ground truth split it.
+struct GroundGrid {
+  double x0 = 0.0, y0 = 0.0, res = 1.0;
+  int nx = 0, ny = 0;
+  const double* h = nullptr;
+};
+
 namespace {
 
 // Link indices (parents before children, as btMultiBody requires).
@@ -60,41 +73,147 @@ void fnv_mix(std::uint64_t& h, double value) {
   }
 }
 
-// The world, with one change: after collision detection, every wheel–ground manifold keeps only
-// its deepest point. A sphere on the height field touches several triangles near the same spot
-// (on flat ground the neighbours' edge points lie within a millimetre of the surface): ~1.8 points
-// a wheel, each three solver rows whose set-up (an articulated-body solve per row) was the largest
-// cost of a step. One sphere on a locally planar surface has one contact; the height field is
-// smooth (rocks are separate bodies), so the deepest point is that contact.
-class RoverWorld final : public btMultiBodyDynamicsWorld {
- public:
-  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
-  void set_ground(const btCollisionObject* ground) { ground_ = ground; }
-  void performDiscreteCollisionDetection() override {
-    btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
-    btDispatcher* d = getDispatcher();
-    for (int i = 0; i < d->getNumManifolds(); ++i) {
-      btPersistentManifold* man = d->getManifoldByIndexInternal(i);
-      if (man->getNumContacts() < 2) continue;
-      const btCollisionObject* other = man->getBody0() == ground_ ? man->getBody1()
-                                       : man->getBody1() == ground_ ? man->getBody0()
-                                                                    : nullptr;
-      if (other == nullptr) continue;
-      const auto* wheel = btMultiBodyLinkCollider::upcast(other);
-      if (wheel == nullptr || wheel->m_link < kWheel0) continue;
-      int deepest = 0;
-      for (int k = 1; k < man->getNumContacts(); ++k) {
-        if (man->getContactPoint(k).getDistance() < man->getContactPoint(deepest).getDistance()) deepest = k;
-      }
-      const btManifoldPoint keep = man->getContactPoint(deepest);
-      man->clearManifold();
-      man->addManifoldPoint(keep);
+// One contact between a sphere and a triangle (a, b, c) whose upward normal is n: the triangle's
+// closest point p to the sphere centre s (Ericson, Real-Time Collision Detection §5.1.5), the
+// contact normal (from the ground into the sphere) and the signed gap |s − p| − r. A centre
+// below the triangle's plane is pushed out along n (the ground is one-sided).
+struct GroundContact {
+  btVector3 point, normal;
+  double gap = 1e300;
+};
+
+GroundContact sphere_triangle(const btVector3& s, double r, const btVector3& a, const btVector3& b,
+                              const btVector3& c) {
+  btVector3 n = (b - a).cross(c - a);
+  n.normalize();
+  if (n.z() < 0.0) n = -n;
+  const btVector3 ab = b - a, ac = c - a, ap = s - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  btVector3 p;
+  if (d1 <= 0.0 && d2 <= 0.0) {
+    p = a;
+  } else {
+    const btVector3 bp = s - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    const btVector3 cp = s - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d3 >= 0.0 && d4 <= d3) {
+      p = b;
+    } else if (d6 >= 0.0 && d5 <= d6) {
+      p = c;
+    } else if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+      p = a + (d1 / (d1 - d3)) * ab;
+    } else if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+      p = a + (d2 / (d2 - d6)) * ac;
+    } else if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+      p = b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    } else {
+      const double denom = 1.0 / (va + vb + vc);
+      p = a + ab * (vb * denom) + ac * (vc * denom);
     }
   }
+  GroundContact out;
+  const double above = (s - a).dot(n);
+  const btVector3 d = s - p;
+  const double dist = d.length();
+  if (above <= 0.0 || dist < 1e-9) {  // centre on or below the plane: straight out along n
+    out.normal = n;
+    out.point = s - n * above;
+    out.gap = above - r;
+  } else {
+    out.normal = d / dist;
+    out.point = p;
+    out.gap = dist - r;
+  }
+  return out;
+}
+
+// The deepest contact of a sphere (centre s, radius r) with the grid, among the triangles of the
+// cells under the sphere widened by `reach`.
+GroundContact sphere_ground(const GroundGrid& g, const btVector3& s, double r, double reach) {
+  const auto cell = [&](double v, double origin, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - origin) / g.res), 0.0, static_cast<double>(n - 2)));
+  };
+  const int x_lo = cell(s.x() - r - reach, g.x0, g.nx), x_hi = cell(s.x() + r + reach, g.x0, g.nx);
+  const int y_lo = cell(s.y() - r - reach, g.y0, g.ny), y_hi = cell(s.y() + r + reach, g.y0, g.ny);
+  const auto vertex = [&](int ix, int iy) {
+    return btVector3(g.x0 + ix * g.res, g.y0 + iy * g.res, g.h[static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(ix)]);
+  };
+  GroundContact best;
+  for (int iy = y_lo; iy <= y_hi; ++iy) {
+    for (int ix = x_lo; ix <= x_hi; ++ix) {
+      const btVector3 v00 = vertex(ix, iy), v10 = vertex(ix + 1, iy), v01 = vertex(ix, iy + 1), v11 = vertex(ix + 1, iy + 1);
+      for (const GroundContact& c : {sphere_triangle(s, r, v00, v01, v10), sphere_triangle(s, r, v10, v01, v11)}) {
+        if (c.gap < best.gap) best = c;
+      }
+    }
+  }
+  return best;
+}
+
+// Bullet's collision algorithm for a sphere wheel against the height field, replaced: the deepest
+// contact of sphere_ground(), one point a manifold. Bullet's own (btConvexConcaveCollisionAlgorithm
+// feeding every triangle of the sphere's AABB to btSphereTriangleCollisionAlgorithm) found the same
+// surface but ~2.8 points a wheel (the neighbouring triangles' edges lie within a millimetre on
+// flat ground), each three solver rows whose set-up is an articulated-body solve, and cost 34,000
+// instructions a wheel a step; this costs a few thousand. One sphere on a locally planar surface
+// has one contact; the height field is smooth (rocks are separate bodies).
+class WheelGroundAlgorithm final : public btActivatingCollisionAlgorithm {
+ public:
+  WheelGroundAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* body0,
+                       const btCollisionObjectWrapper* body1, bool swapped, const GroundGrid* grid)
+      : btActivatingCollisionAlgorithm(ci, body0, body1), swapped_(swapped), grid_(grid) {
+    manifold_ = m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
+  }
+  ~WheelGroundAlgorithm() override {
+    if (manifold_ != nullptr) m_dispatcher->releaseManifold(manifold_);
+  }
+  WheelGroundAlgorithm(const WheelGroundAlgorithm&) = delete;
+  WheelGroundAlgorithm& operator=(const WheelGroundAlgorithm&) = delete;
+
+  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                        const btDispatcherInfo& /*info*/, btManifoldResult* result) override {
+    const btCollisionObjectWrapper* wheel = swapped_ ? body1 : body0;
+    const auto* sphere = static_cast<const btSphereShape*>(wheel->getCollisionShape());
+    const btVector3 s = wheel->getWorldTransform().getOrigin();
+    const double r = sphere->getRadius();
+    result->setPersistentManifold(manifold_);
+    manifold_->clearManifold();
+    const double threshold = manifold_->getContactBreakingThreshold();
+    const GroundContact c = sphere_ground(*grid_, s, r, threshold);
+    if (c.gap >= threshold) return;
+    if (swapped_) {
+      result->addContactPoint(-c.normal, s - c.normal * r, c.gap);  // normal from B (wheel) to A (ground)
+    } else {
+      result->addContactPoint(c.normal, c.point, c.gap);
+    }
+  }
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
+    return 1.0;
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (manifold_ != nullptr) manifolds.push_back(manifold_);
+  }
+
+  struct CreateFunc final : public btCollisionAlgorithmCreateFunc {
+    const GroundGrid* grid = nullptr;
+    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                   const btCollisionObjectWrapper* body0,
+                                                   const btCollisionObjectWrapper* body1) override {
+      void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(WheelGroundAlgorithm));
+      return new (mem) WheelGroundAlgorithm(ci, body0, body1, m_swapped, grid);
+    }
+  };
 
  private:
-  const btCollisionObject* ground_ = nullptr;
+  btPersistentManifold* manifold_ = nullptr;
+  bool swapped_ = false;
+  const GroundGrid* grid_ = nullptr;
 };
+// The dispatcher's pool hands out blocks of the largest default algorithm's size.
+static_assert(sizeof(WheelGroundAlgorithm) <= sizeof(btConvexConvexAlgorithm));
 
 }  // namespace
 
@@ -180,10 +299,8 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  auto world = std::make_unique<RoverWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                            collision_config_.get());
-  RoverWorld* rover_world = world.get();
-  world_ = std::move(world);
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                      collision_config_.get());
   world_->setGravity(btVector3(0.0, 0.0, -m.mars_gravity_mps2));
   world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = world_->getSolverInfo();
@@ -233,7 +350,19 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   ground_->setRestitution(0.0);
   ground_->setActivationState(ISLAND_SLEEPING);  // static: its AABB is computed once
   world_->addCollisionObject(ground_.get(), kStaticGroup, btBroadphaseProxy::AllFilter ^ kStaticGroup);
-  rover_world->set_ground(ground_.get());
+  // Wheels (spheres) against the ground: the analytic algorithm above, on the same grid.
+  ground_grid_ = std::make_unique<GroundGrid>(GroundGrid{spec.origin_x_m, spec.origin_y_m, res, static_cast<int>(nx),
+                                                         static_cast<int>(ny), heightfield_m_.data()});
+  if (config_.wheel_shape == WheelShape::sphere) {
+    for (int swapped = 0; swapped < 2; ++swapped) {
+      auto f = std::make_unique<WheelGroundAlgorithm::CreateFunc>();
+      f->grid = ground_grid_.get();
+      f->m_swapped = swapped != 0;
+      dispatcher_->registerCollisionCreateFunc(swapped ? TERRAIN_SHAPE_PROXYTYPE : SPHERE_SHAPE_PROXYTYPE,
+                                               swapped ? SPHERE_SHAPE_PROXYTYPE : TERRAIN_SHAPE_PROXYTYPE, f.get());
+      ground_algorithms_.push_back(std::move(f));
+    }
+  }
 
   // --- rocks: static compounds of convex hulls, one per kRockTile_m square tile ---
   // A compound finds the children near a wheel through its AABB tree, but its collision

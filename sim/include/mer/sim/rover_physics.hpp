@@ -93,6 +93,7 @@ class btMultiBodyJointMotor;
 class btMultiBodyGearConstraint;
 class btMultiBodyConstraint;
 class btMultiBodyJointLimitConstraint;
+struct btCollisionAlgorithmCreateFunc;
 
 namespace mer::sim {
 
@@ -123,6 +124,8 @@ struct PhysicsConfig {
   double rest_tolerance_rad = 2e-4;
   RoverModel model{};
 };
+
+struct GroundGrid;  // the height field as the wheel–ground collision algorithm sees it (.cpp)
 
 // The rover's joints beyond the motors (kernel::Motor indices 0..9 name the motor joints).
 enum class Suspension : std::uint8_t { rocker_left, rocker_right, bogie_left, bogie_right };
@@ -217,6 +220,8 @@ class RoverPhysics {
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
 
   std::vector<double> heightfield_m_;  // must outlive the shape (Bullet reads it in place)
+  std::unique_ptr<GroundGrid> ground_grid_;  // the same grid, for the wheel–ground algorithm
+  std::vector<std::unique_ptr<btCollisionAlgorithmCreateFunc>> ground_algorithms_;
   std::unique_ptr<btHeightfieldTerrainShape> ground_shape_;
   std::unique_ptr<btCollisionObject> ground_;
   std::vector<std::unique_ptr<btCollisionShape>> rock_shapes_;
