@@ -289,4 +289,51 @@ TEST(SimMobility, StartsTheRoverCannotSettleOnAreNotErrors) {
   EXPECT_TRUE(in.contact_switch);  // the body sits on the spike
 }
 
+// The default step (1/40 s, 15 iterations) against a reference (1/240 s, 20 iterations) on the
+// same drives: where each ends (position, heading) agrees to millimetres on flat ground, within
+// 1 cm after 2 m up a 20 deg slope (the slip builds up over a few steps), to centimetres over a rock (a climb is path-sensitive: 1/80 s and 1/240 s differ as much).
+TEST(SimMobility, TheDefaultStepAgreesWithAReferenceStepSixTimesFiner) {
+  struct Case {
+    const char* name;
+    TerrainSpec spec;
+    double heading_deg, curvature_per_m, length_m, tolerance_m, tolerance_deg;
+  };
+  TerrainSpec slope = flat_spec();
+  slope.slope_deg = 20.0;
+  const std::array<Case, 4> cases = {{{"straight 2 m", flat_spec(), 0.0, 0.0, 2.0, 0.003, 0.1},
+                                      {"arc r = 2 m, 1 m", flat_spec(), 0.0, 0.5, 1.0, 0.003, 0.2},
+                                      {"2 m up 20 deg", slope, 0.0, 0.0, 2.0, 0.01, 0.1},
+                                      {"2 m over a 15 cm rock", rock_ahead_of_left_wheels(0.15, 0.4), 0.0, 0.0, 2.0,
+                                       0.06, 1.5}}};
+  const mer::platform::MobilityGeometry geometry;
+  for (const Case& c : cases) {
+    const Terrain terrain = make_terrain(c.spec);
+    std::array<TrueRoverState, 2> end{};
+    for (int fine = 0; fine < 2; ++fine) {
+      SimHardwareConfig config;
+      if (fine == 1) {
+        config.physics.dt_s = 1.0 / 240.0;
+        config.physics.solver_iterations = 20;
+      }
+      auto hw = make_hardware(terrain, 3.0, 5.0, c.heading_deg * kDeg, 7, config);
+      ASSERT_TRUE(hw);
+      const auto plan = mer::platform::plan_arc(geometry, c.curvature_per_m, c.length_m);
+      ASSERT_TRUE(plan.has_value());
+      std::array<double, 6> travel{}, rate{};
+      for (std::size_t k = 0; k < 6; ++k) {
+        travel[k] = plan->revolutions[k] * 2 * kPi;
+        rate[k] = kWheelRate * plan->speed_scale[k];
+      }
+      ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
+      end[static_cast<std::size_t>(fine)] = hw->truth();
+    }
+    const double apart = std::hypot(end[0].p_WR[0] - end[1].p_WR[0], end[0].p_WR[1] - end[1].p_WR[1],
+                                    end[0].p_WR[2] - end[1].p_WR[2]);
+    const double turned = std::fabs(yaw_of(end[0]) - yaw_of(end[1])) / kDeg;
+    std::printf("%-22s 1/40 s vs 1/240 s: end positions %.4f m apart, headings %.3f deg apart\n", c.name, apart, turned);
+    EXPECT_LT(apart, c.tolerance_m) << c.name;
+    EXPECT_LT(turned, c.tolerance_deg) << c.name;
+  }
+}
+
 }  // namespace

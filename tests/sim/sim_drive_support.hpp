@@ -40,8 +40,8 @@ inline TerrainSpec flat_spec() {
 }
 
 inline std::unique_ptr<SimHardware> make_hardware(const Terrain& terrain, double x, double y, double heading,
-                                           std::uint64_t seed = 7) {
-  auto hw = SimHardware::create(terrain, x, y, heading, SimHardwareConfig{}, seed);
+                                                  std::uint64_t seed = 7, const SimHardwareConfig& config = {}) {
+  auto hw = SimHardware::create(terrain, x, y, heading, config, seed);
   EXPECT_TRUE(hw.has_value()) << (hw ? "" : hw.error());
   return hw ? std::move(*hw) : nullptr;
 }
