@@ -28,11 +28,6 @@ namespace {
 
 using mer::sim::GroundTruth;
 using mer::sim::RockShape;
-using mer::sim::SimHardware;
-using mer::sim::SimHardwareConfig;
-using mer::sim::Terrain;
-using mer::sim::TerrainSpec;
-using mer::sim::TrueRoverState;
 using namespace mer::sim::test;
 
 constexpr double kDeg = kPi / 180.0;
@@ -226,12 +221,7 @@ TEST(SimMobility, StraighteningTheCornersDoesNotRollTheHeldWheels) {
   const mer::platform::MobilityGeometry geometry;
   const auto plan = mer::platform::plan_turn_in_place(geometry, kPi / 2);
   ASSERT_TRUE(plan.has_value());
-  std::array<double, 6> travel{}, rate{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    travel[k] = plan->revolutions[k] * 2 * kPi;
-    rate[k] = kWheelRate * plan->speed_scale[k];
-  }
-  ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
+  ASSERT_TRUE(drive_plan(*hw, *plan, 600).finished);
   mer::platform::ActuatorFrame cmd;
   HardwareFrame in = hw->exchange(cmd);
   const auto before = in.motors;
@@ -319,12 +309,7 @@ TEST(SimMobility, TheDefaultStepAgreesWithAReferenceStepSixTimesFiner) {
       ASSERT_TRUE(hw);
       const auto plan = mer::platform::plan_arc(geometry, c.curvature_per_m, c.length_m);
       ASSERT_TRUE(plan.has_value());
-      std::array<double, 6> travel{}, rate{};
-      for (std::size_t k = 0; k < 6; ++k) {
-        travel[k] = plan->revolutions[k] * 2 * kPi;
-        rate[k] = kWheelRate * plan->speed_scale[k];
-      }
-      ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
+      ASSERT_TRUE(drive_plan(*hw, *plan, 600).finished);
       end[static_cast<std::size_t>(fine)] = hw->truth();
     }
     const double apart = std::hypot(end[0].p_WR[0] - end[1].p_WR[0], end[0].p_WR[1] - end[1].p_WR[1],

@@ -17,13 +17,7 @@
 namespace {
 
 using mer::kernel::Motor;
-using mer::platform::ActuatorFrame;
-using mer::platform::HardwareFrame;
 using mer::platform::index;
-using mer::sim::SimHardware;
-using mer::sim::SimHardwareConfig;
-using mer::sim::Terrain;
-using mer::sim::TerrainSpec;
 using namespace mer::sim::test;
 
 TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
@@ -80,12 +74,7 @@ TEST(SimPhysics, ArcDriveEndsOnItsCircle) {
   const auto plan = mer::platform::plan_arc(geometry, kappa, length);
   ASSERT_TRUE(plan.has_value());
   const auto start = hw->truth();
-  std::array<double, 6> travel{}, rate{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    travel[k] = plan->revolutions[k] * 2 * kPi;
-    rate[k] = kWheelRate * plan->speed_scale[k];
-  }
-  const DriveResult r = steer_and_drive(*hw, plan->steer_rad, travel, rate, 300);
+  const DriveResult r = drive_plan(*hw, *plan, 300);
   ASSERT_TRUE(r.finished);
   // The turn centre is (0, 1/kappa) in the start frame.
   const double h0 = yaw_of(start);
@@ -108,12 +97,7 @@ TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
   const auto plan = mer::platform::plan_turn_in_place(geometry, turn);
   ASSERT_TRUE(plan.has_value());
   const auto start = hw->truth();
-  std::array<double, 6> travel{}, rate{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    travel[k] = plan->revolutions[k] * 2 * kPi;
-    rate[k] = kWheelRate * plan->speed_scale[k];
-  }
-  const DriveResult r = steer_and_drive(*hw, plan->steer_rad, travel, rate, 300);
+  const DriveResult r = drive_plan(*hw, *plan, 300);
   ASSERT_TRUE(r.finished);
   const auto& end = hw->truth();
   const double turned = yaw_of(end) - yaw_of(start);
@@ -277,12 +261,7 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
       const mer::platform::MobilityGeometry geometry;
       const auto plan = mer::platform::plan_turn_in_place(geometry, kPi / 2);
       ASSERT_TRUE(plan.has_value());
-      std::array<double, 6> travel{}, rate{};
-      for (std::size_t k = 0; k < 6; ++k) {
-        travel[k] = plan->revolutions[k] * 2 * kPi;
-        rate[k] = kWheelRate * plan->speed_scale[k];
-      }
-      ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
+      ASSERT_TRUE(drive_plan(*hw, *plan, 600).finished);
     }
     double max_bogie = 0.0;
     std::array<double, 6> travel{}, rate{};

@@ -18,8 +18,14 @@
 
 namespace mer::sim::test {
 
+// What the tests name, brought into this namespace: `using namespace mer::sim::test;` is enough.
 using mer::platform::ActuatorFrame;
 using mer::platform::HardwareFrame;
+using mer::sim::SimHardware;
+using mer::sim::SimHardwareConfig;
+using mer::sim::Terrain;
+using mer::sim::TerrainSpec;
+using mer::sim::TrueRoverState;
 
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kWheelRadius = 0.125;
@@ -137,6 +143,19 @@ inline DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>&
     }
   }
   return out;
+}
+
+// A planned arc or turn in place (platform::ArcPlan / TurnPlan): its steering, each wheel's
+// revolutions, each wheel at the cruise rate scaled as DRIVE scales it.
+template <class Plan>
+DriveResult drive_plan(SimHardware& hw, const Plan& plan, int max_cycles,
+                       const std::function<void(SimHardware&)>& each_cycle = {}) {
+  std::array<double, 6> travel{}, rate{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    travel[k] = plan.revolutions[k] * 2 * kPi;
+    rate[k] = kWheelRate * plan.speed_scale[k];
+  }
+  return steer_and_drive(hw, plan.steer_rad, travel, rate, max_cycles, each_cycle);
 }
 
 inline DriveResult drive_straight(SimHardware& hw, double distance_m, int max_cycles,
