@@ -31,7 +31,7 @@ TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
   ASSERT_TRUE(in.imu.valid);
   EXPECT_NEAR(in.imu.accel_mps2[2], 3.71, 0.02);
   EXPECT_NEAR(in.imu.accel_mps2[0], 0.0, 0.02);
-  EXPECT_NEAR(in.imu.rate_rps[2], 0.0, 1e-3);
+  EXPECT_NEAR(in.imu.rate_rad_per_s[2], 0.0, 1e-3);
   EXPECT_TRUE(in.idd_stowed);
   EXPECT_FALSE(in.contact_switch);
   hw->faults().imu_dropout = true;

@@ -74,10 +74,10 @@ struct DriveResult {
 };
 
 // Steers the corners to `steer` (wheels held), then rolls each wheel by `travel_rad` at
-// `rate_rps` until every wheel's rate-limited setpoint has reached its goal, plus one second (or
+// `rate_rad_per_s` until every wheel's rate-limited setpoint has reached its goal, plus one second (or
 // max_cycles). `each_cycle`, when given, sees the hardware after every cycle of the roll.
 inline DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>& steer,
-                                   const std::array<double, 6>& travel_rad, const std::array<double, 6>& rate_rps,
+                                   const std::array<double, 6>& travel_rad, const std::array<double, 6>& rate_rad_per_s,
                                    int max_cycles, const std::function<void(SimHardware&)>& each_cycle = {}) {
   DriveResult out;
   ActuatorFrame cmd;
@@ -93,7 +93,7 @@ inline DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>&
   const double z0[6] = {hw.truth().wheel_centre_W[0][2], hw.truth().wheel_centre_W[1][2], hw.truth().wheel_centre_W[2][2],
                         hw.truth().wheel_centre_W[3][2], hw.truth().wheel_centre_W[4][2], hw.truth().wheel_centre_W[5][2]};
   for (std::size_t k = 0; k < 6; ++k) {
-    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rps[k]};
+    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rad_per_s[k]};
   }
   double climbing_sum[3] = {}, twin_sum[3] = {}, last_rise[3] = {};
   int climbing_cycles[3] = {};

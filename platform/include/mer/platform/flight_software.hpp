@@ -15,13 +15,15 @@
 //   CMD    the sequencer: one command at a time, the next only after the previous completes;
 //          real-time commands on receipt
 //   ARB, ACM   resource arbitration and activity constraints (what the kernel's limits consult)
-//   IMG    image acquisition (buffer reservations); NAV wraps an autonomy Navigator
+//   IMG    image acquisition through the camera device, into its buffer pool; NAV wraps an
+//          autonomy Navigator
 //
-// Nothing here knows it is simulated: hardware arrives as HardwareFrame, leaves as ActuatorFrame.
+// Nothing here knows it is simulated: hardware arrives as HardwareFrame, leaves as ActuatorFrame;
+// images come from a CameraDevice (camera.hpp).
 //
-//   FlightSoftware fsw(config, navigator);
-//   fsw.load_sequence(uplinks);
-//   for (;;) { actuators = fsw.cycle(t, hardware.exchange(actuators)); t += 0.125; }
+//   auto fsw = FlightSoftware::create(config, navigator, camera);
+//   (*fsw)->load_sequence(uplinks);
+//   for (;;) { actuators = (*fsw)->cycle(t, hardware.exchange(actuators)); t += 0.125; }
 #pragma once
 
 #include <memory>
@@ -35,62 +37,15 @@
 #include <vector>
 
 #include "mer/kernel/kernel.hpp"
+#include "mer/platform/camera.hpp"
 #include "mer/platform/geometry.hpp"
 #include "mer/platform/messages.hpp"
+#include "mer/platform/navigator.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/platform/scheduler.hpp"
+#include "mer/platform/telemetry.hpp"
 
 namespace mer::platform {
-
-inline constexpr double kCycle_s = 0.125;  // the 8 Hz monitoring period
-
-// Path selection, as the platform sees it (autonomy/ implements it; nothing here depends on how).
-class Navigator {
- public:
-  virtual ~Navigator() = default;
-  // A new goal command starts (resets the limit-cycle history).
-  virtual void begin(const kernel::GoToWaypointCmd& goal) = 0;
-  // The next step from `request.pose`: a primitive to propose, or a verdict. `blocked` lists
-  // candidates the kernel vetoed for this step; they must not be proposed again.
-  virtual PlanResult plan(const PlanRequest& request, std::span<const int> blocked) = 0;
-  // The goodness map that goes with a proposal (all unknown when there is no terrain assessment).
-  virtual kernel::GoodnessMap map() const = 0;
-};
-
-// Telemetry: what happened, in order (paper §4: state recorded for later transmission).
-struct ProposalLog {
-  kernel::Primitive primitive;
-  std::uint32_t index = 0;  // the uplink it belongs to
-  int candidate = -1;       // NAV's candidate; -1 for MOBM's own (stepped directed arcs)
-};
-struct CommandStarted {
-  std::uint32_t index = 0;
-  kernel::CommandId id = 0;
-  bool realtime = false;
-};
-struct PrimitiveEndLog {
-  std::uint32_t serial = 0;
-  bool nominal = false;
-  double odometry_m = 0.0;
-};
-struct NoteLog {
-  std::string text;
-};
-using LogBody = std::variant<kernel::Action, ProposalLog, CommandStarted, CommandDone,
-                             PrimitiveEndLog, NoteLog>;
-struct LogEntry {
-  double t_s = 0.0;
-  LogBody body;
-};
-
-class TelemetryLog {
- public:
-  void add(double t_s, LogBody body) { entries_.push_back(LogEntry{t_s, std::move(body)}); }
-  std::vector<LogEntry> drain() { return std::exchange(entries_, {}); }
-
- private:
-  std::vector<LogEntry> entries_;
-};
 
 struct FswConfig {
   ParamSet params = ParamSet::for_profile(Profile::spirit);
@@ -103,8 +58,9 @@ struct FswConfig {
 class FlightSoftware {
  public:
   // Errors: the parameters do not make a valid kernel state (names the parameter).
-  static tl::expected<std::unique_ptr<FlightSoftware>, std::string> create(FswConfig config,
-                                                                           Navigator& navigator);
+  // `navigator` and `camera` must outlive the flight software.
+  [[nodiscard]] static tl::expected<std::unique_ptr<FlightSoftware>, std::string> create(
+      FswConfig config, Navigator& navigator, CameraDevice& camera);
   ~FlightSoftware();
   FlightSoftware(const FlightSoftware&) = delete;
   FlightSoftware& operator=(const FlightSoftware&) = delete;

@@ -10,7 +10,7 @@
 // MOT starts and stops motor *groups* by writing these commands.
 //
 //   ActuatorFrame out;
-//   out.motors[index(Motor::wheel_lf)] = {.enabled = true, .goal_rad = 12.0, .max_rate_rps = 0.3};
+//   out.motors[index(Motor::wheel_lf)] = {.enabled = true, .goal_rad = 12.0, .max_rate_rad_per_s = 0.3};
 //   HardwareFrame in = hardware.exchange(out);   // one 8 Hz cycle later
 #pragma once
 
@@ -24,7 +24,9 @@ namespace mer::platform {
 constexpr std::size_t index(kernel::Motor m) noexcept { return static_cast<std::size_t>(m); }
 
 // The rover's stereo camera pairs (paper §5, Table 3): the mast-mounted NAVCAMs (45° field of
-// view, pointable) and the body-mounted front and rear HAZCAMs (about 120°, fish-eye).
+// view, pointable) and the body-mounted front and rear HAZCAMs (about 120°, fish-eye). The camera
+// device (camera.hpp) is asked for a pair by this id; camera models and mounts (issue 9) are
+// keyed by it too.
 enum class CameraId : std::uint8_t { navcam, front_hazcam, rear_hazcam };
 inline constexpr std::size_t kCameraCount = 3;
 constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_t>(c); }
@@ -32,7 +34,7 @@ constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_
 struct MotorCommand {
   bool enabled = false;      // false: the controller holds no torque (brake off, motor idle)
   double goal_rad = 0.0;     // absolute goal position of the joint
-  double max_rate_rps = 0.0; // the controller's velocity limit on the way to the goal (> 0)
+  double max_rate_rad_per_s = 0.0; // the controller's velocity limit on the way to the goal (> 0)
 };
 
 struct ActuatorFrame {
@@ -41,7 +43,7 @@ struct ActuatorFrame {
 
 struct MotorReading {
   double position_rad = 0.0;   // quadrature encoder (relative, zeroed at power-on)
-  double rate_rps = 0.0;
+  double rate_rad_per_s = 0.0;
   double current_a = 0.0;      // winding current (magnitude)
   bool stalled = false;        // controller: commanded motion, no movement, current at limit
   bool overheated = false;     // winding temperature limit
@@ -51,7 +53,7 @@ struct MotorReading {
 
 struct ImuReading {
   bool valid = false;                  // false: no sample this cycle (dropout)
-  std::array<double, 3> rate_rps{};    // body-frame angular rate (x fwd, y left, z up), mean over
+  std::array<double, 3> rate_rad_per_s{};    // body-frame angular rate (x fwd, y left, z up), mean over
                                        // the cycle (a delta-angle IMU), so integrating it at 8 Hz
                                        // loses nothing
   std::array<double, 3> accel_mps2{};  // body-frame specific force (reads +g on z when level)
@@ -69,8 +71,7 @@ struct HardwareFrame {
   double bogie_right_rad = 0.0;
   bool contact_switch = false;         // a body-mounted contact switch is pressed
   bool idd_stowed = true;              // the instrument arm's stow switch
-  bool camera_ok = true;               // the camera electronics answer (IMG can grab images)
-  bool image_checksum_ok = true;       // the last image read out intact
+  // (The cameras are the other half of the boundary: camera.hpp.)
 };
 
 }  // namespace mer::platform

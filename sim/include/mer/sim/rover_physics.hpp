@@ -39,7 +39,7 @@
 // rocks. Loose soil adds per wheel: a wheel whose centre lies in a patch of slip s_soil
 // (Terrain::slip_at) rolls (1 − s_soil)(1 − s) of what its motor turns. Both act through the
 // joint motor's velocity target (scaled by that factor) while the motor side
-// (joint_position_rad / joint_velocity_rps, hence the encoder) accumulates the difference.
+// (joint_position_rad / joint_velocity_rad_per_s, hence the encoder) accumulates the difference.
 // (Bullet 3.24's multibody solver ignores a contact's friction directions and target velocities —
 // convertMultiBodyContact overwrites the directions with btPlaneSpace1 of the normal and
 // setupMultiBodyContactConstraint never reads the desired velocity — so a "conveyor" soil model
@@ -154,9 +154,9 @@ class RoverPhysics {
   RoverPhysics(const RoverPhysics&) = delete;
   RoverPhysics& operator=(const RoverPhysics&) = delete;
 
-  // Motor `motor` (kernel::Motor index) drives its joint at velocity_rps with at most
+  // Motor `motor` (kernel::Motor index) drives its joint at velocity_rad_per_s with at most
   // max_torque_nm (≥ 0; 0 = free joint) during the following steps.
-  void set_motor(std::size_t motor, double velocity_rps, double max_torque_nm);
+  void set_motor(std::size_t motor, double velocity_rad_per_s, double max_torque_nm);
   // Advances exactly one dt (stepSimulation(dt, 0)).
   void step();
   // A locked joint is held at the angle it had when it was locked. Not rigid (an idle,
@@ -173,7 +173,7 @@ class RoverPhysics {
   [[nodiscard]] const PhysicsConfig& config() const { return config_; }
 
   [[nodiscard]] double joint_position_rad(std::size_t motor) const;
-  [[nodiscard]] double joint_velocity_rps(std::size_t motor) const;
+  [[nodiscard]] double joint_velocity_rad_per_s(std::size_t motor) const;
   // Torque the motor applied during the last step (its impulse / dt), signed along the joint axis.
   [[nodiscard]] double applied_torque_nm(std::size_t motor) const;
   [[nodiscard]] double suspension_rad(Suspension joint) const;
@@ -235,7 +235,7 @@ class RoverPhysics {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> markers_;  // links 0..7: island membership only
   std::array<std::unique_ptr<btMultiBodyJointMotor>, 10> motors_;
   std::array<double, 10> motor_max_torque_nm_{};
-  std::array<double, 10> motor_velocity_rps_{};  // motor side, before slip
+  std::array<double, 10> motor_velocity_rad_per_s_{};  // motor side, before slip
   std::array<double, 6> slip_{};
   double traction_ratio_ = 0.0;
   double traction_slip_ = 0.0;
