@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/drive_tables.hpp"
@@ -89,11 +90,11 @@ TEST(SimMobility, ARockTallerThanAWheelIsAHazardAndFoldsABogiePastTheSuspensionL
   const DriveResult r = drive_straight(*hw, 3.0, 720, [&](SimHardware& h_w) { truth.observe(h_w.truth()); });
   std::printf("0.35 m rock: max bogie %.1f deg, hazard contacts %d (first: %s on a %s)\n", r.max_bogie_rad / kDeg,
               static_cast<int>(truth.record().hazard_contacts),
-              truth.record().events.empty() ? "-" : truth.record().events.front().part.c_str(),
-              truth.record().events.empty() ? "-" : truth.record().events.front().what.c_str());
+              truth.record().events.empty() ? "-" : std::string(name(truth.record().events.front().part)).c_str(),
+              truth.record().events.empty() ? "-" : std::string(name(truth.record().events.front().what)).c_str());
   // The hidden truth sees the wheel touch a rock taller than the step limit ...
   ASSERT_GE(truth.record().hazard_contacts, 1);
-  EXPECT_EQ(truth.record().events.front().what, "rock");
+  EXPECT_EQ(truth.record().events.front().what, mer::sim::ObstacleKind::rock);
   // ... and the suspension goes past the kernel's default 30 deg bogie limit (SUSPENSION stops
   // such a drive; the closed loop is tested in tests/sim/mobility_scenario_test.cpp).
   EXPECT_GT(r.max_bogie_rad, 30.0 * kDeg);
