@@ -131,6 +131,8 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   hw_config.physics.solver_iterations = static_cast<int>(params.get("sim.solver_iterations"));
   hw_config.physics.friction = params.get("sim.friction");
   hw_config.physics.heightfield_m = params.get("sim.heightfield_m");
+  hw_config.physics.shear_slip = params.get("sim.shear_slip");
+  hw_config.physics.rest_freeze = params.get("sim.rest_freeze") != 0.0;
   hw_config.noise.gyro_dps = params.get("sim.gyro_noise_dps");
   hw_config.noise.accel_mps2 = params.get("sim.accel_noise_mps2");
   hw_config.noise.pot_deg = params.get("sim.pot_noise_deg");
@@ -178,6 +180,15 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   RunFaultSink sink(hw, camera, fsw);
   RunRecorder recorder(scenario, seed, profile, world);
   recorder.truth(hw.truth());
+  // A start the rover cannot stand still on (a slope past the wheels' friction angle, a rock, a
+  // spike) is not an error: the sol goes on and the kernel judges the attitude and the suspension
+  // before any motion. It is said in the messages.
+  if (hw.physics().settle_speed_mps() > 0.01) {
+    std::array<char, 128> line{};
+    std::snprintf(line.data(), line.size(), "t=0.000 s: the rover did not come to rest at its start (%.3f m/s after settling)",
+                  hw.physics().settle_speed_mps());
+    recorder.message(line.data());
+  }
 
   double physics_wall = 0.0, truth_wall = 0.0, fsw_wall = 0.0;
   double t = 0.0;
@@ -238,6 +249,15 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
       if (t - done_since >= 1.0) break;
     } else {
       done_since = -1.0;
+    }
+    // A rover that slid or fell off the simulated field has nothing left to drive on.
+    const TerrainSpec& field = world.spec();
+    if (!(now.p_WR[0] >= field.origin_x_m && now.p_WR[0] <= field.origin_x_m + field.size_x_m &&
+          now.p_WR[1] >= field.origin_y_m && now.p_WR[1] <= field.origin_y_m + field.size_y_m)) {
+      std::array<char, 96> line{};
+      std::snprintf(line.data(), line.size(), "t=%.3f s: the sol ended: the rover left the simulated terrain", t);
+      recorder.message(line.data());
+      break;
     }
     if (t >= tod_stop) {
       std::array<char, 96> line{};

@@ -26,11 +26,11 @@ constexpr ParamInfo row(ParamGroup group, std::string_view name, ParamType type,
 
 // clang-format off
 constexpr std::array kSimParams = {
-  row(ParamGroup::sim, "sim.dt_s", ParamType::real, "s", {0.001, 0.0625}, 0.0125, 0.0125, 0.0125,
+  row(ParamGroup::sim, "sim.dt_s", ParamType::real, "s", {0.001, 0.0625}, 0.025, 0.025, 0.025,
       "physics time step (fixed, stepSimulation(dt, 0)); must divide the 0.125 s cycle"),
   row(ParamGroup::sim, "sim.heightfield_m", ParamType::real, "m", {0.02, 0.5}, 0.1, 0.1, 0.1,
       "terrain height-field grid spacing"),
-  row(ParamGroup::sim, "sim.solver_iterations", ParamType::count, "-", {1.0, 200.0}, 10.0, 10.0, 10.0,
+  row(ParamGroup::sim, "sim.solver_iterations", ParamType::count, "-", {1.0, 200.0}, 15.0, 15.0, 15.0,
       "Bullet constraint-solver iterations per step"),
   row(ParamGroup::sim, "sim.friction", ParamType::real, "-", {0.05, 2.0}, 0.8, 0.8, 0.8,
       "wheel-ground Coulomb friction coefficient on firm ground"),
@@ -44,6 +44,11 @@ constexpr std::array kSimParams = {
       "white noise (1 sigma) on motor currents"),
   row(ParamGroup::sim, "sim.fcl_margin_m", ParamType::real, "m", {0.001, 0.1}, 0.01, 0.01, 0.01,
       "ground truth: hull inflation m; poses sampled so no body point moves more than 2m"),
+  // --- Issue 11: the rover behaves like MER (sim/README.md "The rover hardware") ---
+  row(ParamGroup::sim, "sim.shear_slip", ParamType::real, "-", {0.0, 1.0}, 0.13, 0.13, 0.13,
+      "slope slip: scale s0 of the wheel-soil shear curve rho/mu = 1 - exp(-s/s0) (0 = no slope slip)"),
+  row(ParamGroup::sim, "sim.rest_freeze", ParamType::flag, "-", {0.0, 1.0}, 1.0, 1.0, 1.0,
+      "a parked rover at rest (every motor idle, < 1 mm and 2e-4 rad in 1 s) is not stepped"),
 };
 // clang-format on
 

@@ -206,6 +206,14 @@ void Drive::progress(double /*t_s*/, Bus& bus) {
         PerWheel rotated{};
         for (std::size_t w = 0; w < kWheelCount; ++w) rotated[w] = (motors_.position_rad[w] - wheel_start_[w]) / kTwoPi;
         if (arc_terminated(arc_, rotated)) return finish(bus);
+        // MOT completed the wheel group (every wheel at its goal within its controller's dead band,
+        // no fault): the wheels have turned what was planned, even if the last hundredth of a
+        // radian leaves "half the wheels rotated the precomputed amount" just unmet. Idle motors
+        // are unpowered, so nothing would close that gap before the step timeout.
+        if (!motors_.group_active && (motors_.fault_bits & kWheelMask) == 0 &&
+            bus.now_s() - phase_started_s_ > 2 * kCycle_s) {
+          return finish(bus);
+        }
       } else {
         const double turned = imu_.yaw_rad - yaw_at_start_;
         if (turn_terminated(turn_, turned, deg(params_.get("drive.turn_tolerance_deg")))) return finish(bus);

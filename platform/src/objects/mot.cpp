@@ -62,7 +62,6 @@ void Mot::on_group(const MotorGroupCommand& g, ObjectId from, double now_s) {
                             std::string(name(from)) + ", grant " + std::to_string(g.grant)});
     return;
   }
-  free_ = g.free_mask;
   if ((g.mask & status_.fault_bits) != 0) {  // a faulted motor cannot join a group
     hold_all();
     log_.add(now_, MotRefusalLog{from, g.grant, MotRefusal::motor_fault});
@@ -131,10 +130,12 @@ ActuatorFrame Mot::actuators() const noexcept {
     MotorCommand& c = out.motors[i];
     if (active_ && ((group_ >> i) & 1U)) {
       c = {true, goal_[i], rate_[i]};
-    } else if ((free_ >> i) & 1U) {
-      c = {false, hold_[i], 0.0};  // unpowered: the wheel is dragged
     } else {
-      c = {true, hold_[i], 0.5};   // hold position (brake)
+      // Unpowered: the drive and steering gear trains are not back-drivable, so an idle motor's
+      // joint stays where it stopped without current (a wheel left out of the group to be
+      // dragged, free_mask, is unpowered the same way). Powered holding made the six wheel
+      // position loops fight through the ground while parked: 0.2-0.3 A each and a creeping rover.
+      c = {false, hold_[i], 0.0};
     }
   }
   return out;

@@ -1,6 +1,7 @@
 // MOT — the motor-control device driver (paper §4): runs motor *groups* that start together and
 // finish together (rates scaled), stops the whole group when one of its motors faults, monitors
-// at 8 Hz, and holds (brakes) every motor outside the group.
+// at 8 Hz, and leaves every motor outside the group unpowered (the gear trains are not
+// back-drivable: an idle joint stays put and draws no current).
 //
 // The motion grant ends here: MOT starts a group only when the command comes from DRIVE and
 // names the kernel's live grant (KRN tells MOT of each grant it issues, GrantIssued, and of its
@@ -40,7 +41,6 @@ class Mot final : public Object {
   bool initialised_ = false;
   bool active_ = false;
   std::uint16_t group_ = 0;
-  std::uint16_t free_ = 0;
   std::array<double, kernel::kMotorCount> goal_{};
   std::array<double, kernel::kMotorCount> rate_{};
   std::array<double, kernel::kMotorCount> hold_{};

@@ -32,7 +32,8 @@ inline constexpr std::size_t kCameraCount = 3;
 constexpr std::size_t index(CameraId c) noexcept { return static_cast<std::size_t>(c); }
 
 struct MotorCommand {
-  bool enabled = false;      // false: the controller holds no torque (brake off, motor idle)
+  bool enabled = false;      // false: motor unpowered, no current; the non-back-drivable gear
+                             // train keeps the joint where it is (the simulator locks it)
   double goal_rad = 0.0;     // absolute goal position of the joint
   double max_rate_rad_per_s = 0.0; // the controller's velocity limit on the way to the goal (> 0)
 };

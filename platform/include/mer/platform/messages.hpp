@@ -92,7 +92,8 @@ inline constexpr std::uint16_t kSteerMotorMask = 0x3C0;  // motors 6..9
 struct MotorGroupCommand {
   bool stop = false;
   std::uint16_t mask = 0;       // bit i: motor i is in the group
-  std::uint16_t free_mask = 0;  // bit i: motor i is left unpowered (a dragged wheel)
+  std::uint16_t free_mask = 0;  // bit i: motor i is left unpowered (a dragged wheel); MOT leaves
+                                // every motor outside the group unpowered anyway
   std::array<double, kernel::kMotorCount> goal_rad{};
   double duration_s = 0.0;
   std::uint32_t grant = 0;      // serial of the MotionGrant the start executes (0: none)
