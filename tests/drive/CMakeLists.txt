@@ -27,3 +27,11 @@ mer_add_gtest(drive_runner_test LABELS scenario
   LIBS mer_sim_runner mer_sim_outputs)
 target_compile_definitions(drive_runner_test PRIVATE
   MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# The rover behaves like MER through the whole stack (issue 11): the scenarios that show it,
+# checked on what their expect: blocks cannot say (hazard contacts, slip, slide, currents).
+mer_add_gtest(drive_mobility_test LABELS scenario
+  SOURCES mobility_drive_test.cpp
+  LIBS mer_sim_runner mer_platform)
+target_compile_definitions(drive_mobility_test PRIVATE
+  MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
