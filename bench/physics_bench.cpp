@@ -2,13 +2,13 @@
 // (Bullet steps, the 1 kHz controllers, sensors) while driving straight at 0.3 rad/s over a
 // 30 x 12 m field with low hills and Golombek–Rapp rocks (k = 0.07), against the height-field
 // resolution (5, 10, 20 cm), the wheel shape (sphere, cylinder), the solver iterations and the
-// steps per 8 Hz cycle (5 = dt 1/40 s, the default; 10 = 1/80 s, the old default; 30 = 1/240 s,
+// steps per 8 Hz cycle (4 = dt 1/32 s, the default; 5 = 1/40 s; 10 = 1/80 s, the old default; 30 = 1/240 s,
 // the accuracy reference). Counters: us_per_step (wall µs per physics step), ms_per_sim_s (wall
 // ms of physics per simulated second: comparable across time steps) and rtf (simulated s per wall
 // s). Read the CPU column on a shared machine.
 //
 //   build/<dir>/bench/physics_bench
-//   build/<dir>/bench/physics_bench --benchmark_filter='Exchange/10/0/15/5'
+//   build/<dir>/bench/physics_bench --benchmark_filter='Exchange/10/0/15/4'
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -59,7 +59,8 @@ void BM_Exchange(benchmark::State& state) {
 // Args: height-field cm, wheel shape (0 sphere, 1 cylinder), solver iterations, steps per cycle.
 BENCHMARK(BM_Exchange)
     ->Name("Exchange")
-    ->ArgsProduct({{5, 10, 20}, {0, 1}, {15}, {5}})
+    ->ArgsProduct({{5, 10, 20}, {0, 1}, {15}, {4}})
+    ->Args({10, 0, 15, 5})
     ->Args({10, 0, 10, 5})
     ->Args({10, 0, 10, 10})
     ->Args({10, 0, 20, 30})

@@ -604,8 +604,8 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
                                                               btVector3(0, 0, 0), btVector3(0, 0, 0),
                                                               btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
   differential_->setGearRatio(1.0);  // qdot_L + qdot_R = 0
-  // Position correction of the differential: about 20 % of the error per 1/100 s (erp 0.5 at 1/40 s,
-  // 0.25 at 1/80 s; |q_L + q_R| stays below 4e-3 rad climbing a 15 cm rock at 1/40 s).
+  // Position correction of the differential: about 20 % of the error per 1/100 s (erp 0.625 at
+  // 1/32 s, 0.25 at 1/80 s; |q_L + q_R| stays below 5e-3 rad climbing a 15 cm rock at 1/32 s).
   differential_->setErp(std::clamp(20.0 * config_.dt_s, 0.1, 0.8));
   differential_->setMaxAppliedImpulse(1e4 * config_.dt_s);
   world_->addMultiBodyConstraint(differential_.get());

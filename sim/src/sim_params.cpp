@@ -26,7 +26,7 @@ constexpr ParamInfo row(ParamGroup group, std::string_view name, ParamType type,
 
 // clang-format off
 constexpr std::array kSimParams = {
-  row(ParamGroup::sim, "sim.dt_s", ParamType::real, "s", {0.001, 0.0625}, 0.025, 0.025, 0.025,
+  row(ParamGroup::sim, "sim.dt_s", ParamType::real, "s", {0.001, 0.0625}, 0.03125, 0.03125, 0.03125,
       "physics time step (fixed, stepSimulation(dt, 0)); must divide the 0.125 s cycle"),
   row(ParamGroup::sim, "sim.heightfield_m", ParamType::real, "m", {0.02, 0.5}, 0.1, 0.1, 0.1,
       "terrain height-field grid spacing"),

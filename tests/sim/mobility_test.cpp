@@ -280,10 +280,10 @@ TEST(SimMobility, StartsTheRoverCannotSettleOnAreNotErrors) {
   EXPECT_TRUE(in.contact_switch);  // the body sits on the spike
 }
 
-// The default step (1/40 s, 15 iterations) against a reference (1/240 s, 20 iterations) on the
+// The default step (1/32 s, 15 iterations) against a reference (1/240 s, 20 iterations) on the
 // same drives: where each ends (position, heading) agrees to millimetres on flat ground, within
 // 1 cm after 2 m up a 20 deg slope (the slip builds up over a few steps), to centimetres over a rock (a climb is path-sensitive: 1/80 s and 1/240 s differ as much).
-TEST(SimMobility, TheDefaultStepAgreesWithAReferenceStepSixTimesFiner) {
+TEST(SimMobility, TheDefaultStepAgreesWithAReferenceStepEightTimesFiner) {
   struct Case {
     const char* name;
     TerrainSpec spec;
@@ -316,7 +316,7 @@ TEST(SimMobility, TheDefaultStepAgreesWithAReferenceStepSixTimesFiner) {
     const double apart = std::hypot(end[0].p_WR[0] - end[1].p_WR[0], end[0].p_WR[1] - end[1].p_WR[1],
                                     end[0].p_WR[2] - end[1].p_WR[2]);
     const double turned = std::fabs(yaw_of(end[0]) - yaw_of(end[1])) / kDeg;
-    std::printf("%-22s 1/40 s vs 1/240 s: end positions %.4f m apart, headings %.3f deg apart\n", c.name, apart, turned);
+    std::printf("%-22s default vs 1/240 s: end positions %.4f m apart, headings %.3f deg apart\n", c.name, apart, turned);
     EXPECT_LT(apart, c.tolerance_m) << c.name;
     EXPECT_LT(turned, c.tolerance_deg) << c.name;
   }

@@ -59,7 +59,7 @@
 // m_deterministicOverlappingPairs, rocks inserted in terrain order. Same inputs, same binary,
 // same machine ⇒ the same state_hash() (see sim/README.md for the libm caveat across CPUs).
 //
-//   mer::sim::PhysicsConfig config;                 // dt 1/40 s, 10 cm height field, spheres
+//   mer::sim::PhysicsConfig config;                 // dt 1/32 s, 10 cm height field, spheres
 //   auto physics = mer::sim::RoverPhysics::create(terrain, 5.0, 2.0, 0.0, config);
 //   if (!physics) { report(physics.error()); }
 //   (*physics)->set_motor(0, 0.3, 40.0);            // wheel_lf at 0.3 rad/s, ≤ 40 N·m
@@ -103,7 +103,7 @@ namespace mer::sim {
 enum class WheelShape : std::uint8_t { sphere, cylinder };
 
 struct PhysicsConfig {
-  double dt_s = 1.0 / 40.0;        // fixed step; 0.125 s must be an integer number of steps
+  double dt_s = 1.0 / 32.0;        // fixed step; 0.125 s must be an integer number of steps
   int solver_iterations = 15;      // [1, 200]
   double friction = 0.8;           // wheel/body–ground Coulomb friction (terrain and rocks)
   double heightfield_m = 0.1;      // grid spacing of the Bullet height field (terrain resampled)
