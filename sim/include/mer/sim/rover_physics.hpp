@@ -55,8 +55,14 @@
 // A real slide (a slope past the friction angle, an unstable start) moves more than the
 // tolerance in the window and is never frozen.
 //
+// Suspension hard stops (RoverModel::rocker_stop_deg, bogie_stop_deg) are joint-limit
+// constraints that join the world only while a joint is within 5 deg of its stop. Rocks are
+// static compounds of convex hulls, one per 4 m x 4 m tile; the wheel (sphere) against the height
+// field uses an analytic contact with the same triangulated surface, one point a wheel.
+//
 // Determinism: fresh world per instance, fixed dt with stepSimulation(dt, 0), sleeping off,
-// m_deterministicOverlappingPairs, rocks inserted in terrain order. Same inputs, same binary,
+// m_deterministicOverlappingPairs, rock tiles built row by row and the rocks of a tile in terrain
+// order. Same inputs, same binary,
 // same machine ⇒ the same state_hash() (see sim/README.md for the libm caveat across CPUs).
 //
 //   mer::sim::PhysicsConfig config;                 // dt 1/32 s, 10 cm height field, spheres
