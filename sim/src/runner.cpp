@@ -130,6 +130,8 @@ tl::expected<SimHardwareConfig, RunError> hardware_config(const platform::ParamS
   c.physics.solver_iterations = static_cast<int>(params.get("sim.solver_iterations"));
   c.physics.friction = params.get("sim.friction");
   c.physics.heightfield_m = params.get("sim.heightfield_m");
+  c.physics.shear_slip = params.get("sim.shear_slip");
+  c.physics.rest_freeze = params.get("sim.rest_freeze") != 0.0;
   c.noise.gyro_dps = params.get("sim.gyro_noise_dps");
   c.noise.accel_mps2 = params.get("sim.accel_noise_mps2");
   c.noise.pot_deg = params.get("sim.pot_noise_deg");
@@ -171,7 +173,8 @@ struct Sol {
   FaultSink& sink;
   RunRecorder& recorder;
   std::vector<Realtime>& realtime;
-  std::uint64_t steps_per_cycle = 10;
+  const TerrainSpec& field;
+  std::uint64_t steps_per_cycle = 4;
 };
 
 struct WallTimes {
@@ -201,6 +204,24 @@ class SolEnd {
  private:
   double done_since_s_ = -1.0;
 };
+
+// A rover that slid or fell off the simulated field has nothing left to drive on.
+[[nodiscard]] bool off_the_field(const TrueRoverState& now, const TerrainSpec& field) {
+  const bool inside = now.p_WR[0] >= field.origin_x_m && now.p_WR[0] <= field.origin_x_m + field.size_x_m &&
+                      now.p_WR[1] >= field.origin_y_m && now.p_WR[1] <= field.origin_y_m + field.size_y_m;
+  return !inside;
+}
+
+// A start the rover cannot stand still on (a slope past the wheels' friction angle, a rock, a
+// spike) is not an error: the sol goes on and the kernel judges the attitude and the suspension
+// before any motion. It is said in the messages.
+void note_unsettled_start(const SimHardware& hw, RunRecorder& recorder) {
+  if (hw.physics().settle_speed_mps() <= 0.01) return;
+  std::array<char, 128> line{};
+  std::snprintf(line.data(), line.size(), "t=0.000 s: the rover did not come to rest at its start (%.3f m/s after settling)",
+                hw.physics().settle_speed_mps());
+  recorder.message(line.data());
+}
 
 // The 8 Hz loop; returns the sol time it ended at.
 double run_loop(Sol& sol, const RunOptions& options, double hard_stop, WallTimes& wall, Clock::time_point wall0) {
@@ -243,6 +264,12 @@ double run_loop(Sol& sol, const RunOptions& options, double hard_stop, WallTimes
                    t / std::max(seconds_since(wall0), 1e-9));
     }
     if (end.reached(t, sol.fsw, sol.realtime)) return t;
+    if (off_the_field(now, sol.field)) {
+      std::array<char, 96> line{};
+      std::snprintf(line.data(), line.size(), "t=%.3f s: the sol ended: the rover left the simulated terrain", t);
+      sol.recorder.message(line.data());
+      return t;
+    }
     if (t >= hard_stop) {
       std::array<char, 96> line{};
       std::snprintf(line.data(), line.size(), "t=%.3f s: the sol ended (time limit) with commands still pending", t);
@@ -319,7 +346,8 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   RunFaultSink sink(hw, camera, fsw);
   RunRecorder recorder(scenario, seed, profile, world);
   recorder.truth(hw.truth());
-  Sol sol{hw, fsw, truth, injector, sink, recorder, realtime,
+  note_unsettled_start(hw, recorder);
+  Sol sol{hw, fsw, truth, injector, sink, recorder, realtime, world.spec(),
           static_cast<std::uint64_t>(std::llround(platform::kCycle_s / hw_config->physics.dt_s))};
   WallTimes wall;
   const double t = run_loop(sol, options, hard_stop_s(scenario, options), wall, wall0);
@@ -333,7 +361,8 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   rec.timing.physics_wall_s = wall.physics_s;
   rec.timing.ground_truth_wall_s = wall.truth_s;
   rec.timing.flight_software_wall_s = wall.fsw_s;
-  rec.timing.physics_steps = wall.physics_steps;
+  // Steps actually taken: a parked rover at rest is not stepped (RoverPhysics::resting).
+  rec.timing.physics_steps = wall.physics_steps - hw.physics().skipped_steps();
   rec.timing.wall_time_s = seconds_since(wall0);
   rec.timing.real_time_factor = rec.timing.wall_time_s > 0.0 ? t / rec.timing.wall_time_s : 0.0;
   result.record = std::move(rec);
