@@ -114,6 +114,39 @@ TEST_F(DriveTest, RunsAnArcSteeringFirstThenTheWheelsUnderTheGrantAndEndsWhenHal
   EXPECT_EQ(h.sent<PrimitiveEnded>(ObjectId::mobm)[0].serial, grant.serial());
 }
 
+// Issue 11: MOT's controllers stop each wheel within a dead band of its goal and idle motors are
+// unpowered, so "half the wheels rotated the precomputed amount" can stay a hundredth of a radian
+// short for ever. A wheel group MOT completed without a fault ends the arc nominally; a running
+// group, or one that ended on a wheel fault, does not.
+TEST_F(DriveTest, EndsAnArcWhenMotCompletesTheWheelGroupJustShortOfTheAmount) {
+  const kernel::MotionGrant grant = grant_for(kernel::ArcCmd{0.0, 1.0});
+  status();
+  h.post(ObjectId::krn, MotionGranted{grant});
+  tick();
+  steer_to_last_goal();
+  tick();
+  const auto g = h.last<MotorGroupCommand>(ObjectId::mot);
+  ASSERT_EQ(g->mask, kWheelMotorMask);
+  motors.group_active = true;
+  for (std::size_t w = 0; w < kWheelCount; ++w) motors.position_rad[w] = g->goal_rad[w] - 0.01;
+  status();
+  for (int i = 0; i < 4; ++i) tick();  // running, just short: not done
+  EXPECT_TRUE(h.sent<PrimitiveEnded>(ObjectId::mobm).empty());
+
+  motors.fault_bits = 1U << 4;  // the group ended on a wheel fault: not a completion
+  motors.group_active = false;
+  status();
+  tick();
+  EXPECT_TRUE(h.sent<PrimitiveEnded>(ObjectId::mobm).empty());
+
+  motors.fault_bits = 0;  // completed, no fault
+  status();
+  tick();
+  EXPECT_EQ(reports().back(), kernel::Report::primitive_done);
+  ASSERT_EQ(h.sent<PrimitiveEnded>(ObjectId::mobm).size(), 1U);
+  EXPECT_TRUE(h.sent<PrimitiveEnded>(ObjectId::mobm)[0].nominal);
+}
+
 TEST_F(DriveTest, IgnoresAGrantThatDoesNotComeFromTheKernelObject) {
   status();
   h.post(ObjectId::mobm, MotionGranted{grant_for(kernel::ArcCmd{0.0, 1.0})});

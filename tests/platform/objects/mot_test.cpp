@@ -1,6 +1,8 @@
 // MOT alone (platform/src/objects/mot.hpp): motor groups start together and finish together,
 // a motor fault stops the group, and — the motion grant ends here — a start is executed only from
-// DRIVE under the kernel's live grant. Everything else is refused and every motor holds.
+// DRIVE under the kernel's live grant. Everything else is refused and every motor holds: unpowered,
+// its goal where its encoder reads (the gear trains are not back-drivable; the simulator locks an
+// unpowered joint, and a powered hold made the parked wheels fight through the ground, issue 11).
 #include "objects/mot.hpp"
 
 #include <gtest/gtest.h>
@@ -48,11 +50,11 @@ class MotTest : public ::testing::Test {
     g.grant = serial;
     return g;
   }
-  // Nothing moves: every motor is powered and held where its encoder reads.
+  // Nothing moves: every motor is unpowered (no current) and held where its encoder reads.
   void expect_all_held() const {
     const ActuatorFrame a = mot.actuators();
     for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
-      EXPECT_TRUE(a.motors[i].enabled) << "motor " << i;
+      EXPECT_FALSE(a.motors[i].enabled) << "motor " << i;
       EXPECT_DOUBLE_EQ(a.motors[i].goal_rad, frame.motors[i].position_rad) << "motor " << i;
     }
   }
@@ -133,6 +135,10 @@ TEST_F(MotTest, ASteerGrantMovesSteeringButNoWheel) {
   EXPECT_EQ(refusals().at(0).reason, MotRefusal::wheels_not_granted);
   h.post(ObjectId::drive, steering(3));
   EXPECT_DOUBLE_EQ(mot.actuators().motors[6].goal_rad, 0.3);
+  EXPECT_TRUE(mot.actuators().motors[6].enabled);
+  for (std::size_t w = 0; w < kernel::kDriveMotorCount; ++w) {
+    EXPECT_FALSE(mot.actuators().motors[w].enabled) << "wheel " << w << " outside the group";
+  }
   EXPECT_TRUE(refusals().empty());
 }
 
