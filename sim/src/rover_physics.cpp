@@ -19,8 +19,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <numbers>
-
+#include <utility>
+#include "mer/platform/math.hpp"
 #include "mer/sim/rock_shape.hpp"
 
 namespace mer::sim {
@@ -29,29 +29,40 @@ namespace mer::sim {
 // (x0 + ix res, y0 + iy res, h[iy nx + ix]); every cell split by the diagonal from (ix, iy+1) to
 // (ix+1, iy), as btHeightfieldTerrainShape (flipQuadEdges false) and the FCL ground truth split it.
 struct GroundGrid {
-  double x0 = 0.0, y0 = 0.0, res = 1.0;
-  int nx = 0, ny = 0;
+  double x0 = 0.0;
+  double y0 = 0.0;
+  double res = 1.0;
+  int nx = 0;
+  int ny = 0;
   const double* h = nullptr;
 };
 
 namespace {
 
 // Link indices (parents before children, as btMultiBody requires).
-constexpr int kRockerL = 0, kRockerR = 1, kBogieL = 2, kBogieR = 3;
-constexpr int kUprightLF = 4, kUprightLR = 5, kUprightRF = 6, kUprightRR = 7;
+constexpr int kRockerL = 0;
+constexpr int kRockerR = 1;
+constexpr int kBogieL = 2;
+constexpr int kBogieR = 3;
+constexpr int kUprightLF = 4;
+constexpr int kUprightLR = 5;
+constexpr int kUprightRF = 6;
+constexpr int kUprightRR = 7;
 constexpr int kWheel0 = 8;  // wheels lf lm lr rf rm rr = 8..13
 constexpr int kLinkCount = 14;
 
 // kernel::Motor index -> link.
 constexpr std::array<int, 10> kMotorLink = {8, 9, 10, 11, 12, 13, kUprightLF, kUprightLR, kUprightRF, kUprightRR};
+// The suspension joints with hard stops, in stops_ order.
+constexpr std::array<int, 4> kSuspension = {kRockerL, kRockerR, kBogieL, kBogieR};
 
 constexpr double kCycle_s = 0.125;
-constexpr double kRockTile_m = 4.0;
-constexpr double kContactProcessing_m = 0.001;  // edge of the square tiles rocks are grouped into
+constexpr double kRockTile_m = 4.0;               // edge of the square tiles rocks are grouped into
+constexpr double kContactProcessing_m = 0.001;  // wheel contacts farther than this make no solver rows
 constexpr double kMaxSlip = 0.95;   // a wheel always keeps 5 % of its rolling
 constexpr double kMaxTractionSlip = 0.5;  // beyond it Bullet's Coulomb limit takes over: the wheel spins
 constexpr double kMinSlip = -0.5;
-constexpr double kSlipMinSpeed_mps = 0.005;  // slower than this along the heading: no travel direction   // a skidding wheel rolls at most 1.5 times its motor's turn
+constexpr double kSlipMinSpeed_mps = 0.005;  // slower than this along the heading: no travel direction
 // Collision filter groups: the rover's parts collide with static things only.
 constexpr int kRoverGroup = btBroadphaseProxy::CharacterFilter;
 constexpr int kStaticGroup = btBroadphaseProxy::StaticFilter;
@@ -65,8 +76,8 @@ btVector3 box_inertia(double mass_kg, double lx, double ly, double lz) {
 }
 
 void fnv_mix(std::uint64_t& h, double value) {
-  unsigned char bytes[sizeof(double)];
-  std::memcpy(bytes, &value, sizeof(double));
+  std::array<unsigned char, sizeof(double)> bytes{};
+  std::memcpy(bytes.data(), &value, sizeof(double));
   for (const unsigned char b : bytes) {
     h ^= b;
     h *= 1099511628211ULL;
@@ -78,7 +89,8 @@ void fnv_mix(std::uint64_t& h, double value) {
 // contact normal (from the ground into the sphere) and the signed gap |s − p| − r. A centre
 // below the triangle's plane is pushed out along n (the ground is one-sided).
 struct GroundContact {
-  btVector3 point, normal;
+  btVector3 point;
+  btVector3 normal;
   double gap = 1e300;
 };
 
@@ -87,17 +99,24 @@ GroundContact sphere_triangle(const btVector3& s, double r, const btVector3& a, 
   btVector3 n = (b - a).cross(c - a);
   n.normalize();
   if (n.z() < 0.0) n = -n;
-  const btVector3 ab = b - a, ac = c - a, ap = s - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  const btVector3 ab = b - a;
+  const btVector3 ac = c - a;
+  const btVector3 ap = s - a;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
   btVector3 p;
   if (d1 <= 0.0 && d2 <= 0.0) {
     p = a;
   } else {
     const btVector3 bp = s - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    const double d3 = ab.dot(bp);
+    const double d4 = ac.dot(bp);
     const btVector3 cp = s - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    const double d5 = ab.dot(cp);
+    const double d6 = ac.dot(cp);
+    const double vc = d1 * d4 - d3 * d2;
+    const double vb = d5 * d2 - d1 * d6;
+    const double va = d3 * d6 - d5 * d4;
     if (d3 >= 0.0 && d4 <= d3) {
       p = b;
     } else if (d6 >= 0.0 && d5 <= d6) {
@@ -135,15 +154,20 @@ GroundContact sphere_ground(const GroundGrid& g, const btVector3& s, double r, d
   const auto cell = [&](double v, double origin, int n) {
     return static_cast<int>(std::clamp(std::floor((v - origin) / g.res), 0.0, static_cast<double>(n - 2)));
   };
-  const int x_lo = cell(s.x() - r - reach, g.x0, g.nx), x_hi = cell(s.x() + r + reach, g.x0, g.nx);
-  const int y_lo = cell(s.y() - r - reach, g.y0, g.ny), y_hi = cell(s.y() + r + reach, g.y0, g.ny);
+  const int x_lo = cell(s.x() - r - reach, g.x0, g.nx);
+  const int x_hi = cell(s.x() + r + reach, g.x0, g.nx);
+  const int y_lo = cell(s.y() - r - reach, g.y0, g.ny);
+  const int y_hi = cell(s.y() + r + reach, g.y0, g.ny);
   const auto vertex = [&](int ix, int iy) {
     return btVector3(g.x0 + ix * g.res, g.y0 + iy * g.res, g.h[static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(ix)]);
   };
   GroundContact best;
   for (int iy = y_lo; iy <= y_hi; ++iy) {
     for (int ix = x_lo; ix <= x_hi; ++ix) {
-      const btVector3 v00 = vertex(ix, iy), v10 = vertex(ix + 1, iy), v01 = vertex(ix, iy + 1), v11 = vertex(ix + 1, iy + 1);
+      const btVector3 v00 = vertex(ix, iy);
+      const btVector3 v10 = vertex(ix + 1, iy);
+      const btVector3 v01 = vertex(ix, iy + 1);
+      const btVector3 v11 = vertex(ix + 1, iy + 1);
       for (const GroundContact& c : {sphere_triangle(s, r, v00, v01, v10), sphere_triangle(s, r, v10, v01, v11)}) {
         if (c.gap < best.gap) best = c;
       }
@@ -189,8 +213,8 @@ class WheelGroundAlgorithm final : public btActivatingCollisionAlgorithm {
       result->addContactPoint(c.normal, c.point, c.gap);
     }
   }
-  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
-                                 btManifoldResult*) override {
+  btScalar calculateTimeOfImpact(btCollisionObject* /*body0*/, btCollisionObject* /*body1*/,
+                                 const btDispatcherInfo& /*info*/, btManifoldResult* /*result*/) override {
     return 1.0;
   }
   void getAllContactManifolds(btManifoldArray& manifolds) override {
@@ -217,8 +241,8 @@ static_assert(sizeof(WheelGroundAlgorithm) <= sizeof(btConvexConvexAlgorithm));
 
 }  // namespace
 
-RoverPhysics::RoverPhysics(const Terrain& terrain, const PhysicsConfig& config)
-    : terrain_(terrain), config_(config) {}
+RoverPhysics::RoverPhysics(Terrain terrain, const PhysicsConfig& config)
+    : terrain_(std::move(terrain)), config_(config) {}
 
 RoverPhysics::~RoverPhysics() {
   if (world_) {
@@ -294,14 +318,26 @@ tl::expected<std::unique_ptr<RoverPhysics>, std::string> RoverPhysics::create(
 }
 
 tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, double heading_rad) {
-  const RoverModel& m = config_.model;
+  build_world();
+  if (auto ground = build_ground(); !ground) return ground;
+  build_rocks();
+  // Only active (moving) objects get their AABBs updated each step; the rocks sleep.
+  world_->setForceUpdateAllAabbs(false);
+  build_rover();
+  place_rover(x_m, y_m, heading_rad);
+  build_colliders();
+  build_constraints();
+  return settle(x_m, y_m);
+}
+
+void RoverPhysics::build_world() {
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
                                                       collision_config_.get());
-  world_->setGravity(btVector3(0.0, 0.0, -m.mars_gravity_mps2));
+  world_->setGravity(btVector3(0.0, 0.0, -config_.model.mars_gravity_mps2));
   world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = config_.solver_iterations;
@@ -309,8 +345,10 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   // btPlaneSpace1 of the normal (the multibody solver always chooses them so); no implicit
   // cone/torsional rows (they made turns in place lose ~35 % of their heading, and cost).
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+}
 
-  // --- ground: the terrain resampled onto the chosen grid ---
+// The ground: the terrain resampled onto the chosen grid, and the wheels' analytic contact with it.
+tl::expected<void, std::string> RoverPhysics::build_ground() {
   const TerrainSpec& spec = terrain_.spec();
   const double res = config_.heightfield_m;
   const auto nx = static_cast<std::size_t>(std::floor(spec.size_x_m / res + 1e-9)) + 1;
@@ -320,7 +358,8 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
                           " x " + std::to_string(ny) + " points");
   }
   heightfield_m_.resize(nx * ny);
-  double min_h = 1e300, max_h = -1e300;
+  double min_h = 1e300;
+  double max_h = -1e300;
   for (std::size_t iy = 0; iy < ny; ++iy) {
     for (std::size_t ix = 0; ix < nx; ++ix) {
       const double h = terrain_.height_at(spec.origin_x_m + static_cast<double>(ix) * res,
@@ -354,77 +393,176 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   ground_grid_ = std::make_unique<GroundGrid>(GroundGrid{spec.origin_x_m, spec.origin_y_m, res, static_cast<int>(nx),
                                                          static_cast<int>(ny), heightfield_m_.data()});
   if (config_.wheel_shape == WheelShape::sphere) {
-    for (int swapped = 0; swapped < 2; ++swapped) {
+    for (const bool swapped : {false, true}) {
       auto f = std::make_unique<WheelGroundAlgorithm::CreateFunc>();
       f->grid = ground_grid_.get();
-      f->m_swapped = swapped != 0;
+      f->m_swapped = swapped;
       dispatcher_->registerCollisionCreateFunc(swapped ? TERRAIN_SHAPE_PROXYTYPE : SPHERE_SHAPE_PROXYTYPE,
                                                swapped ? SPHERE_SHAPE_PROXYTYPE : TERRAIN_SHAPE_PROXYTYPE, f.get());
       ground_algorithms_.push_back(std::move(f));
     }
   }
+  return {};
+}
 
-  // --- rocks: static compounds of convex hulls, one per kRockTile_m square tile ---
-  // A compound finds the children near a wheel through its AABB tree, but its collision
-  // algorithm walks every child on every step (btCompoundCollisionAlgorithm::processCollision
-  // refreshes and prunes one child algorithm slot per child): with all 7,000 rocks of a 130 x 40 m
-  // VL-I field in one compound that walk was 31 % of the physics. One object per rock instead
-  // spent over half of each step in the per-object loops (AABB updates, islands). Tiles of 4 m
-  // keep both short: ~200 objects, ~100 children each; the broadphase pairs a wheel with the one
-  // to four tiles under it. Tiles are built row by row, rocks within a tile in terrain order.
-  if (!terrain_.rocks().empty()) {
-    const auto tiles_x = static_cast<std::size_t>(std::ceil(spec.size_x_m / kRockTile_m)) + 1;
-    const auto tiles_y = static_cast<std::size_t>(std::ceil(spec.size_y_m / kRockTile_m)) + 1;
-    const auto tile_of = [&](double v, double origin, std::size_t count) {
-      const double t = std::floor((v - origin) / kRockTile_m);
-      return static_cast<std::size_t>(std::clamp(t, 0.0, static_cast<double>(count - 1)));
-    };
-    std::vector<std::vector<std::size_t>> members(tiles_x * tiles_y);
-    for (std::size_t r = 0; r < terrain_.rocks().size(); ++r) {
+// The rocks: static compounds of convex hulls, one per kRockTile_m square tile.
+// A compound finds the children near a wheel through its AABB tree, but its collision
+// algorithm walks every child on every step (btCompoundCollisionAlgorithm::processCollision
+// refreshes and prunes one child algorithm slot per child): with all 7,000 rocks of a 130 x 40 m
+// VL-I field in one compound that walk was 31 % of the physics. One object per rock instead
+// spent over half of each step in the per-object loops (AABB updates, islands). Tiles of 4 m
+// keep both short: ~200 objects, ~100 children each; the broadphase pairs a wheel with the one
+// to four tiles under it. Tiles are built row by row, rocks within a tile in terrain order.
+void RoverPhysics::build_rocks() {
+  if (terrain_.rocks().empty()) return;
+  const TerrainSpec& spec = terrain_.spec();
+  const auto tiles_x = static_cast<std::size_t>(std::ceil(spec.size_x_m / kRockTile_m)) + 1;
+  const auto tiles_y = static_cast<std::size_t>(std::ceil(spec.size_y_m / kRockTile_m)) + 1;
+  const auto tile_of = [&](double v, double origin, std::size_t count) {
+    const double t = std::floor((v - origin) / kRockTile_m);
+    return static_cast<std::size_t>(std::clamp(t, 0.0, static_cast<double>(count - 1)));
+  };
+  std::vector<std::vector<std::size_t>> members(tiles_x * tiles_y);
+  for (std::size_t r = 0; r < terrain_.rocks().size(); ++r) {
+    const Rock& rock = terrain_.rocks()[r];
+    members[tile_of(rock.y_m, spec.origin_y_m, tiles_y) * tiles_x + tile_of(rock.x_m, spec.origin_x_m, tiles_x)]
+        .push_back(r);
+  }
+  for (const std::vector<std::size_t>& tile : members) {
+    if (tile.empty()) continue;
+    auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(tile.size()));
+    for (const std::size_t r : tile) {
       const Rock& rock = terrain_.rocks()[r];
-      members[tile_of(rock.y_m, spec.origin_y_m, tiles_y) * tiles_x + tile_of(rock.x_m, spec.origin_x_m, tiles_x)]
-          .push_back(r);
-    }
-    for (const std::vector<std::size_t>& tile : members) {
-      if (tile.empty()) continue;
-      auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(tile.size()));
-      for (const std::size_t r : tile) {
-        const Rock& rock = terrain_.rocks()[r];
-        const std::vector<Vertex> vertices = rock_hull_vertices(rock, terrain_);
-        auto hull = std::make_unique<btConvexHullShape>();
-        for (const Vertex& v : vertices) {
-          hull->addPoint(btVector3(v[0] - rock.x_m, v[1] - rock.y_m, v[2]), false);
-        }
-        hull->recalcLocalAabb();
-        hull->setMargin(0.002);
-        btTransform pose;
-        pose.setIdentity();
-        pose.setOrigin(btVector3(rock.x_m, rock.y_m, 0.0));
-        compound->addChildShape(pose, hull.get());
-        rock_shapes_.push_back(std::move(hull));
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Vertex& v : rock_hull_vertices(rock, terrain_)) {
+        hull->addPoint(btVector3(v[0] - rock.x_m, v[1] - rock.y_m, v[2]), false);
       }
-      auto object = std::make_unique<btCollisionObject>();
-      object->setCollisionShape(compound.get());
-      btTransform identity;
-      identity.setIdentity();
-      object->setWorldTransform(identity);
-      object->setFriction(config_.friction);
-      object->setRestitution(0.0);
-      object->setActivationState(ISLAND_SLEEPING);  // static: its AABB is computed once
-      world_->addCollisionObject(object.get(), kStaticGroup, btBroadphaseProxy::AllFilter ^ kStaticGroup);
-      rock_shapes_.push_back(std::move(compound));
-      rocks_.push_back(std::move(object));
+      hull->recalcLocalAabb();
+      hull->setMargin(0.002);
+      btTransform pose;
+      pose.setIdentity();
+      pose.setOrigin(btVector3(rock.x_m, rock.y_m, 0.0));
+      compound->addChildShape(pose, hull.get());
+      rock_shapes_.push_back(std::move(hull));
+    }
+    auto object = std::make_unique<btCollisionObject>();
+    object->setCollisionShape(compound.get());
+    btTransform identity;
+    identity.setIdentity();
+    object->setWorldTransform(identity);
+    object->setFriction(config_.friction);
+    object->setRestitution(0.0);
+    object->setActivationState(ISLAND_SLEEPING);  // static: its AABB is computed once
+    world_->addCollisionObject(object.get(), kStaticGroup, btBroadphaseProxy::AllFilter ^ kStaticGroup);
+    rock_shapes_.push_back(std::move(compound));
+    rocks_.push_back(std::move(object));
+  }
+}
+
+namespace {
+
+// Where every link of the rover sits in R at q = 0: its pivot, its centre of mass and its parent.
+struct LinkLayout {
+  std::array<btVector3, kLinkCount> pivot_R{};
+  std::array<btVector3, kLinkCount> com_R{};
+  std::array<int, kLinkCount> parent{};
+
+  void set(int link, const btVector3& pivot, const btVector3& com, int parent_link) {
+    const auto i = static_cast<std::size_t>(link);
+    pivot_R[i] = pivot;
+    com_R[i] = com;
+    parent[i] = parent_link;
+  }
+};
+
+// One side's rocker, bogie, two uprights and three wheels (side 0 left, 1 right: mirrored in y).
+void lay_out_side(const RoverModel& m, int side, LinkLayout& out) {
+  const bool left = side == 0;
+  const auto P = [&](const Vec3& v) { return left ? to_bt(v) : mirror_y(v); };
+  const auto wheel_c = [&](int i) { return to_bt(m.wheel_centre_m[static_cast<std::size_t>(i)]); };
+  const int rocker = left ? kRockerL : kRockerR;
+  const int bogie = left ? kBogieL : kBogieR;
+  const int up_front = left ? kUprightLF : kUprightRF;
+  const int up_rear = left ? kUprightLR : kUprightRR;
+  const int front = left ? 0 : 3;  // wheel indices (lf / rf), middle +1, rear +2
+  out.set(rocker, P(m.rocker_pivot_m), (P(m.rocker_pivot_m) + wheel_c(front) + P(m.bogie_pivot_m)) / 3.0, -1);
+  out.set(bogie, P(m.bogie_pivot_m), (P(m.bogie_pivot_m) + wheel_c(front + 1) + wheel_c(front + 2)) / 3.0, rocker);
+  out.set(up_front, wheel_c(front), wheel_c(front) + btVector3(0, 0, 0.08), rocker);
+  out.set(up_rear, wheel_c(front + 2), wheel_c(front + 2) + btVector3(0, 0, 0.08), bogie);
+  const std::array<int, 3> wheel_parent = {up_front, bogie, up_rear};
+  for (int k = 0; k < 3; ++k) {
+    out.set(kWheel0 + front + k, wheel_c(front + k), wheel_c(front + k), wheel_parent[static_cast<std::size_t>(k)]);
+  }
+}
+
+// A link's mass, inertia about its COM and joint axis (in R at q = 0).
+struct LinkInertia {
+  double mass_kg = 0.0;
+  btVector3 inertia{0, 0, 0};
+  btVector3 axis{0, 1, 0};
+};
+
+LinkInertia link_inertia(int link, const RoverModel& m, const PhysicsConfig& config) {
+  LinkInertia out;
+  if (link == kRockerL || link == kRockerR) {
+    out.mass_kg = m.rocker_mass_kg;
+    out.inertia = box_inertia(out.mass_kg, 0.9, 0.05, 0.3);
+  } else if (link == kBogieL || link == kBogieR) {
+    out.mass_kg = m.bogie_mass_kg;
+    out.inertia = box_inertia(out.mass_kg, 0.7, 0.05, 0.2);
+  } else if (link < kWheel0) {
+    out.mass_kg = m.upright_mass_kg;
+    out.inertia = box_inertia(out.mass_kg, 0.06, 0.06, 0.25);
+    out.inertia.setZ(out.inertia.z() + config.steer_armature_kgm2);  // the steering motor's rotor, reflected
+    out.axis = btVector3(0, 0, 1);
+  } else {
+    const double r = m.wheel_radius_m;
+    const double w = m.wheel_width_m;
+    out.mass_kg = m.wheel_mass_kg;
+    // About the axle: the wheel plus its drive motor's rotor, reflected through the gear train.
+    out.inertia = btVector3(out.mass_kg * (3 * r * r + w * w) / 12.0,
+                            out.mass_kg * r * r / 2.0 + config.wheel_armature_kgm2,
+                            out.mass_kg * (3 * r * r + w * w) / 12.0);
+  }
+  return out;
+}
+
+// Height of R's origin above the world at (x, y) for attitude R_WR, high enough that no wheel
+// starts inside the ground or a rock, nor the body inside a rock (a rock under a wheel or a spike
+// under the body: the rover is dropped onto it and settles there, tilted or perched, rather than
+// starting interpenetrated).
+double start_height(const Terrain& terrain, const RoverModel& m, const btMatrix3x3& R_WR, double x_m, double y_m) {
+  const double r = m.wheel_radius_m;
+  double z_R = -1e300;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const btVector3 c = R_WR * to_bt(m.wheel_centre_m[i]);
+    double ground = terrain.height_at(x_m + c.x(), y_m + c.y());
+    for (const Rock& rock : terrain.rocks()) {
+      if (std::hypot(rock.x_m - x_m - c.x(), rock.y_m - y_m - c.y()) < 0.5 * rock.diameter_m + r) {
+        ground = std::fmax(ground, rock_frame(rock, terrain).top_z_m);
+      }
+    }
+    z_R = std::fmax(z_R, ground + r - c.z() + 0.003);
+  }
+  const double bottom_R = m.body.centre_m[2] - m.body.half_m[2];
+  for (const Rock& rock : terrain.rocks()) {
+    const btVector3 d = R_WR.transpose() * btVector3(rock.x_m - x_m, rock.y_m - y_m, 0.0);
+    const double reach = 0.5 * rock.diameter_m;
+    if (std::fabs(d.x() - m.body.centre_m[0]) < m.body.half_m[0] + reach &&
+        std::fabs(d.y() - m.body.centre_m[1]) < m.body.half_m[1] + reach) {
+      z_R = std::fmax(z_R, rock_frame(rock, terrain).top_z_m - bottom_R + 0.003);
     }
   }
+  return z_R;
+}
 
-  // Only active (moving) objects get their AABBs updated each step; the rocks sleep (above).
-  world_->setForceUpdateAllAabbs(false);
+}  // namespace
 
-  // --- the rover ---
+// The rover: one multibody, base = the body box, the 14 revolute links.
+void RoverPhysics::build_rover() {
+  const RoverModel& m = config_.model;
   const btVector3 body_c = to_bt(m.body.centre_m);  // base COM in R
   const btVector3 body_half = to_bt(m.body.half_m);
-  const double r = m.wheel_radius_m;
-  const double w = m.wheel_width_m;
   rover_ = std::make_unique<btMultiBody>(kLinkCount, m.body_mass_kg,
                                          box_inertia(m.body_mass_kg, 2 * body_half.x(), 2 * body_half.y(),
                                                      2 * body_half.z()),
@@ -435,121 +573,58 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   rover_->setAngularDamping(0.0);
   rover_->setUseGyroTerm(true);
 
-  // Positions in R (at q = 0) of every link's pivot and COM.
-  std::array<btVector3, kLinkCount> pivot_R{}, com_R{};
-  std::array<int, kLinkCount> parent{};
-  const auto wheel_c = [&](int i) { return to_bt(m.wheel_centre_m[static_cast<std::size_t>(i)]); };
-  for (int side = 0; side < 2; ++side) {
-    const auto P = [&](const Vec3& v) { return side == 0 ? to_bt(v) : mirror_y(v); };
-    const int rocker = side == 0 ? kRockerL : kRockerR;
-    const int bogie = side == 0 ? kBogieL : kBogieR;
-    const int front = side == 0 ? 0 : 3;  // wheel indices (lf / rf), middle +1, rear +2
-    pivot_R[static_cast<std::size_t>(rocker)] = P(m.rocker_pivot_m);
-    com_R[static_cast<std::size_t>(rocker)] = (P(m.rocker_pivot_m) + wheel_c(front) + P(m.bogie_pivot_m)) / 3.0;
-    parent[static_cast<std::size_t>(rocker)] = -1;
-    pivot_R[static_cast<std::size_t>(bogie)] = P(m.bogie_pivot_m);
-    com_R[static_cast<std::size_t>(bogie)] = (P(m.bogie_pivot_m) + wheel_c(front + 1) + wheel_c(front + 2)) / 3.0;
-    parent[static_cast<std::size_t>(bogie)] = rocker;
-    const int up_front = side == 0 ? kUprightLF : kUprightRF;
-    const int up_rear = side == 0 ? kUprightLR : kUprightRR;
-    pivot_R[static_cast<std::size_t>(up_front)] = wheel_c(front);
-    com_R[static_cast<std::size_t>(up_front)] = wheel_c(front) + btVector3(0, 0, 0.08);
-    parent[static_cast<std::size_t>(up_front)] = rocker;
-    pivot_R[static_cast<std::size_t>(up_rear)] = wheel_c(front + 2);
-    com_R[static_cast<std::size_t>(up_rear)] = wheel_c(front + 2) + btVector3(0, 0, 0.08);
-    parent[static_cast<std::size_t>(up_rear)] = bogie;
-    const std::array<int, 3> wheel_parent = {up_front, bogie, up_rear};
-    for (int k = 0; k < 3; ++k) {
-      const auto link = static_cast<std::size_t>(kWheel0 + front + k);
-      pivot_R[link] = wheel_c(front + k);
-      com_R[link] = wheel_c(front + k);
-      parent[link] = wheel_parent[static_cast<std::size_t>(k)];
-    }
-  }
+  LinkLayout layout;
+  lay_out_side(m, 0, layout);
+  lay_out_side(m, 1, layout);
   const btQuaternion identity(0, 0, 0, 1);
   for (int i = 0; i < kLinkCount; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    const btVector3 parent_com = parent[ui] < 0 ? body_c : com_R[static_cast<std::size_t>(parent[ui])];
-    double mass = 0.0;
-    btVector3 inertia;
-    btVector3 axis(0, 1, 0);
-    if (i == kRockerL || i == kRockerR) {
-      mass = m.rocker_mass_kg;
-      inertia = box_inertia(mass, 0.9, 0.05, 0.3);
-    } else if (i == kBogieL || i == kBogieR) {
-      mass = m.bogie_mass_kg;
-      inertia = box_inertia(mass, 0.7, 0.05, 0.2);
-    } else if (i < kWheel0) {
-      mass = m.upright_mass_kg;
-      inertia = box_inertia(mass, 0.06, 0.06, 0.25);
-      inertia.setZ(inertia.z() + config_.steer_armature_kgm2);  // the steering motor's rotor, reflected
-      axis = btVector3(0, 0, 1);
-    } else {
-      mass = m.wheel_mass_kg;
-      // About the axle: the wheel plus its drive motor's rotor, reflected through the gear train.
-      inertia = btVector3(mass * (3 * r * r + w * w) / 12.0, mass * r * r / 2.0 + config_.wheel_armature_kgm2,
-                          mass * (3 * r * r + w * w) / 12.0);
-    }
-    rover_->setupRevolute(i, mass, inertia, parent[ui], identity, axis, pivot_R[ui] - parent_com,
-                          com_R[ui] - pivot_R[ui], true);
+    const int parent = layout.parent[ui];
+    const btVector3 parent_com = parent < 0 ? body_c : layout.com_R[static_cast<std::size_t>(parent)];
+    const LinkInertia link = link_inertia(i, m, config_);
+    rover_->setupRevolute(i, link.mass_kg, link.inertia, parent, identity, link.axis,
+                          layout.pivot_R[ui] - parent_com, layout.com_R[ui] - layout.pivot_R[ui], true);
   }
   rover_->finalizeMultiDof();
+}
 
-  // Pose: heading about world z, then tilted onto the local ground plane at (x, y).
+// Pose: heading about world z, then tilted onto the local ground plane at (x, y).
+void RoverPhysics::place_rover(double x_m, double y_m, double heading_rad) {
   const std::array<double, 2> g = terrain_.gradient_at(x_m, y_m);
   const btVector3 n = btVector3(-g[0], -g[1], 1.0).normalized();
   const btVector3 h(std::cos(heading_rad), std::sin(heading_rad), 0.0);
   const btVector3 ex = (h - n * h.dot(n)).normalized();
   const btVector3 ey = n.cross(ex);
   const btMatrix3x3 R_WR(ex.x(), ey.x(), n.x(), ex.y(), ey.y(), n.y(), ex.z(), ey.z(), n.z());
-  // High enough that no wheel starts inside the ground or a rock, nor the body inside a rock
-  // (a rock under a wheel or a spike under the body: the rover is dropped onto it and settles
-  // there, tilted or perched, rather than starting interpenetrated).
-  double z_R = -1e300;
-  for (std::size_t i = 0; i < 6; ++i) {
-    const btVector3 c = R_WR * to_bt(m.wheel_centre_m[i]);
-    double ground = terrain_.height_at(x_m + c.x(), y_m + c.y());
-    for (const Rock& rock : terrain_.rocks()) {
-      if (std::hypot(rock.x_m - x_m - c.x(), rock.y_m - y_m - c.y()) < 0.5 * rock.diameter_m + r) {
-        ground = std::fmax(ground, rock_frame(rock, terrain_).top_z_m);
-      }
-    }
-    z_R = std::fmax(z_R, ground + r - c.z() + 0.003);
-  }
-  const double bottom_R = m.body.centre_m[2] - m.body.half_m[2];
-  for (const Rock& rock : terrain_.rocks()) {
-    const btVector3 d = R_WR.transpose() * btVector3(rock.x_m - x_m, rock.y_m - y_m, 0.0);
-    const double reach = 0.5 * rock.diameter_m;
-    if (std::fabs(d.x() - m.body.centre_m[0]) < m.body.half_m[0] + reach &&
-        std::fabs(d.y() - m.body.centre_m[1]) < m.body.half_m[1] + reach) {
-      z_R = std::fmax(z_R, rock_frame(rock, terrain_).top_z_m - bottom_R + 0.003);
-    }
-  }
-  const btVector3 p_WR(x_m, y_m, z_R);
+  const btVector3 p_WR(x_m, y_m, start_height(terrain_, config_.model, R_WR, x_m, y_m));
   btQuaternion q_WR;
   R_WR.getRotation(q_WR);
-  rover_->setBasePos(p_WR + R_WR * body_c);
+  rover_->setBasePos(p_WR + R_WR * to_bt(config_.model.body.centre_m));
   rover_->setWorldToBaseRot(q_WR.inverse());
   rover_->setBaseVel(btVector3(0, 0, 0));
   rover_->setBaseOmega(btVector3(0, 0, 0));
+}
 
-  // Colliders: the body box and the six wheels.
-  body_shape_ = std::make_unique<btBoxShape>(body_half);
+// Colliders: the body box and the six wheels; a marker on every other link.
+void RoverPhysics::build_colliders() {
+  const RoverModel& m = config_.model;
+  body_shape_ = std::make_unique<btBoxShape>(to_bt(m.body.half_m));
   body_shape_->setMargin(0.005);
   if (config_.wheel_shape == WheelShape::sphere) {
-    wheel_shape_ = std::make_unique<btSphereShape>(r);
+    wheel_shape_ = std::make_unique<btSphereShape>(m.wheel_radius_m);
   } else {
-    wheel_shape_ = std::make_unique<btCylinderShape>(btVector3(r, 0.5 * w, r));  // axis y
+    wheel_shape_ = std::make_unique<btCylinderShape>(btVector3(m.wheel_radius_m, 0.5 * m.wheel_width_m,
+                                                               m.wheel_radius_m));  // axis y
     wheel_shape_->setMargin(0.01);
   }
   {
-    auto body = std::make_unique<btMultiBodyLinkCollider>(rover_.get(), -1);
-    body->setCollisionShape(body_shape_.get());
-    body->setFriction(1.0);
-    body->setUserPointer(this);
-    body->setUserIndex(-1);
-    rover_->setBaseCollider(body.get());
-    colliders_.push_back(std::move(body));
+    auto box = std::make_unique<btMultiBodyLinkCollider>(rover_.get(), -1);
+    box->setCollisionShape(body_shape_.get());
+    box->setFriction(1.0);
+    box->setUserPointer(this);
+    box->setUserIndex(-1);
+    rover_->setBaseCollider(box.get());
+    colliders_.push_back(std::move(box));
   }
   for (int k = 0; k < 6; ++k) {
     auto wheel = std::make_unique<btMultiBodyLinkCollider>(rover_.get(), kWheel0 + k);
@@ -557,7 +632,7 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
     wheel->setFriction(1.0);  // combined friction = product = config friction
     wheel->setRestitution(0.0);
     // Only touching points (within 1 mm) become solver rows: a sphere on the height field also
-    // finds the neighbouring triangles' edges a fraction of a millimetre away (see RoverWorld).
+    // finds the neighbouring triangles' edges a fraction of a millimetre away.
     wheel->setContactProcessingThreshold(kContactProcessing_m);
     wheel->setUserPointer(this);
     wheel->setUserIndex(k);
@@ -592,7 +667,10 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
     world_->addCollisionObject(c.get(), kRoverGroup, 0);
     c->setActivationState(DISABLE_DEACTIVATION);
   }
+}
 
+// The ten joint motors, the differential and the suspension's hard stops.
+void RoverPhysics::build_constraints() {
   for (std::size_t i = 0; i < motors_.size(); ++i) {
     motors_[i] = std::make_unique<btMultiBodyJointMotor>(rover_.get(), kMotorLink[i], 0.0, 0.0);
     // Allocates the rows now (Bullet does it lazily at the first solve, and skips the solve while
@@ -609,14 +687,15 @@ tl::expected<void, std::string> RoverPhysics::build(double x_m, double y_m, doub
   differential_->setErp(std::clamp(20.0 * config_.dt_s, 0.1, 0.8));
   differential_->setMaxAppliedImpulse(1e4 * config_.dt_s);
   world_->addMultiBodyConstraint(differential_.get());
-  constexpr std::array<int, 4> kSuspension = {kRockerL, kRockerR, kBogieL, kBogieR};
   for (std::size_t i = 0; i < stops_.size(); ++i) {
-    const double limit = (i < 2 ? m.rocker_stop_deg : m.bogie_stop_deg) * std::numbers::pi / 180.0;
+    const double limit = math::deg_to_rad(i < 2 ? config_.model.rocker_stop_deg : config_.model.bogie_stop_deg);
     stops_[i] = std::make_unique<btMultiBodyJointLimitConstraint>(rover_.get(), kSuspension[i], -limit, limit);
     stops_[i]->finalizeMultiDof();
   }
+}
 
-  // Settle with every motor holding (no rest freeze while settling).
+// Settle with every motor holding (no rest freeze while settling).
+tl::expected<void, std::string> RoverPhysics::settle(double x_m, double y_m) {
   const bool freeze = config_.rest_freeze;
   config_.rest_freeze = false;
   for (std::size_t i = 0; i < motors_.size(); ++i) set_motor(i, 0.0, config_.settle_hold_torque_nm);
@@ -705,12 +784,10 @@ void RoverPhysics::update_traction_slip() {
 void RoverPhysics::update_stops() {
   // A hard stop costs two solver rows; it joins the world within 5 deg of its limit and leaves
   // 8 deg from it (the rover's suspension rarely comes near, so most steps pay nothing).
-  constexpr std::array<int, 4> kSuspension = {kRockerL, kRockerR, kBogieL, kBogieR};
-  constexpr double kEngage = 5.0 * std::numbers::pi / 180.0;
-  constexpr double kRelease = 8.0 * std::numbers::pi / 180.0;
+  constexpr double kEngage = math::deg_to_rad(5.0);
+  constexpr double kRelease = math::deg_to_rad(8.0);
   for (std::size_t i = 0; i < stops_.size(); ++i) {
-    const double limit =
-        (i < 2 ? config_.model.rocker_stop_deg : config_.model.bogie_stop_deg) * std::numbers::pi / 180.0;
+    const double limit = math::deg_to_rad(i < 2 ? config_.model.rocker_stop_deg : config_.model.bogie_stop_deg);
     const double margin = limit - std::fabs(rover_->getJointPos(kSuspension[i]));
     if (!stop_active_[i] && margin < kEngage) {
       world_->addMultiBodyConstraint(stops_[i].get());
@@ -818,11 +895,11 @@ TrueRoverState RoverPhysics::true_state() const {
 }
 
 bool RoverPhysics::body_contact() const {
-  const btCollisionObject* body = colliders_.front().get();
+  const btCollisionObject* box = colliders_.front().get();
   const int n = dispatcher_->getNumManifolds();
   for (int i = 0; i < n; ++i) {
     const btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(i);
-    if (man->getBody0() != body && man->getBody1() != body) continue;
+    if (man->getBody0() != box && man->getBody1() != box) continue;
     for (int k = 0; k < man->getNumContacts(); ++k) {
       if (man->getContactPoint(k).getDistance() <= 0.0) return true;
     }

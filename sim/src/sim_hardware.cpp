@@ -23,9 +23,9 @@ tl::expected<std::unique_ptr<SimHardware>, std::string> SimHardware::create(cons
   PhysicsConfig physics_config = config.physics;
   physics_config.wheel_armature_kgm2 = reflected_inertia_kgm2(config.wheel_motor);
   physics_config.steer_armature_kgm2 = reflected_inertia_kgm2(config.steer_motor);
-  auto physics = RoverPhysics::create(terrain, x_m, y_m, heading_rad, physics_config);
-  if (!physics) return tl::unexpected(physics.error());
-  return std::unique_ptr<SimHardware>(new SimHardware(std::move(*physics), config, seed));
+  auto built = RoverPhysics::create(terrain, x_m, y_m, heading_rad, physics_config);
+  if (!built) return tl::unexpected(built.error());
+  return std::unique_ptr<SimHardware>(new SimHardware(std::move(*built), config, seed));
 }
 
 SimHardware::SimHardware(std::unique_ptr<RoverPhysics> physics, const SimHardwareConfig& config, std::uint64_t seed)

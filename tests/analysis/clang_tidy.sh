@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR [PART] — runs clang-tidy with -p BUILD_DIR (its
 # compile_commands.json) on every kernel, platform (objects included), autonomy and sim source
-# (but sim's physics component, below), apps/ and tests/analysis/header_check.cpp (which includes
+# (sim's physics component included since issue 11), apps/ and tests/analysis/header_check.cpp (which includes
 # tests/kernel/support/ and tests/platform/support/). kernel/ is checked against kernel/.clang-tidy
 # (the strict profile), the rest against the root .clang-tidy; headers are checked through the
 # sources that include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default
@@ -9,9 +9,6 @@
 #
 # PART (default all) checks one part only, so ctest can spread the work: kernel (kernel/src and
 # header_check.cpp), flight (platform/ and autonomy/), sim (sim/ and apps/).
-#
-# Not yet checked: sim's physics component (rover_physics, sensors, motor_controller,
-# sim_hardware), which issue 11 is rewriting; the files join the list with that work (PHYSICS).
 set -euo pipefail
 tidy=$1
 build=$(cd "$2" && pwd)
@@ -22,7 +19,6 @@ db="$build/compile_commands.json"
 
 cd "$src"
 files=()
-PHYSICS="sim/src/rover_physics.cpp sim/src/sensors.cpp sim/src/motor_controller.cpp sim/src/sim_hardware.cpp"
 part=${4:-all}
 case "$part" in
   kernel) globs="kernel/src/*.cpp tests/analysis/header_check.cpp" ;;
@@ -35,7 +31,6 @@ esac
 # shellcheck disable=SC2086  # the globs expand here
 for f in $globs; do
   [ -f "$f" ] || continue
-  case " $PHYSICS " in *" $f "*) continue ;; esac
   if ! grep -qF "\"file\": \"$src/$f\"" "$db"; then
     echo "clang_tidy: $f is not in $db: is it part of a target?" >&2
     exit 1

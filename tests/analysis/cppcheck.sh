@@ -4,8 +4,6 @@
 # each with its reason, in
 # tests/analysis/cppcheck-suppressions.txt. Checks the flight configuration only
 # (-DMER_KERNEL_MUTANT=0: no seeded mutant, see tests/mutation/). Fails on any finding.
-# sim's physics component (rover_physics, sensors, motor_controller, sim_hardware) is left out
-# while issue 11 rewrites it.
 set -euo pipefail
 cppcheck=$1
 src=$(cd "$2" && pwd)
@@ -17,8 +15,6 @@ echo "cppcheck: $("$cppcheck" --version) on kernel/ platform/ autonomy/ sim/ app
   --suppressions-list=tests/analysis/cppcheck-suppressions.txt \
   -I kernel/include -I platform/include -I platform/src -I autonomy/include -I sim/include \
   -I sim/src -I "$build/generated" -DMER_KERNEL_MUTANT=0 \
-  -i sim/src/rover_physics.cpp -i sim/src/sensors.cpp -i sim/src/motor_controller.cpp \
-  -i sim/src/sim_hardware.cpp \
   --template='{file}:{line}:{column}: {severity}:{inconclusive:inconclusive:} {message} [{id}]' \
   kernel/src platform/src autonomy/src sim/src apps
 echo "cppcheck: no findings"

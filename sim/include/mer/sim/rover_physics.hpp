@@ -205,9 +205,17 @@ class RoverPhysics {
   [[nodiscard]] std::uint64_t state_hash() const;
 
  private:
-  struct Links;
-  RoverPhysics(const Terrain& terrain, const PhysicsConfig& config);
+  RoverPhysics(Terrain terrain, const PhysicsConfig& config);
+  // create()'s construction, in the order the world needs it.
   tl::expected<void, std::string> build(double x_m, double y_m, double heading_rad);
+  void build_world();
+  tl::expected<void, std::string> build_ground();
+  void build_rocks();
+  void build_rover();
+  void place_rover(double x_m, double y_m, double heading_rad);
+  void build_colliders();
+  void build_constraints();
+  tl::expected<void, std::string> settle(double x_m, double y_m);
   void update_traction_slip();
   void update_rest();
 
