@@ -18,7 +18,9 @@
 # temporary directory; the figures come from its `timing` block: sim_time_s, wall_time_s,
 # physics_wall_s, physics_steps. "physics ms per sim s" compares runs whose time steps differ.
 # Wall time is CPU-bound but the machine may be shared: read the medians and the ratios, and the
-# spread (min–max) of the pairs. Never fails on time.
+# spread (min–max) of the pairs. Where /usr/bin/time exists, each run's CPU time (user + sys of the
+# whole process, terrain and start-up included) is measured too and gives a second real-time
+# factor, "by CPU time", which waiting for a busy core does not lower. Never fails on time.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 runs=3
@@ -41,17 +43,22 @@ out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 pin=()
 command -v taskset >/dev/null && pin=(taskset -c 0)
+timer=()
+[[ -x /usr/bin/time ]] && timer=(/usr/bin/time -f "%U %S" -o)
 
 one() {  # label binary [args...] -> prints one JSON line of figures
   local label="$1" bin="$2"; shift 2
   local dir="$out/$label"
-  rm -rf "$dir"
-  "${pin[@]}" "$bin" drive "${scenario[@]}" "$@" --quiet --out "$dir" >/dev/null 2>&1 || true
-  python3 - "$dir/report.json" <<'PY'
-import json, sys
+  rm -rf "$dir" "$dir.cpu"
+  local timed=()
+  [[ ${#timer[@]} -gt 0 ]] && timed=("${timer[@]}" "$dir.cpu")
+  "${timed[@]}" "${pin[@]}" "$bin" drive "${scenario[@]}" "$@" --quiet --out "$dir" >/dev/null 2>&1 || true
+  python3 - "$dir/report.json" "$dir.cpu" <<'PY'
+import json, os, sys
 r = json.load(open(sys.argv[1])); t = r["timing"]; d = r["drive"]
 c = r["commands"][0] if r["commands"] else {}
-print(json.dumps({"sim": t["sim_time_s"], "wall": t["wall_time_s"], "phys": t["physics_wall_s"],
+cpu = sum(float(x) for x in open(sys.argv[2]).read().split()[-2:]) if os.path.exists(sys.argv[2]) else 0.0
+print(json.dumps({"sim": t["sim_time_s"], "wall": t["wall_time_s"], "cpu": cpu, "phys": t["physics_wall_s"],
                   "steps": t["physics_steps"], "dist": d["true_distance_m"],
                   "outcome": (c.get("outcome") or "") + ("/" + c["fault"] if c.get("fault") else "")}))
 PY
@@ -70,6 +77,9 @@ l0 = lines[0]
 print(f"{label:<10} drive: {l0['dist']:.1f} m true, {l0['sim']:.0f} s simulated, {l0['steps']} steps, {l0['outcome']}")
 print(f"{'':<10} real-time factor {f(rtf)}x   physics {f(us)} us/step = {f(mps)} ms per sim s   "
       f"drives/hour/core {f(dph)}")
+if all(l["cpu"] > 0 for l in lines):
+    print(f"{'':<10} by CPU time: real-time factor {f([l['sim'] / l['cpu'] for l in lines])}x   "
+          f"drives/hour/core {f([3600.0 / l['cpu'] for l in lines])}")
 PY
 }
 
@@ -88,5 +98,8 @@ rtf = [(x["sim"] / x["wall"]) / (y["sim"] / y["wall"]) for x, y in zip(a, b)]
 phys = [(y["phys"] / y["sim"]) / (x["phys"] / x["sim"]) for x, y in zip(a, b)]
 print(f"ratio      real-time factor measured/reference {st.median(rtf):.2f}x ({min(rtf):.2f}-{max(rtf):.2f}); "
       f"physics per simulated second reference/measured {st.median(phys):.2f}x ({min(phys):.2f}-{max(phys):.2f})")
+if all(x["cpu"] > 0 and y["cpu"] > 0 for x, y in zip(a, b)):
+    cpu = [(x["sim"] / x["cpu"]) / (y["sim"] / y["cpu"]) for x, y in zip(a, b)]
+    print(f"ratio      real-time factor by CPU time measured/reference {st.median(cpu):.2f}x ({min(cpu):.2f}-{max(cpu):.2f})")
 PY
 fi
