@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "mer/platform/drive_tables.hpp"
@@ -23,7 +22,7 @@
 namespace mer::sim {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = math::deg_to_rad(1.0);
 
 RunResult run_file(const std::string& name) {
   const std::string path = std::string(MER_SCENARIO_DIR) + "/" + name;

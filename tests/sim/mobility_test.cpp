@@ -31,12 +31,9 @@ using mer::sim::GroundTruth;
 using mer::sim::RockShape;
 using namespace mer::sim::test;
 
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = math::deg_to_rad(1.0);
 
-double tilt_of(const TrueRoverState& s) {
-  const auto& q = s.q_WR;
-  return std::acos(std::clamp(1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]), -1.0, 1.0));
-}
+double tilt_of(const TrueRoverState& s) { return math::tilt_rad(quat_of(s)); }
 
 bool finite_state(const TrueRoverState& s) {
   bool ok = std::isfinite(s.p_WR[0]) && std::isfinite(s.p_WR[1]) && std::isfinite(s.p_WR[2]);
@@ -220,7 +217,7 @@ TEST(SimMobility, StraighteningTheCornersDoesNotRollTheHeldWheels) {
   auto hw = make_hardware(terrain, 6.0, 5.0, 0.5);
   ASSERT_TRUE(hw);
   const mer::platform::MobilityGeometry geometry;
-  const auto plan = mer::platform::plan_turn_in_place(geometry, kPi / 2);
+  const auto plan = mer::platform::plan_turn_in_place(geometry, math::kHalfPi);
   ASSERT_TRUE(plan.has_value());
   ASSERT_TRUE(drive_plan(*hw, *plan, 600).finished);
   mer::platform::ActuatorFrame cmd;
@@ -282,7 +279,8 @@ TEST(SimMobility, StartsTheRoverCannotSettleOnAreNotErrors) {
 
 // The default step (1/32 s, 15 iterations) against a reference (1/240 s, 20 iterations) on the
 // same drives: where each ends (position, heading) agrees to millimetres on flat ground, within
-// 1 cm after 2 m up a 20 deg slope (the slip builds up over a few steps), to centimetres over a rock (a climb is path-sensitive: 1/80 s and 1/240 s differ as much).
+// 1 cm after 2 m up a 20 deg slope (the slip builds up over a few steps), to 2 cm and 0.7 deg over
+// a 15 cm rock (a climb is path-sensitive; the old 1/80 s step: 1.2 cm and 0.06 deg, sim/README).
 TEST(SimMobility, TheDefaultStepAgreesWithAReferenceStepEightTimesFiner) {
   struct Case {
     const char* name;

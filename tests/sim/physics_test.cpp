@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/geometry.hpp"
@@ -43,7 +42,7 @@ TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
   EXPECT_FALSE(bad.idd_stowed);
   EXPECT_TRUE(bad.contact_switch);
   EXPECT_FALSE(bad.steer_pot_valid);
-  EXPECT_GT(std::fabs(bad.steer_pot_rad[0]), kPi / 2);
+  EXPECT_GT(std::fabs(bad.steer_pot_rad[0]), math::kHalfPi);
 }
 
 TEST(SimPhysics, StraightTwoMetreDriveEndsWithinFewCentimetres) {
@@ -55,10 +54,10 @@ TEST(SimPhysics, StraightTwoMetreDriveEndsWithinFewCentimetres) {
   ASSERT_TRUE(r.finished);
   const auto p = progress(start, hw->truth());
   std::printf("straight 2 m: progress %.4f m, lateral %.4f m, heading change %.3f deg, %d cycles, |qL+qR| max %.2e\n",
-              p[0], p[1], (yaw_of(hw->truth()) - yaw_of(start)) * 180 / kPi, r.cycles, r.max_differential_rad);
+              p[0], p[1], math::rad_to_deg(yaw_of(hw->truth()) - yaw_of(start)), r.cycles, r.max_differential_rad);
   EXPECT_NEAR(p[0], 2.0, 0.04);
   EXPECT_LT(std::fabs(p[1]), 0.03);
-  EXPECT_LT(std::fabs(yaw_of(hw->truth()) - yaw_of(start)), 1.0 * kPi / 180);
+  EXPECT_LT(std::fabs(yaw_of(hw->truth()) - yaw_of(start)), math::deg_to_rad(1.0));
   EXPECT_LT(r.max_differential_rad, 2e-3);
   // 16 rad at 0.3 rad/s = 53.3 s = 427 cycles.
   EXPECT_NEAR(r.cycles, 427, 3);
@@ -83,9 +82,9 @@ TEST(SimPhysics, ArcDriveEndsOnItsCircle) {
   const double radius = std::hypot(end.p_WR[0] - cx, end.p_WR[1] - cy);
   const double turned = yaw_of(end) - h0;
   std::printf("arc k=0.5 L=1: radius %.4f m (2.0), heading change %.3f deg (%.3f), %d cycles\n", radius,
-              turned * 180 / kPi, kappa * length * 180 / kPi, r.cycles);
+              math::rad_to_deg(turned), math::rad_to_deg(kappa * length), r.cycles);
   EXPECT_NEAR(radius, 1.0 / kappa, 0.05);
-  EXPECT_NEAR(turned, kappa * length, 3.0 * kPi / 180);
+  EXPECT_NEAR(turned, kappa * length, math::deg_to_rad(3.0));
 }
 
 TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
@@ -93,7 +92,7 @@ TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
   auto hw = make_hardware(terrain, 5.0, 5.0, 0.3);
   ASSERT_TRUE(hw);
   const mer::platform::MobilityGeometry geometry;
-  const double turn = 30.0 * kPi / 180;
+  const double turn = math::deg_to_rad(30.0);
   const auto plan = mer::platform::plan_turn_in_place(geometry, turn);
   ASSERT_TRUE(plan.has_value());
   const auto start = hw->truth();
@@ -102,9 +101,9 @@ TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
   const auto& end = hw->truth();
   const double turned = yaw_of(end) - yaw_of(start);
   const double drift = std::hypot(end.p_WR[0] - start.p_WR[0], end.p_WR[1] - start.p_WR[1]);
-  std::printf("turn in place 30 deg: turned %.3f deg, origin drift %.4f m, %d cycles\n", turned * 180 / kPi, drift,
+  std::printf("turn in place 30 deg: turned %.3f deg, origin drift %.4f m, %d cycles\n", math::rad_to_deg(turned), drift,
               r.cycles);
-  EXPECT_NEAR(turned, turn, 1.5 * kPi / 180);
+  EXPECT_NEAR(turned, turn, math::deg_to_rad(1.5));
   EXPECT_LT(drift, 0.05);
 }
 
@@ -224,7 +223,7 @@ TEST(SimPhysics, ImuReadsTheTiltOnATwentyDegreeSlope) {
   TerrainSpec spec = flat_spec();
   spec.slope_deg = 20.0;
   const Terrain terrain = make_terrain(spec);
-  for (const double heading : {0.0, kPi / 2}) {
+  for (const double heading : {0.0, math::kHalfPi}) {
     auto hw = make_hardware(terrain, 5.0, 5.0, heading);
     ASSERT_TRUE(hw);
     ActuatorFrame hold;
@@ -236,10 +235,10 @@ TEST(SimPhysics, ImuReadsTheTiltOnATwentyDegreeSlope) {
     const double left_down = std::atan2(-f[1], f[2]);
     const double moved = std::hypot(hw->truth().p_WR[0] - p0[0], hw->truth().p_WR[1] - p0[1]);
     std::printf("20 deg slope, heading %.0f deg: nose up %.3f deg, left side down %.3f deg, |f| %.4f, slid %.4f m in 2 s\n",
-                heading * 180 / kPi, nose_up * 180 / kPi, left_down * 180 / kPi, std::hypot(f[0], f[1], f[2]), moved);
+                math::rad_to_deg(heading), math::rad_to_deg(nose_up), math::rad_to_deg(left_down), std::hypot(f[0], f[1], f[2]), moved);
     // Uphill is +x: heading 0 is nose up (f_x = +g sin 20), heading 90 deg is left side down.
-    EXPECT_NEAR(nose_up, heading == 0.0 ? 20.0 * kPi / 180 : 0.0, 0.5 * kPi / 180);
-    EXPECT_NEAR(left_down, heading == 0.0 ? 0.0 : 20.0 * kPi / 180, 0.5 * kPi / 180);
+    EXPECT_NEAR(nose_up, heading == 0.0 ? math::deg_to_rad(20.0) : 0.0, math::deg_to_rad(0.5));
+    EXPECT_NEAR(left_down, heading == 0.0 ? 0.0 : math::deg_to_rad(20.0), math::deg_to_rad(0.5));
     EXPECT_NEAR(std::hypot(f[0], f[1], f[2]), 3.71, 0.02);
     // Idle joints are held by position servos: the parked rover stays put (it crept ~5 cm in 2 s
     // nose-up while idle joints were only reset after each step; now < 1 mm).
@@ -259,7 +258,7 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
     ASSERT_TRUE(hw);
     if (turn_first) {
       const mer::platform::MobilityGeometry geometry;
-      const auto plan = mer::platform::plan_turn_in_place(geometry, kPi / 2);
+      const auto plan = mer::platform::plan_turn_in_place(geometry, math::kHalfPi);
       ASSERT_TRUE(plan.has_value());
       ASSERT_TRUE(drive_plan(*hw, *plan, 600).finished);
     }
@@ -296,11 +295,11 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
     const auto p = progress(start, hw->truth());
     std::printf("back up 1 m%s: progress %.4f m, lateral %.4f m, max |bogie| %.3f deg, currents lf %.2f lm %.2f lr %.2f "
                 "rf %.2f rm %.2f rr %.2f A\n",
-                turn_first ? " after a 90 deg turn in place" : "", p[0], p[1], max_bogie * 180 / kPi,
+                turn_first ? " after a 90 deg turn in place" : "", p[0], p[1], math::rad_to_deg(max_bogie),
                 in.motors[0].current_a, in.motors[1].current_a, in.motors[2].current_a, in.motors[3].current_a,
                 in.motors[4].current_a, in.motors[5].current_a);
     EXPECT_TRUE(finished);
-    EXPECT_LT(max_bogie, 3.0 * kPi / 180);
+    EXPECT_LT(max_bogie, math::deg_to_rad(3.0));
     for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(in.motors[k].current_a, 0.6) << "wheel " << k << " fighting";
     EXPECT_LT(std::hypot(p[0] + 1.0, p[1]), 0.05);
   }

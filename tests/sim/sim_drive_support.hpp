@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
-#include <numbers>
 
+#include "mer/platform/math.hpp"
 #include "mer/sim/sim_hardware.hpp"
 
 namespace mer::sim::test {
@@ -27,7 +27,8 @@ using mer::sim::Terrain;
 using mer::sim::TerrainSpec;
 using mer::sim::TrueRoverState;
 
-inline constexpr double kPi = std::numbers::pi;
+namespace math = mer::math;
+using mer::math::kPi;
 inline constexpr double kWheelRadius = 0.125;
 inline constexpr double kWheelRate = 0.3;  // rad/s = 3.75 cm/s
 
@@ -52,10 +53,8 @@ inline std::unique_ptr<SimHardware> make_hardware(const Terrain& terrain, double
   return hw ? std::move(*hw) : nullptr;
 }
 
-inline double yaw_of(const TrueRoverState& s) {
-  const auto& q = s.q_WR;
-  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
-}
+inline math::Quat quat_of(const TrueRoverState& s) { return {s.q_WR[0], s.q_WR[1], s.q_WR[2], s.q_WR[3]}; }
+inline double yaw_of(const TrueRoverState& s) { return math::heading_pitch_roll(quat_of(s)).heading_rad; }
 
 struct DriveResult {
   HardwareFrame last{};
@@ -152,7 +151,7 @@ DriveResult drive_plan(SimHardware& hw, const Plan& plan, int max_cycles,
                        const std::function<void(SimHardware&)>& each_cycle = {}) {
   std::array<double, 6> travel{}, rate{};
   for (std::size_t k = 0; k < 6; ++k) {
-    travel[k] = plan.revolutions[k] * 2 * kPi;
+    travel[k] = plan.revolutions[k] * mer::math::kTwoPi;
     rate[k] = kWheelRate * plan.speed_scale[k];
   }
   return steer_and_drive(hw, plan.steer_rad, travel, rate, max_cycles, each_cycle);
