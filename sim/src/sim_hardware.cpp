@@ -2,7 +2,8 @@
 #include "mer/sim/sim_hardware.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "mer/platform/math.hpp"
 
 namespace mer::sim {
 namespace {
@@ -72,7 +73,7 @@ platform::HardwareFrame SimHardware::exchange(const platform::ActuatorFrame& cmd
   frame.t_s = static_cast<double>(cycles_) * kCycle_s;
   frame.imu = synthesize_imu(start, p.body(), kCycle_s, p.config().model.mars_gravity_mps2, config_.noise, faults_,
                              engine_);
-  const double pot_sigma = config_.noise.pot_deg * std::numbers::pi / 180.0;
+  const double pot_sigma = math::deg_to_rad(config_.noise.pot_deg);
   for (std::size_t k = 0; k < 4; ++k) {
     frame.steer_pot_rad[k] = truth_.steer_rad[k] + pot_sigma * draw_gaussian(engine_);
   }

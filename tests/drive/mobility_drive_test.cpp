@@ -18,6 +18,7 @@
 #include "mer/platform/geometry.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
+#include "drive_support.hpp"
 
 namespace mer::sim {
 namespace {
@@ -25,14 +26,7 @@ namespace {
 constexpr double kDeg = math::deg_to_rad(1.0);
 
 RunResult run_file(const std::string& name) {
-  const std::string path = std::string(MER_SCENARIO_DIR) + "/" + name;
-  auto s = load_scenario(path);
-  if (!s) ADD_FAILURE() << s.error().text();
-  RunOptions o;
-  o.progress = false;
-  auto r = run_scenario(*s, o);
-  if (!r) ADD_FAILURE() << r.error().text();
-  return std::move(*r);
+  return test::run_loaded(load_scenario(std::string(MER_SCENARIO_DIR) + "/" + name));
 }
 
 double moved_m(const Pose6& a, const Pose6& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m, a.z_m - b.z_m); }

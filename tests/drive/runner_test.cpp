@@ -10,21 +10,14 @@
 #include "mer/platform/math.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
+#include "drive_support.hpp"
 
 namespace mer::sim {
 namespace {
 
 constexpr double kDeg = math::deg_to_rad(1.0);
 
-RunResult run_text(const std::string& yaml) {
-  auto s = parse_scenario(yaml, "<test>");
-  if (!s) ADD_FAILURE() << s.error().text();
-  RunOptions o;
-  o.progress = false;
-  auto r = run_scenario(*s, o);
-  if (!r) ADD_FAILURE() << r.error().text();
-  return std::move(*r);
-}
+RunResult run_text(const std::string& yaml) { return test::run_loaded(parse_scenario(yaml, "<test>")); }
 
 std::string flat(const std::string& sequence, const std::string& faults = "[]") {
   return "name: t\nseed: 3\nprofile: spirit\nterrain: {size_m: [16, 12]}\n"
