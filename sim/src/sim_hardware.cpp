@@ -2,7 +2,8 @@
 #include "mer/sim/sim_hardware.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "mer/platform/math.hpp"
 
 namespace mer::sim {
 namespace {
@@ -20,9 +21,12 @@ tl::expected<std::unique_ptr<SimHardware>, std::string> SimHardware::create(cons
                                                                             double y_m, double heading_rad,
                                                                             const SimHardwareConfig& config,
                                                                             std::uint64_t seed) {
-  auto physics = RoverPhysics::create(terrain, x_m, y_m, heading_rad, config.physics);
-  if (!physics) return tl::unexpected(physics.error());
-  return std::unique_ptr<SimHardware>(new SimHardware(std::move(*physics), config, seed));
+  PhysicsConfig physics_config = config.physics;
+  physics_config.wheel_armature_kgm2 = reflected_inertia_kgm2(config.wheel_motor);
+  physics_config.steer_armature_kgm2 = reflected_inertia_kgm2(config.steer_motor);
+  auto built = RoverPhysics::create(terrain, x_m, y_m, heading_rad, physics_config);
+  if (!built) return tl::unexpected(built.error());
+  return std::unique_ptr<SimHardware>(new SimHardware(std::move(*built), config, seed));
 }
 
 SimHardware::SimHardware(std::unique_ptr<RoverPhysics> physics, const SimHardwareConfig& config, std::uint64_t seed)
@@ -69,7 +73,7 @@ platform::HardwareFrame SimHardware::exchange(const platform::ActuatorFrame& cmd
   frame.t_s = static_cast<double>(cycles_) * kCycle_s;
   frame.imu = synthesize_imu(start, p.body(), kCycle_s, p.config().model.mars_gravity_mps2, config_.noise, faults_,
                              engine_);
-  const double pot_sigma = config_.noise.pot_deg * std::numbers::pi / 180.0;
+  const double pot_sigma = math::deg_to_rad(config_.noise.pot_deg);
   for (std::size_t k = 0; k < 4; ++k) {
     frame.steer_pot_rad[k] = truth_.steer_rad[k] + pot_sigma * draw_gaussian(engine_);
   }

@@ -7,124 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "mer/platform/ackermann.hpp"
 #include "mer/platform/geometry.hpp"
 #include "mer/sim/sim_hardware.hpp"
+#include "sim_drive_support.hpp"
 
 namespace {
 
 using mer::kernel::Motor;
-using mer::platform::ActuatorFrame;
-using mer::platform::HardwareFrame;
 using mer::platform::index;
-using mer::sim::SimHardware;
-using mer::sim::SimHardwareConfig;
-using mer::sim::Terrain;
-using mer::sim::TerrainSpec;
-
-constexpr double kPi = std::numbers::pi;
-constexpr double kWheelRadius = 0.125;
-constexpr double kWheelRate = 0.3;  // rad/s = 3.75 cm/s
-
-Terrain make_terrain(const TerrainSpec& spec) {
-  auto t = mer::sim::generate_terrain(spec, 1);
-  EXPECT_TRUE(t.has_value());
-  return *t;
-}
-
-TerrainSpec flat_spec() {
-  TerrainSpec spec;
-  spec.size_x_m = 12.0;
-  spec.size_y_m = 10.0;
-  spec.resolution_m = 0.1;
-  return spec;
-}
-
-std::unique_ptr<SimHardware> make_hardware(const Terrain& terrain, double x, double y, double heading,
-                                           std::uint64_t seed = 7) {
-  auto hw = SimHardware::create(terrain, x, y, heading, SimHardwareConfig{}, seed);
-  EXPECT_TRUE(hw.has_value()) << (hw ? "" : hw.error());
-  return hw ? std::move(*hw) : nullptr;
-}
-
-double yaw_of(const mer::sim::TrueRoverState& s) {
-  const auto& q = s.q_WR;
-  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
-}
-
-struct DriveResult {
-  HardwareFrame last{};
-  int cycles = 0;
-  double peak_current_a[6] = {};
-  double max_wheel_rise_m[6] = {};
-  double max_differential_rad = 0.0;
-  bool finished = false;
-};
-
-// Steers the corners to `steer` (wheels held), then rolls each wheel by `travel_rad` at
-// `rate_rad_per_s`, until every wheel reports at_goal (or max_cycles).
-DriveResult steer_and_drive(SimHardware& hw, const std::array<double, 4>& steer, const std::array<double, 6>& travel_rad,
-                            const std::array<double, 6>& rate_rad_per_s, int max_cycles) {
-  DriveResult out;
-  ActuatorFrame cmd;
-  HardwareFrame in = hw.exchange(cmd);  // read the encoders
-  for (std::size_t k = 0; k < 6; ++k) cmd.motors[k] = {true, in.motors[k].position_rad, 0.3};
-  for (std::size_t k = 0; k < 4; ++k) cmd.motors[6 + k] = {true, steer[k], 0.2};
-  for (int c = 0; c < 100; ++c) {
-    in = hw.exchange(cmd);
-    bool all = true;
-    for (std::size_t k = 0; k < 4; ++k) all = all && in.motors[6 + k].at_goal;
-    if (all) break;
-  }
-  const double z0[6] = {hw.truth().wheel_centre_W[0][2], hw.truth().wheel_centre_W[1][2], hw.truth().wheel_centre_W[2][2],
-                        hw.truth().wheel_centre_W[3][2], hw.truth().wheel_centre_W[4][2], hw.truth().wheel_centre_W[5][2]};
-  for (std::size_t k = 0; k < 6; ++k) {
-    cmd.motors[k] = {true, in.motors[k].position_rad + travel_rad[k], rate_rad_per_s[k]};
-  }
-  for (out.cycles = 0; out.cycles < max_cycles; ++out.cycles) {
-    in = hw.exchange(cmd);
-    const auto& t = hw.truth();
-    out.max_differential_rad = std::max(out.max_differential_rad, std::fabs(t.rocker_left_rad + t.rocker_right_rad));
-    // MOT's view: the drive is over when every wheel's rate-limited setpoint has reached its
-    // goal; then one more second lets the position loops close (coupled through the ground,
-    // the six wheels need not all end inside the 0.01 rad dead band).
-    bool all = true;
-    for (std::size_t k = 0; k < 6; ++k) {
-      out.peak_current_a[k] = std::max(out.peak_current_a[k], in.motors[k].current_a);
-      out.max_wheel_rise_m[k] = std::max(out.max_wheel_rise_m[k], t.wheel_centre_W[k][2] - z0[k]);
-      all = all && hw.controller(k).setpoint_rad() == cmd.motors[k].goal_rad;
-    }
-    if (all) {
-      for (int c = 0; c < 8; ++c) in = hw.exchange(cmd);
-      out.finished = true;
-      break;
-    }
-  }
-  out.last = in;
-  if (!out.finished) {
-    for (std::size_t k = 0; k < 10; ++k) {
-      std::printf("  unfinished: motor %zu goal %.4f position %.4f current %.3f\n", k, cmd.motors[k].goal_rad,
-                  in.motors[k].position_rad, in.motors[k].current_a);
-    }
-  }
-  return out;
-}
-
-DriveResult drive_straight(SimHardware& hw, double distance_m, int max_cycles) {
-  std::array<double, 6> travel{}, rate{};
-  travel.fill(distance_m / kWheelRadius);
-  rate.fill(kWheelRate);
-  return steer_and_drive(hw, {0, 0, 0, 0}, travel, rate, max_cycles);
-}
-
-// Progress along the start heading, and lateral offset, of the R origin.
-std::array<double, 2> progress(const mer::sim::TrueRoverState& start, const mer::sim::TrueRoverState& end) {
-  const double h = yaw_of(start);
-  const double dx = end.p_WR[0] - start.p_WR[0], dy = end.p_WR[1] - start.p_WR[1];
-  return {dx * std::cos(h) + dy * std::sin(h), -dx * std::sin(h) + dy * std::cos(h)};
-}
+using namespace mer::sim::test;
 
 TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
   const Terrain terrain = make_terrain(flat_spec());
@@ -149,7 +42,7 @@ TEST(SimPhysics, SettlesLevelOnFlatGroundAndReadsGravity) {
   EXPECT_FALSE(bad.idd_stowed);
   EXPECT_TRUE(bad.contact_switch);
   EXPECT_FALSE(bad.steer_pot_valid);
-  EXPECT_GT(std::fabs(bad.steer_pot_rad[0]), kPi / 2);
+  EXPECT_GT(std::fabs(bad.steer_pot_rad[0]), math::kHalfPi);
 }
 
 TEST(SimPhysics, StraightTwoMetreDriveEndsWithinFewCentimetres) {
@@ -161,10 +54,10 @@ TEST(SimPhysics, StraightTwoMetreDriveEndsWithinFewCentimetres) {
   ASSERT_TRUE(r.finished);
   const auto p = progress(start, hw->truth());
   std::printf("straight 2 m: progress %.4f m, lateral %.4f m, heading change %.3f deg, %d cycles, |qL+qR| max %.2e\n",
-              p[0], p[1], (yaw_of(hw->truth()) - yaw_of(start)) * 180 / kPi, r.cycles, r.max_differential_rad);
+              p[0], p[1], math::rad_to_deg(yaw_of(hw->truth()) - yaw_of(start)), r.cycles, r.max_differential_rad);
   EXPECT_NEAR(p[0], 2.0, 0.04);
   EXPECT_LT(std::fabs(p[1]), 0.03);
-  EXPECT_LT(std::fabs(yaw_of(hw->truth()) - yaw_of(start)), 1.0 * kPi / 180);
+  EXPECT_LT(std::fabs(yaw_of(hw->truth()) - yaw_of(start)), math::deg_to_rad(1.0));
   EXPECT_LT(r.max_differential_rad, 2e-3);
   // 16 rad at 0.3 rad/s = 53.3 s = 427 cycles.
   EXPECT_NEAR(r.cycles, 427, 3);
@@ -180,12 +73,7 @@ TEST(SimPhysics, ArcDriveEndsOnItsCircle) {
   const auto plan = mer::platform::plan_arc(geometry, kappa, length);
   ASSERT_TRUE(plan.has_value());
   const auto start = hw->truth();
-  std::array<double, 6> travel{}, rate{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    travel[k] = plan->revolutions[k] * 2 * kPi;
-    rate[k] = kWheelRate * plan->speed_scale[k];
-  }
-  const DriveResult r = steer_and_drive(*hw, plan->steer_rad, travel, rate, 300);
+  const DriveResult r = drive_plan(*hw, *plan, 300);
   ASSERT_TRUE(r.finished);
   // The turn centre is (0, 1/kappa) in the start frame.
   const double h0 = yaw_of(start);
@@ -194,9 +82,9 @@ TEST(SimPhysics, ArcDriveEndsOnItsCircle) {
   const double radius = std::hypot(end.p_WR[0] - cx, end.p_WR[1] - cy);
   const double turned = yaw_of(end) - h0;
   std::printf("arc k=0.5 L=1: radius %.4f m (2.0), heading change %.3f deg (%.3f), %d cycles\n", radius,
-              turned * 180 / kPi, kappa * length * 180 / kPi, r.cycles);
+              math::rad_to_deg(turned), math::rad_to_deg(kappa * length), r.cycles);
   EXPECT_NEAR(radius, 1.0 / kappa, 0.05);
-  EXPECT_NEAR(turned, kappa * length, 3.0 * kPi / 180);
+  EXPECT_NEAR(turned, kappa * length, math::deg_to_rad(3.0));
 }
 
 TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
@@ -204,23 +92,18 @@ TEST(SimPhysics, TurnInPlaceReachesItsHeading) {
   auto hw = make_hardware(terrain, 5.0, 5.0, 0.3);
   ASSERT_TRUE(hw);
   const mer::platform::MobilityGeometry geometry;
-  const double turn = 30.0 * kPi / 180;
+  const double turn = math::deg_to_rad(30.0);
   const auto plan = mer::platform::plan_turn_in_place(geometry, turn);
   ASSERT_TRUE(plan.has_value());
   const auto start = hw->truth();
-  std::array<double, 6> travel{}, rate{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    travel[k] = plan->revolutions[k] * 2 * kPi;
-    rate[k] = kWheelRate * plan->speed_scale[k];
-  }
-  const DriveResult r = steer_and_drive(*hw, plan->steer_rad, travel, rate, 300);
+  const DriveResult r = drive_plan(*hw, *plan, 300);
   ASSERT_TRUE(r.finished);
   const auto& end = hw->truth();
   const double turned = yaw_of(end) - yaw_of(start);
   const double drift = std::hypot(end.p_WR[0] - start.p_WR[0], end.p_WR[1] - start.p_WR[1]);
-  std::printf("turn in place 30 deg: turned %.3f deg, origin drift %.4f m, %d cycles\n", turned * 180 / kPi, drift,
+  std::printf("turn in place 30 deg: turned %.3f deg, origin drift %.4f m, %d cycles\n", math::rad_to_deg(turned), drift,
               r.cycles);
-  EXPECT_NEAR(turned, turn, 1.5 * kPi / 180);
+  EXPECT_NEAR(turned, turn, math::deg_to_rad(1.5));
   EXPECT_LT(drift, 0.05);
 }
 
@@ -314,16 +197,25 @@ TEST(SimPhysics, ClimbsAFifteenCentimetreRock) {
               "|qL+qR| max %.2e\n",
               p[0], r.max_wheel_rise_m[0], r.max_wheel_rise_m[1], r.max_wheel_rise_m[2], r.peak_current_a[0],
               r.peak_current_a[3], r.max_differential_rad);
+  for (std::size_t k = 0; k < 3; ++k) {
+    std::printf("  left wheel %zu climbing: mean current %.3f A, its right twin %.3f A\n", k, r.climbing_mean_a[k],
+                r.twin_mean_a[k]);
+  }
   ASSERT_TRUE(r.finished);
   EXPECT_GT(p[0], 1.8);
   // Every left wheel went over the dome (not around it); how high depends on its lateral offset.
   EXPECT_GT(r.max_wheel_rise_m[0], 0.12);
   for (std::size_t k = 1; k < 3; ++k) EXPECT_GT(r.max_wheel_rise_m[k], 0.07) << "left wheel " << k;
   EXPECT_LT(r.max_wheel_rise_m[3], 0.03);  // the right side stays on the ground
-  // The climbing wheel draws real torque (> 3 N·m above no-load), and no wheel pair fights (with
-  // unbounded position feedback lf peaked at 1.1 A against 0.5 A, mostly wheels fighting).
-  EXPECT_GT(r.peak_current_a[0], 0.3);
-  for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(r.peak_current_a[k], 1.0) << "wheel " << k;
+  // A climbing wheel works harder than its twin on the flat side: with the wheel's own inertia
+  // only (no reflected rotor inertia) the joint motors could not deliver more than ~2.5 N m under
+  // Bullet's PGS solver, and every wheel drew the same ~0.3 A whatever it did.
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_GT(r.climbing_mean_a[k], 1.3 * r.twin_mean_a[k]) << "left wheel " << k;
+    EXPECT_GT(r.climbing_mean_a[k], 0.3) << "left wheel " << k;
+  }
+  // Nothing reaches the current limit (2.05 A, a stall).
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(r.peak_current_a[k], 1.9) << "wheel " << k;
   EXPECT_LT(r.max_differential_rad, 5e-3);
 }
 
@@ -331,7 +223,7 @@ TEST(SimPhysics, ImuReadsTheTiltOnATwentyDegreeSlope) {
   TerrainSpec spec = flat_spec();
   spec.slope_deg = 20.0;
   const Terrain terrain = make_terrain(spec);
-  for (const double heading : {0.0, kPi / 2}) {
+  for (const double heading : {0.0, math::kHalfPi}) {
     auto hw = make_hardware(terrain, 5.0, 5.0, heading);
     ASSERT_TRUE(hw);
     ActuatorFrame hold;
@@ -343,10 +235,10 @@ TEST(SimPhysics, ImuReadsTheTiltOnATwentyDegreeSlope) {
     const double left_down = std::atan2(-f[1], f[2]);
     const double moved = std::hypot(hw->truth().p_WR[0] - p0[0], hw->truth().p_WR[1] - p0[1]);
     std::printf("20 deg slope, heading %.0f deg: nose up %.3f deg, left side down %.3f deg, |f| %.4f, slid %.4f m in 2 s\n",
-                heading * 180 / kPi, nose_up * 180 / kPi, left_down * 180 / kPi, std::hypot(f[0], f[1], f[2]), moved);
+                math::rad_to_deg(heading), math::rad_to_deg(nose_up), math::rad_to_deg(left_down), std::hypot(f[0], f[1], f[2]), moved);
     // Uphill is +x: heading 0 is nose up (f_x = +g sin 20), heading 90 deg is left side down.
-    EXPECT_NEAR(nose_up, heading == 0.0 ? 20.0 * kPi / 180 : 0.0, 0.5 * kPi / 180);
-    EXPECT_NEAR(left_down, heading == 0.0 ? 0.0 : 20.0 * kPi / 180, 0.5 * kPi / 180);
+    EXPECT_NEAR(nose_up, heading == 0.0 ? math::deg_to_rad(20.0) : 0.0, math::deg_to_rad(0.5));
+    EXPECT_NEAR(left_down, heading == 0.0 ? 0.0 : math::deg_to_rad(20.0), math::deg_to_rad(0.5));
     EXPECT_NEAR(std::hypot(f[0], f[1], f[2]), 3.71, 0.02);
     // Idle joints are held by position servos: the parked rover stays put (it crept ~5 cm in 2 s
     // nose-up while idle joints were only reset after each step; now < 1 mm).
@@ -366,14 +258,9 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
     ASSERT_TRUE(hw);
     if (turn_first) {
       const mer::platform::MobilityGeometry geometry;
-      const auto plan = mer::platform::plan_turn_in_place(geometry, kPi / 2);
+      const auto plan = mer::platform::plan_turn_in_place(geometry, math::kHalfPi);
       ASSERT_TRUE(plan.has_value());
-      std::array<double, 6> travel{}, rate{};
-      for (std::size_t k = 0; k < 6; ++k) {
-        travel[k] = plan->revolutions[k] * 2 * kPi;
-        rate[k] = kWheelRate * plan->speed_scale[k];
-      }
-      ASSERT_TRUE(steer_and_drive(*hw, plan->steer_rad, travel, rate, 600).finished);
+      ASSERT_TRUE(drive_plan(*hw, *plan, 600).finished);
     }
     double max_bogie = 0.0;
     std::array<double, 6> travel{}, rate{};
@@ -408,11 +295,11 @@ TEST(SimPhysics, BacksUpStraightWithoutFoldingABogie) {
     const auto p = progress(start, hw->truth());
     std::printf("back up 1 m%s: progress %.4f m, lateral %.4f m, max |bogie| %.3f deg, currents lf %.2f lm %.2f lr %.2f "
                 "rf %.2f rm %.2f rr %.2f A\n",
-                turn_first ? " after a 90 deg turn in place" : "", p[0], p[1], max_bogie * 180 / kPi,
+                turn_first ? " after a 90 deg turn in place" : "", p[0], p[1], math::rad_to_deg(max_bogie),
                 in.motors[0].current_a, in.motors[1].current_a, in.motors[2].current_a, in.motors[3].current_a,
                 in.motors[4].current_a, in.motors[5].current_a);
     EXPECT_TRUE(finished);
-    EXPECT_LT(max_bogie, 3.0 * kPi / 180);
+    EXPECT_LT(max_bogie, math::deg_to_rad(3.0));
     for (std::size_t k = 0; k < 6; ++k) EXPECT_LT(in.motors[k].current_a, 0.6) << "wheel " << k << " fighting";
     EXPECT_LT(std::hypot(p[0] + 1.0, p[1]), 0.05);
   }
