@@ -5,8 +5,6 @@
 # tests/analysis/cppcheck-suppressions.txt. Checks the flight configuration only
 # (-DMER_KERNEL_MUTANT=0: no seeded mutant, see tests/mutation/) on x86-64 (-D__x86_64__: the
 # stereo correlator's CPU dispatch as it is built here). Fails on any finding.
-# sim's physics component (rover_physics, sensors, motor_controller, sim_hardware) is left out
-# while issue 11 rewrites it.
 set -euo pipefail
 cppcheck=$1
 src=$(cd "$2" && pwd)
@@ -19,8 +17,6 @@ echo "cppcheck: $("$cppcheck" --version) on kernel/ platform/ autonomy/ sim/ app
   -I kernel/include -I platform/include -I platform/src -I platform/adapters/include \
   -I autonomy/include -I autonomy/adapters/include -I sim/include -I sim/src -I "$build/generated" \
   -DMER_KERNEL_MUTANT=0 -D__x86_64__ \
-  -i sim/src/rover_physics.cpp -i sim/src/sensors.cpp -i sim/src/motor_controller.cpp \
-  -i sim/src/sim_hardware.cpp \
   --template='{file}:{line}:{column}: {severity}:{inconclusive:inconclusive:} {message} [{id}]' \
   kernel/src platform/src platform/adapters/src autonomy/src autonomy/adapters/src sim/src apps
 echo "cppcheck: no findings"

@@ -37,3 +37,11 @@ mer_add_gtest(drive_runtime_params_test LABELS scenario
 mer_add_gtest(drive_imaging_test LABELS scenario
   SOURCES imaging_test.cpp
   LIBS mer_sim_runner)
+
+# 5. The rover behaves like MER through the whole stack (issue 11): the scenarios that show it,
+# checked on what their expect: blocks cannot say (hazard contacts, slip, slide, currents).
+mer_add_gtest(drive_mobility_test LABELS scenario
+  SOURCES mobility_drive_test.cpp
+  LIBS mer_sim_runner mer_platform)
+target_compile_definitions(drive_mobility_test PRIVATE
+  MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -37,6 +37,9 @@ mer_add_gtest(sim_rover_dimensions_test LABELS sim SOURCES rover_dimensions_test
 # The run record's map and visodom fields filled from the flight software's telemetry log.
 mer_add_gtest(sim_perception_record_test LABELS sim SOURCES perception_record_test.cpp
   LIBS mer_sim_runner)
+# The rover behaves like MER at the hardware boundary (issue 11): climbing, slopes and slip, rest,
+# the rest freeze, corner straightening, starts it cannot settle on; the hidden truth from FCL.
+mer_add_gtest(sim_mobility_test LABELS sim SOURCES mobility_test.cpp LIBS mer_sim_physics mer_sim_truth mer_platform)
 
 # The cameras' renderer: ranges against closed forms through every model kind, rock faces, the sun,
 # shadows, the rover's parts in the HAZCAMs, noise and determinism.
