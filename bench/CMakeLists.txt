@@ -14,6 +14,21 @@ add_executable(physics_bench physics_bench.cpp)
 target_link_libraries(physics_bench PRIVATE mer_sim_physics benchmark::benchmark)
 mer_strict_flags(physics_bench)
 
+# stereo_bench: the MER stereo pipeline against cv::StereoBM (one thread) in the same run, as a
+# ratio, and per stage. Builds its pairs with the tests' synthetic scenes (tests/autonomy).
+add_executable(stereo_bench stereo_bench.cpp)
+target_include_directories(stereo_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/autonomy)
+target_link_libraries(stereo_bench PRIVATE mer_autonomy mer_autonomy_opencv mer_platform opencv_core
+                      opencv_calib3d benchmark::benchmark)
+mer_strict_flags(stereo_bench)
+
+# render_bench: the simulator's CPU renderer, one 256² image per iteration (NAVCAM, front and rear
+# HAZCAM), against issue 9's 10 ms target, as a ratio.
+add_executable(render_bench render_bench.cpp)
+target_include_directories(render_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/sim/support)
+target_link_libraries(render_bench PRIVATE mer_sim_render mer_platform benchmark::benchmark)
+mer_strict_flags(render_bench)
+
 # gestalt_bench: GESTALT terrain assessment per update (Spirit 50 × 50 / 15 000 points,
 # Opportunity 60 × 60 / 48 000), the obstacle votes, the autonomy step without stereo, and the
 # naive O(cells × disc) references of its disc sums. Scenes come from the tests' point-cloud

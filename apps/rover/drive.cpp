@@ -1,21 +1,25 @@
-// drive.cpp — `rover drive [SCENARIO] [--out DIR] [--seed N] [--profile P] [--param NAME=VALUE]…`:
+// drive.cpp — `rover drive [SCENARIO] [--out DIR] [--seed N] [--profile P] [--param NAME=VALUE]… [--save-images]`:
 // one simulated sol (SPEC.md). Loads the scenario (or the built-in default), runs it through the
 // simulator (sim/runner.hpp), writes report.json, telemetry.csv, map.png and report.html into
 // DIR (default: ./rover-out), prints a one-screen summary on stdout and progress on stderr.
 //
 // Exit: 0 the run completed (whatever the drive's outcome); 2 bad input (nothing written);
 // 1 internal error; 3 the run completed but the scenario's own `expect:` block was not met.
-#include <algorithm>
 #include <array>
 #include <charconv>
-#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
+#include "options.hpp"
+#include "mer/autonomy/stereo_files.hpp"
+#include "mer/platform/camera_model_json.hpp"
 #include "mer/sim/outputs.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
@@ -26,17 +30,7 @@ namespace {
 
 constexpr int kExitExpectationMissed = 3;
 
-int bad(const std::string& message) {
-  std::fprintf(stderr, "rover drive: %s\n", message.c_str());
-  return kExitBadInput;
-}
-
-std::optional<double> parse_double(std::string_view text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
+int bad(const std::string& message) { return bad_input("drive", message); }
 
 struct DriveArgs {
   std::optional<std::string> scenario_path;
@@ -65,10 +59,9 @@ std::optional<std::string> apply_option(std::string_view flag, std::string_view 
       return "unknown profile '" + std::string(v) + "' (known: spirit, opportunity)";
     }
   } else {  // --param
-    const auto eq = v.find('=');
-    const auto num = eq == std::string_view::npos ? std::nullopt : parse_double(v.substr(eq + 1));
-    if (!num) return "--param '" + std::string(v) + "' is not NAME=NUMBER";
-    d.options.params.emplace_back(std::string(v.substr(0, eq)), *num);
+    auto param = parse_param(v);
+    if (!param) return "--param '" + std::string(v) + "' is not NAME=NUMBER";
+    d.options.params.push_back(*std::move(param));
   }
   return std::nullopt;
 }
@@ -77,20 +70,14 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
   static constexpr std::array<std::string_view, 4> kValued = {"--out", "--seed", "--profile", "--param"};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
-    const auto* const flag = std::find_if(kValued.begin(), kValued.end(), [&](std::string_view f) {
-      return a == f || (a.starts_with(f) && a.size() > f.size() && a[f.size()] == '=');
-    });
-    if (flag != kValued.end()) {
-      std::string_view value;
-      if (a == *flag) {
-        if (i + 1 == args.size()) return std::string(*flag) + " needs a value";
-        value = args[++i];
-      } else {
-        value = a.substr(flag->size() + 1);
-      }
-      if (auto err = apply_option(*flag, value, d)) return err;
+    auto option = valued_option(args, i, kValued);
+    if (!option) return option.error();
+    if (*option) {
+      if (auto err = apply_option((*option)->flag, (*option)->value, d)) return err;
     } else if (a == "--quiet") {
       d.options.progress = false;
+    } else if (a == "--save-images") {
+      d.options.save_images = true;
     } else if (a.starts_with("-")) {
       return "unknown option '" + std::string(a) + "' (see 'rover drive --help')";
     } else if (d.scenario_path) {
@@ -100,6 +87,23 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
     }
   }
   return std::nullopt;
+}
+
+// --save-images: every pair as two PNGs and two camera-model files (README, "Stereo").
+tl::expected<std::vector<sim::OutputFile>, std::string> image_files(const sim::RunResult& run) {
+  std::vector<sim::OutputFile> files;
+  for (std::size_t k = 0; k < run.images.size() && k < run.record.images.size(); ++k) {
+    const sim::SavedPair& pair = run.images[k];
+    const sim::ImageRecord& names = run.record.images[k];
+    auto left = autonomy::gray_png(pair.left.view());
+    auto right = autonomy::gray_png(pair.right.view());
+    if (!left || !right) return tl::unexpected("cannot encode " + names.left_png + ": " + (left ? right.error() : left.error()));
+    files.push_back({names.left_png, *std::move(left)});
+    files.push_back({names.right_png, *std::move(right)});
+    files.push_back({names.left_model, platform::camera_model_json(pair.left_model)});
+    files.push_back({names.right_model, platform::camera_model_json(pair.right_model)});
+  }
+  return files;
 }
 
 int run_drive(Args args) {
@@ -131,6 +135,18 @@ int run_drive(Args args) {
     std::fprintf(stderr, "rover drive: %s\n", run.error().text().c_str());
     return run.error().bad_input() ? kExitBadInput : kExitInternalError;
   }
+  // The images first, so report.html never links to a file that is not there.
+  if (options.save_images) {
+    auto files = image_files(*run);
+    if (!files) {
+      std::fprintf(stderr, "rover drive: %s\n", files.error().c_str());
+      return kExitInternalError;
+    }
+    if (auto written = sim::write_files(out->path() / "images", *files); !written) {
+      std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
+      return kExitInternalError;
+    }
+  }
   if (auto written = sim::write_outputs(run->record, run->terrain, *out); !written) {
     std::fprintf(stderr, "rover drive: %s\n", written.error().c_str());
     return kExitInternalError;
@@ -152,7 +168,7 @@ const Subcommand kDriveCommand{
     "drive",
     "one simulated sol: terrain, flight software, faults, report",
     "usage: rover drive [SCENARIO] [--out DIR] [--seed N] [--profile spirit|opportunity]\n"
-    "                   [--param NAME=VALUE]... [--quiet]\n"
+    "                   [--param NAME=VALUE]... [--save-images] [--quiet]\n"
     "\n"
     "One simulated sol: builds the scenario's terrain, runs its command sequence through the flight\n"
     "software (platform objects, the safety kernel, path selection) against the Bullet rover,\n"
@@ -168,6 +184,8 @@ const Subcommand kDriveCommand{
     "  --seed N            overrides the scenario's seed (terrain and sensor noise)\n"
     "  --profile P         spirit or opportunity (parameter profile, the paper's Table 3)\n"
     "  --param NAME=VALUE  overrides a parameter (see 'rover params'); checked against its range\n"
+    "  --save-images       also write every stereo pair IMG took (PNG) with its camera models\n"
+    "                      (JSON) under DIR/images/; report.html links them per step\n"
     "  --quiet             no progress on stderr\n"
     "  -h, --help          this text\n"
     "\n"

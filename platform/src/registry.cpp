@@ -184,12 +184,13 @@ std::optional<std::size_t> Registry::index_of(std::string_view name) const noexc
 }
 
 std::span<const ParamTable> flight_param_tables() noexcept {
-  static const std::array<ParamTable, 5> tables = {{
+  static const std::array<ParamTable, 6> tables = {{
       {ParamLayer::kernel, kernel_rows()},
       {ParamLayer::platform, drive_params()},
       {ParamLayer::platform, sapp_params()},
       {ParamLayer::platform, nav_params()},
       {ParamLayer::platform, img_params()},
+      {ParamLayer::platform, camera_params()},
   }};
   return tables;
 }

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # clang_tidy.sh CLANG_TIDY BUILD_DIR SOURCE_DIR [PART] — runs clang-tidy with -p BUILD_DIR (its
 # compile_commands.json) on every kernel, platform (objects included), autonomy and sim source
-# (sim's physics component included since issue 11), apps/ and tests/analysis/header_check.cpp (which includes
-# tests/kernel/support/ and tests/platform/support/). kernel/ is checked against kernel/.clang-tidy
-# (the strict profile), the rest against the root .clang-tidy; headers are checked through the
-# sources that include them (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default
-# 2) files at a time.
+# (sim's physics component included since issue 11), the adapters of platform and autonomy (the
+# camera-model JSON reader; OpenCV images and stereo output files), apps/ and
+# tests/analysis/header_check.cpp (which includes tests/kernel/support/ and
+# tests/platform/support/). kernel/ is checked against kernel/.clang-tidy (the strict profile), the
+# rest against the root .clang-tidy; headers are checked through the sources that include them
+# (HeaderFilterRegex). Fails on any finding. MER_ANALYSIS_JOBS (default 2) files at a time.
 #
 # PART (default all) checks one part only, so ctest can spread the work: kernel (kernel/src and
-# header_check.cpp), flight (platform/ and autonomy/), sim (sim/ and apps/).
+# header_check.cpp), flight (platform/ and autonomy/, their adapters included), sim (sim/ and apps/).
 set -euo pipefail
 tidy=$1
 build=$(cd "$2" && pwd)
@@ -22,9 +23,11 @@ files=()
 part=${4:-all}
 case "$part" in
   kernel) globs="kernel/src/*.cpp tests/analysis/header_check.cpp" ;;
-  flight) globs="platform/src/*.cpp platform/src/objects/*.cpp autonomy/src/*.cpp" ;;
+  flight) globs="platform/src/*.cpp platform/src/objects/*.cpp platform/adapters/src/*.cpp autonomy/src/*.cpp
+                 autonomy/adapters/src/*.cpp" ;;
   sim) globs="sim/src/*.cpp sim/src/*/*.cpp apps/*/*.cpp" ;;
-  all) globs="kernel/src/*.cpp platform/src/*.cpp platform/src/objects/*.cpp autonomy/src/*.cpp
+  all) globs="kernel/src/*.cpp platform/src/*.cpp platform/src/objects/*.cpp platform/adapters/src/*.cpp
+              autonomy/src/*.cpp autonomy/adapters/src/*.cpp
               sim/src/*.cpp sim/src/*/*.cpp apps/*/*.cpp tests/analysis/header_check.cpp" ;;
   *) echo "clang_tidy: unknown part '$part' (kernel, flight, sim or all)" >&2; exit 2 ;;
 esac

@@ -16,6 +16,40 @@ gtest_discover_tests(autonomy_path_selection_law_test
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2005 max_success=500")
 
+# The stereo pipeline (unit): the correlator against brute force, both SIMD kernels bit for bit,
+# one constructed input per filter, the rover's cameras end to end, untrusted input.
+mer_add_gtest(autonomy_stereo_test LABELS unit
+  SOURCES stereo_test.cpp
+  LIBS mer_autonomy mer_platform)
+
+# Middlebury v2 (label `stereo`): ours and cv::StereoBM (OpenCV's own test settings) in the same
+# test; OpenCV's regression bounds asserted, and ours more accurate at StereoBM's density. Needs
+# the data set; MER_MIDDLEBURY_DIR points at it (README: "Test data").
+set(MER_MIDDLEBURY_DIR "/work/shared/data/middlebury-v2" CACHE PATH
+    "Middlebury v2 stereo data (tsukuba, venus, teddy, cones) for the stereo accuracy test")
+if(EXISTS "${MER_MIDDLEBURY_DIR}/cones/imL.png")
+  mer_add_gtest(autonomy_stereo_middlebury_test LABELS stereo
+    SOURCES stereo_middlebury_test.cpp
+    LIBS mer_autonomy mer_autonomy_opencv opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
+  target_compile_definitions(autonomy_stereo_middlebury_test PRIVATE
+                             MER_MIDDLEBURY_DIR="${MER_MIDDLEBURY_DIR}")
+else()
+  message(WARNING "Middlebury data not found in ${MER_MIDDLEBURY_DIR}: the stereo accuracy test is not registered")
+endif()
+
+add_subdirectory(fuzz)
+
+# Stereo laws (property): a known disparity anywhere in any range, any window, both kernels.
+#   RC_PARAMS="seed=7 max_success=500" <build>/tests/autonomy/autonomy_stereo_law_test
+add_executable(autonomy_stereo_law_test stereo_law_test.cpp)
+target_link_libraries(autonomy_stereo_law_test PRIVATE mer_autonomy rapidcheck_gtest rapidcheck
+                      GTest::gtest_main)
+mer_strict_flags(autonomy_stereo_law_test)
+gtest_discover_tests(autonomy_stereo_law_test
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS property
+             ENVIRONMENT "RC_PARAMS=seed=2005 max_success=100")
+
 # GESTALT (terrain assessment) and the obstacle votes: unit tests and the paper's scenes on
 # synthetic point clouds (support/point_cloud.hpp samples a scene or a sim::Terrain).
 mer_add_gtest(autonomy_gestalt_test LABELS unit

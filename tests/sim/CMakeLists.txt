@@ -40,3 +40,16 @@ mer_add_gtest(sim_perception_record_test LABELS sim SOURCES perception_record_te
 # The rover behaves like MER at the hardware boundary (issue 11): climbing, slopes and slip, rest,
 # the rest freeze, corner straightening, starts it cannot settle on; the hidden truth from FCL.
 mer_add_gtest(sim_mobility_test LABELS sim SOURCES mobility_test.cpp LIBS mer_sim_physics mer_sim_truth mer_platform)
+
+# The cameras' renderer: ranges against closed forms through every model kind, rock faces, the sun,
+# shadows, the rover's parts in the HAZCAMs, noise and determinism.
+mer_add_gtest(sim_renderer_test LABELS sim unit SOURCES renderer_test.cpp LIBS mer_sim_render)
+# Rendered VL-I pairs (front HAZCAM, NAVCAM) through the stereo pipeline against the true range
+# (issue 9: >= 95 % within 1 px, the paper's yields, no point on the rover).
+mer_add_gtest(sim_rendered_stereo_test LABELS sim stereo SOURCES rendered_stereo_test.cpp
+  LIBS mer_sim_render mer_autonomy)
+
+# Terrains the tests above share (support/test_terrains.hpp).
+foreach(_t sim_ground_truth_test sim_renderer_test sim_rendered_stereo_test)
+  target_include_directories(${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()

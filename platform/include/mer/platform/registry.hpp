@@ -5,12 +5,12 @@
 // Layers register their own parameters (DESIGN.md: arrows point one way, so a lower layer cannot
 // name a higher one's): the kernel's table is kernel::kParamTable (the kernel owns and
 // re-validates those values); the platform's tables (drive., sapp., nav., img.) live in
-// platform/src/platform_params.cpp; the simulator's (sim.) in sim/src/sim_params.cpp, where
-// mer::sim::param_registry() assembles the whole registry (flight tables + its own) that
-// `rover params` lists and a scenario is checked against. A camera-model table (issue 9) joins
-// flight_param_tables() the same way. Names of non-kernel parameters carry their group as a
-// prefix ("drive.", "sapp.", "nav.", "img.", "sim."); kernel names are bare, as the kernel
-// spells them.
+// platform/src/platform_params.cpp, the cameras' and the stereo pipeline's (camera.*,
+// nav.stereo_*) in platform/src/camera_params.cpp; the simulator's (sim.) in
+// sim/src/sim_params.cpp, where mer::sim::param_registry() assembles the whole registry (flight
+// tables + its own) that `rover params` lists and a scenario is checked against. Names of
+// non-kernel parameters carry their group as a prefix ("drive.", "sapp.", "nav.", "img.",
+// "camera.", "sim."); kernel names are bare, as the kernel spells them.
 //
 // Run-time changes (SET_PARAM) are allowed for the flight layers only: a parameter of the sim
 // layer describes the world and is fixed for the sol, as are the few flight parameters read once
@@ -49,8 +49,8 @@ inline constexpr std::array<Profile, 2> kProfiles = {Profile::spirit, Profile::o
 enum class ParamLayer : std::uint8_t { kernel, platform, sim };
 [[nodiscard]] std::string_view name(ParamLayer l) noexcept;
 
-// The name prefix (and the `rover params` group column). `camera` is issue 9's (camera models
-// and mounts, camera.*): no rows on this branch yet.
+// The name prefix (and the `rover params` group column). `camera`: the cameras' geometry
+// (camera.*, camera_params.cpp).
 enum class ParamGroup : std::uint8_t { kernel, drive, sapp, nav, img, camera, sim };
 [[nodiscard]] std::string_view name(ParamGroup g) noexcept;
 
@@ -156,7 +156,8 @@ class Registry {
   std::vector<ParamInfo> rows_;
 };
 
-// The flight software's own tables: the kernel's (first), then drive, sapp, nav, img.
+// The flight software's own tables: the kernel's (first), then drive, sapp, nav, img, then the
+// cameras' (camera.*, nav.stereo_*).
 [[nodiscard]] std::span<const ParamTable> flight_param_tables() noexcept;
 // The registry of the flight tables alone (static storage, assembled on first use).
 [[nodiscard]] const Registry& flight_registry() noexcept;
