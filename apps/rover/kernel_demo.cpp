@@ -148,7 +148,7 @@ class Demo {
   }
 
   ActionList step_quiet(const EventBody& body) {
-    StepResult r = step(state_, Event{now_, body});
+    const StepResult r = step(state_, Event{now_, body});
     state_ = r.state;
     for (const Action& act : r.actions) {
       if (const auto* admit = std::get_if<AdmitMotion>(&act)) {

@@ -21,7 +21,8 @@ template <typename T>
 std::optional<T> parse_all(std::string_view text) {
   T v{};
   const char* const end = text.data() + text.size();
-  const auto [stop, ec] = std::from_chars(text.data(), end, v);
+  // [first, last) is the whole view: from_chars needs no terminator.
+  const auto [stop, ec] = std::from_chars(text.data(), end, v);  // NOLINT(bugprone-suspicious-stringview-data-usage)
   if (text.empty() || ec != std::errc{} || stop != end) return std::nullopt;
   return v;
 }

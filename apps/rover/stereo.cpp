@@ -43,7 +43,7 @@ std::optional<std::string> apply_option(const std::string& f, std::string_view v
   const auto integer = [&](long min, std::optional<long>& into) -> std::optional<std::string> {
     const auto v = parse_whole(value);
     if (!v || *v < min) return f + " '" + std::string(value) + "' must be a whole number >= " + std::to_string(min);
-    into = *v;
+    into = v;
     return std::nullopt;
   };
   if (f == "--max-disp") return integer(1, a.max_disp);

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "disc_filter.hpp"
 
@@ -243,7 +244,7 @@ std::string GestaltParams::check() const {
     return "nav.grid_cell_m must be a whole number of millimetres, at least 0.01 m";
   }
   const int side = side_cells();
-  if (side < 8 || side > static_cast<int>(kernel::kMapMaxSide)) {
+  if (side < 8 || std::cmp_greater(side, kernel::kMapMaxSide)) {
     return "nav.grid_size_m / nav.grid_cell_m must be 8.." + std::to_string(kernel::kMapMaxSide) +
            " cells (the kernel's snapshot holds at most " + std::to_string(kernel::kMapMaxSide) +
            " a side); it is " + std::to_string(side);

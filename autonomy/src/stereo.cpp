@@ -378,8 +378,8 @@ void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, c
     const int c0 = bc[x];
     const int cm = cmv[x];
     const int cp = cpv[x];
-    const unsigned has_m = static_cast<unsigned>(j > 0) & static_cast<unsigned>(cm != kNoCost);
-    const unsigned has_p = static_cast<unsigned>(j < last) & static_cast<unsigned>(cp != kNoCost);
+    const unsigned has_m = static_cast<unsigned>(j > 0) & static_cast<unsigned>(cm != int{kNoCost});
+    const unsigned has_p = static_cast<unsigned>(j < last) & static_cast<unsigned>(cp != int{kNoCost});
     const int side = has_m != 0 ? cm : (has_p != 0 ? cp : c0);
     const int curvature = (has_m & has_p) != 0 ? cm + cp - 2 * c0 : 2 * (side - c0);
     const int lr = rj[x] - j;

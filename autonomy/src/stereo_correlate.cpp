@@ -27,6 +27,7 @@ void build_lane_masks(CorrelatorRow& row) noexcept {
 // portability-simd-intrinsics is off in the root .clang-tidy.
 
 // ---- SSE2: 8 lanes --------------------------------------------------------------------------
+namespace {
 namespace sse2 {
 
 using Vec = __m128i;
@@ -79,16 +80,18 @@ constexpr int kLanes = 8;
 #include "stereo_kernel.inc"
 
 }  // namespace sse2
+}  // namespace
 
 // ---- AVX2: 16 lanes -------------------------------------------------------------------------
 // Every function from here to the matching pop is compiled for AVX2 (GCC and clang spell it
 // differently); only correlate_row_avx2 is called from outside, and only on an AVX2 CPU.
-#if defined(__clang__)
+#ifdef __clang__
 #pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
 #else
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #endif
+namespace {
 namespace avx2 {
 
 using Vec = __m256i;
@@ -142,9 +145,10 @@ constexpr int kLanes = 16;
 #include "stereo_kernel.inc"  // NOLINT(readability-duplicate-include): the kernel again, for AVX2
 
 }  // namespace avx2
+}  // namespace
 
 void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(row); }
-#if defined(__clang__)
+#ifdef __clang__
 #pragma clang attribute pop
 #else
 #pragma GCC pop_options

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <utility>
 
 #include "mer/kernel/detail/mutant.hpp"
@@ -18,7 +19,7 @@ namespace {
 // missing overload of f is a compile error (the "every pair is handled" guarantee), and the
 // call goes through std::get_if — no std::visit, so nothing here can throw or abort.
 template <class R, class F, class V, std::size_t... Is>
-R visit_each_impl(F&& f, const V& v, std::index_sequence<Is...> /*unused*/) noexcept {
+R visit_each_impl(const F& f, const V& v, std::index_sequence<Is...> /*unused*/) noexcept {
   R result{};
   static_cast<void>(((v.index() == Is ? (result = f(*std::get_if<Is>(&v)), true) : false) || ...));
   return result;
@@ -42,7 +43,7 @@ bool finite_primitive(const Primitive& p) noexcept {
 }
 
 constexpr double kStepTolerance_m = 1e-6;  // a stepped arc within this of its end is done
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 }  // namespace
 
@@ -216,6 +217,7 @@ struct Transitions {
 
   // Keep-out gate for a primitive from the current pose. Precondition: pose known.
   bool enters_keepout(const Primitive& p) const noexcept {
+    if (!s.pose) return true;  // unknown pose: treat as entering (the callers never get here)
     const SweptPath path = swept_path(*s.pose, p);
     return check_keepouts(path, s.keepouts, s.keepout_count, s.limits) != GateResult::clear;
   }

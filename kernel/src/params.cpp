@@ -4,11 +4,12 @@
 #include "mer/kernel/params.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace mer::kernel {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double deg_to_rad(double deg) noexcept { return deg * (kPi / 180.0); }
 }  // namespace
 

@@ -456,7 +456,7 @@ tl::expected<Projection, CameraError> project(const CameraModel& model, const Ve
   return fail(CameraError::degenerate);
 }
 
-namespace detail {
+namespace {
 
 // project_direction without validation (RemapTable validates once).
 tl::expected<Vec2, CameraError> project_direction_unchecked(const CameraModel& model,
@@ -481,13 +481,13 @@ tl::expected<Vec2, CameraError> project_direction_unchecked(const CameraModel& m
   return fail(CameraError::degenerate);
 }
 
-}  // namespace detail
+}  // namespace
 
 tl::expected<Vec2, CameraError> project_direction(const CameraModel& model, const Vec3& d) {
   if (auto ok = validate(model); !ok) return fail(ok.error());
   if (!finite(d)) return fail(CameraError::non_finite);
   if (!(d.norm() > kTiny)) return fail(CameraError::behind_camera);
-  return detail::project_direction_unchecked(model, d);
+  return project_direction_unchecked(model, d);
 }
 
 tl::expected<Ray, CameraError> unproject(const CameraModel& model, const Vec2& pixel) {
@@ -597,7 +597,7 @@ tl::expected<RemapTable, CameraError> RemapTable::build(const CameraModel& sourc
     for (int x = 0; x < width_px; ++x) {
       const Vec3 d = cahv_direction(target.a, target.h, target.v,
                                     Vec2{static_cast<double>(x), static_cast<double>(y)});
-      const auto s = detail::project_direction_unchecked(source, d);
+      const auto s = project_direction_unchecked(source, d);
       if (!s || !(s->x() >= 0.0 && s->x() <= max_x && s->y() >= 0.0 && s->y() <= max_y)) continue;
       const int x0 = std::min(static_cast<int>(std::floor(s->x())), source.width_px - 2);
       const int y0 = std::min(static_cast<int>(std::floor(s->y())), source.height_px - 2);

@@ -46,6 +46,7 @@ void check_outcomes(const std::vector<CommandOutcome>& expected, const RunRecord
 void check_faults(const std::vector<kernel::FaultType>& expected, const RunRecord& r,
                   std::vector<ExpectationMiss>& bad) {
   std::vector<kernel::FaultType> got;
+  got.reserve(r.kernel.faults.size());
   for (const FaultRecord& f : r.kernel.faults) got.push_back(f.type);
   if (got != expected) {
     bad.push_back({ExpectationItem::faults, -1,

@@ -217,7 +217,7 @@ struct GroundTruth::Impl {
       body_reach_m = std::max(body_reach_m, (c.cwiseAbs() + h).norm());
     }
     box_reach_m = {body_half.norm(), panel_half.norm()};
-    touch_bound_m = std::sqrt(3.0) * margin + 1e-6;
+    touch_bound_m = std::numbers::sqrt3 * margin + 1e-6;
     tiles.resize(world.tiles_x() * world.tiles_y());
     const std::vector<Rock>& rocks = terrain.rocks();
     tall.resize(rocks.size());

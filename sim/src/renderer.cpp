@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include "mer/platform/rover_dimensions.hpp"
@@ -260,7 +261,7 @@ double gaussian(std::uint64_t key) {
   const std::uint64_t h = splitmix64(key);
   double s = 0.0;
   for (unsigned k = 0; k < 4; ++k) s += static_cast<double>((h >> (16U * k)) & 0xFFFFU) * (1.0 / 65536.0);
-  return (s - 2.0) * 1.7320508075688772;
+  return (s - 2.0) * std::numbers::sqrt3;
 }
 
 // The model's parameters in a fixed order: the key of the ray cache.
@@ -616,6 +617,8 @@ struct Renderer::Frame {
   std::vector<std::vector<std::uint32_t>> per_block;
   double shadow_len = 0.0;
   Vec3 sun_xy;
+  const RoverBox arm_box = stowed_arm();
+  const RoverBox panel_box = solar_panel();
   double gx0 = 0.0, gy0 = 0.0;
   std::size_t gn = 0;
 
@@ -633,8 +636,8 @@ struct Renderer::Frame {
     if (!scene.visible) return;
     const double wheel_r = std::hypot(platform::rover::kWheelRadius_m, kWheelHalfWidth_m);
     for (std::uint32_t k = 0; k < 6; ++k) objects.push_back({scene.wheels[k].p_W, wheel_r, Kind::wheel, k});
-    objects.push_back({X_WR * kStowedArm.centre_R, kStowedArm.half_R.norm(), Kind::arm, 0});
-    objects.push_back({X_WR * kSolarPanel.centre_R, kSolarPanel.half_R.norm(), Kind::panel, 0});
+    objects.push_back({X_WR * arm_box.centre_R, arm_box.half_R.norm(), Kind::arm, 0});
+    objects.push_back({X_WR * panel_box.centre_R, panel_box.half_R.norm(), Kind::panel, 0});
   }
 
   // The blocks of super-block s whose cone meets object o.
@@ -840,10 +843,10 @@ struct Renderer::Frame {
         if (ray_wheel(o, d, scene.wheels[obj.index], hit.t, t, normal)) hit = Hit{t, normal, Surface::wheel, 0};
         return;
       case Kind::arm:
-        if (ray_box(rays.origin[i], rays.dir[i], kStowedArm, hit.t, t, normal)) hit = Hit{t, R_WR * normal, Surface::arm, 0};
+        if (ray_box(rays.origin[i], rays.dir[i], arm_box, hit.t, t, normal)) hit = Hit{t, R_WR * normal, Surface::arm, 0};
         return;
       case Kind::panel:
-        if (ray_box(rays.origin[i], rays.dir[i], kSolarPanel, hit.t, t, normal)) {
+        if (ray_box(rays.origin[i], rays.dir[i], panel_box, hit.t, t, normal)) {
           hit = Hit{t, R_WR * normal, Surface::panel, 0};
         }
         return;

@@ -226,8 +226,8 @@ class WheelGroundAlgorithm final : public btActivatingCollisionAlgorithm {
     btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                    const btCollisionObjectWrapper* body0,
                                                    const btCollisionObjectWrapper* body1) override {
-      void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(WheelGroundAlgorithm));
-      return new (mem) WheelGroundAlgorithm(ci, body0, body1, m_swapped, grid);
+      return new (ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(WheelGroundAlgorithm)))
+          WheelGroundAlgorithm(ci, body0, body1, m_swapped, grid);
     }
   };
 

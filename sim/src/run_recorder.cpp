@@ -125,9 +125,9 @@ void RunRecorder::on_done(double ts, const platform::CommandDone& cd) {
   // success stays.
   if (!completed_[cd.index] || c.outcome == CommandOutcome::success) {
     c.outcome = to_command_outcome(cd.outcome);
-    if (cd.fault) c.fault = *cd.fault;
-    if (cd.veto) c.veto = *cd.veto;
-    if (cd.param_error) c.param_error = *cd.param_error;  // SET_PARAM refused
+    if (cd.fault) c.fault.emplace(*cd.fault);
+    if (cd.veto) c.veto.emplace(*cd.veto);
+    if (cd.param_error) c.param_error.emplace(*cd.param_error);  // SET_PARAM refused
   }
   completed_[cd.index] = true;
 }

@@ -1,7 +1,7 @@
 # tests/analysis — static analysis, object-code checks and sanitizer runs (ctest label
 # `analysis`): DESIGN.md "How formally checked is earned" item 6. What each check is, how to run
 # it by hand and what it found: README.md here. All of them: `scripts/test -L analysis`.
-find_program(MER_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+find_program(MER_CLANG_TIDY NAMES clang-tidy-22)
 find_program(MER_CPPCHECK NAMES cppcheck)
 find_program(MER_BASH NAMES bash REQUIRED)
 set(_mer_analysis ${CMAKE_CURRENT_SOURCE_DIR})

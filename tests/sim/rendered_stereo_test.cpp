@@ -40,7 +40,7 @@ bool inside_rover(const RoverScene& scene, const Vec3& p_R) {
     const double along = v.dot(w.axle_W);
     if (std::fabs(along) <= 0.08 + kMargin_m && (v - along * w.axle_W).norm() <= 0.125 + kMargin_m) return true;
   }
-  for (const RoverBox& box : {kStowedArm, kSolarPanel}) {
+  for (const RoverBox& box : {stowed_arm(), solar_panel()}) {
     if (((p_R - box.centre_R).cwiseAbs() - box.half_R).maxCoeff() <= kMargin_m) return true;
   }
   return false;

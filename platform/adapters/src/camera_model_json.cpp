@@ -125,7 +125,7 @@ tl::expected<CameraModel, std::string> parse_camera_model(std::string_view text,
 }
 
 tl::expected<CameraModel, std::string> load_camera_model(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  const std::ifstream in(path, std::ios::binary);
   if (!in) return tl::unexpected(path + ": cannot open the camera model file");
   std::ostringstream text;
   text << in.rdbuf();

@@ -21,7 +21,7 @@ void broadcast(const ParamChanged& change, Bus& bus) {
 
 void Cmd::complete_local(const Uplink& u, kernel::CommandId id, kernel::Outcome outcome,
                          std::optional<ParamErrorKind> param_error, const Bus& bus) {
-  CommandDone d{u.index, id, u.realtime, outcome, std::nullopt, std::nullopt, param_error};
+  const CommandDone d{u.index, id, u.realtime, outcome, std::nullopt, std::nullopt, param_error};
   log_.add(bus.now_s(), d);
   if (!u.realtime) {
     waiting_.reset();

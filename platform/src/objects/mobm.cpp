@@ -57,7 +57,7 @@ void Mobm::receive(const Envelope& e, Bus& bus) {
 void Mobm::on_images(const ImageReady& img, Bus& bus) {
   // IMG reported a failed acquisition to the kernel itself; the command ends there.
   if (!img.ok) return;
-  Active* a = driving_ ? find(*driving_) : nullptr;
+  const Active* a = driving_ ? find(*driving_) : nullptr;
   if (img.serial != image_serial_ || a == nullptr) {
     // Not (or no longer) wanted: the buffers go straight back.
     bus.post(ObjectId::mobm, ObjectId::img, ImageRelease{img.pair.left, img.pair.right});
@@ -105,7 +105,7 @@ void Mobm::on_command(const MobilityCommand& m, Bus& bus) {
 
 void Mobm::on_kernel(const kernel::Action& action, Bus& bus) {
   if (const auto* c = std::get_if<kernel::Completion>(&action)) {
-    Active* a = find(c->command);
+    const Active* a = find(c->command);
     if (a == nullptr) return;
     bus.post(ObjectId::mobm, ObjectId::cmd,
              CommandDone{a->index, a->id, a->realtime, c->outcome, c->fault, c->veto, std::nullopt});

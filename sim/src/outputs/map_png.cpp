@@ -30,12 +30,12 @@ cv::Scalar to_scalar(const Bgr& c) {
   return {static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])};
 }
 
-const cv::Scalar kWhite(255, 255, 255);
-const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kRockFill(45, 55, 70);
-const cv::Scalar kRockOutline(20, 25, 30);
-const cv::Scalar kHazardCross(0, 0, 255);
-const cv::Scalar kLegendBackground(38, 38, 38);
+cv::Scalar white() { return {255, 255, 255}; }
+cv::Scalar black() { return {0, 0, 0}; }
+cv::Scalar rock_fill() { return {45, 55, 70}; }
+cv::Scalar rock_outline() { return {20, 25, 30}; }
+cv::Scalar hazard_cross() { return {0, 0, 255}; }
+cv::Scalar legend_background() { return {38, 38, 38}; }
 
 constexpr Bgr kGoodRed = {0, 0, 220};
 constexpr Bgr kGoodYellow = {0, 215, 235};
@@ -98,15 +98,15 @@ struct LegendItem {
 std::vector<LegendItem> legend_items(double ppm) {
   const double bar_m = nice_length(100.0 / ppm);
   return {
-      {Swatch::scale_bar, kWhite, length_label(bar_m)},
+      {Swatch::scale_bar, white(), length_label(bar_m)},
       {Swatch::solid_line, to_scalar(kMapTruePathBgr), "true path"},
       {Swatch::dashed_line, to_scalar(kMapEstimatedPathBgr), "estimated path"},
-      {Swatch::start, kWhite, "start"},
-      {Swatch::end, kWhite, "end"},
-      {Swatch::rock, kRockFill, "rock"},
+      {Swatch::start, white(), "start"},
+      {Swatch::end, white(), "end"},
+      {Swatch::rock, rock_fill(), "rock"},
       {Swatch::hazard_rock, to_scalar(kMapHazardRockBgr), "rock > 0.25 m high"},
       {Swatch::keepout, to_scalar(kMapKeepoutBgr), "keep-out"},
-      {Swatch::cross, kHazardCross, "hazard contact"},
+      {Swatch::cross, hazard_cross(), "hazard contact"},
       {Swatch::fill, to_scalar(kGoodGreen), "safe"},
       {Swatch::fill, to_scalar(kGoodYellow), "rough"},
       {Swatch::fill, to_scalar(kGoodRed), "obstacle"},
@@ -185,10 +185,10 @@ void draw_swatch(cv::Mat& img, const LegendItem& item, int x, int y_mid, double 
   const int w = swatch_width_px(item, ppm);
   switch (item.swatch) {
     case Swatch::scale_bar:
-      cv::rectangle(img, cv::Point(x, y_mid - 2), cv::Point(x + w - 1, y_mid + 2), kWhite,
+      cv::rectangle(img, cv::Point(x, y_mid - 2), cv::Point(x + w - 1, y_mid + 2), white(),
                     cv::FILLED, cv::LINE_8);
-      cv::line(img, cv::Point(x, y_mid - 5), cv::Point(x, y_mid + 5), kWhite, 1, cv::LINE_8);
-      cv::line(img, cv::Point(x + w - 1, y_mid - 5), cv::Point(x + w - 1, y_mid + 5), kWhite, 1,
+      cv::line(img, cv::Point(x, y_mid - 5), cv::Point(x, y_mid + 5), white(), 1, cv::LINE_8);
+      cv::line(img, cv::Point(x + w - 1, y_mid - 5), cv::Point(x + w - 1, y_mid + 5), white(), 1,
                cv::LINE_8);
       return;
     case Swatch::solid_line:
@@ -200,27 +200,27 @@ void draw_swatch(cv::Mat& img, const LegendItem& item, int x, int y_mid, double 
       return;
     case Swatch::start:
       cv::circle(img, cv::Point(x + w / 2, y_mid), 5, item.colour, cv::FILLED, cv::LINE_8);
-      cv::circle(img, cv::Point(x + w / 2, y_mid), 5, kBlack, 1, cv::LINE_8);
+      cv::circle(img, cv::Point(x + w / 2, y_mid), 5, black(), 1, cv::LINE_8);
       return;
     case Swatch::end:
       cv::rectangle(img, cv::Point(x + w / 2 - 4, y_mid - 4), cv::Point(x + w / 2 + 4, y_mid + 4),
                     item.colour, cv::FILLED, cv::LINE_8);
       cv::rectangle(img, cv::Point(x + w / 2 - 4, y_mid - 4), cv::Point(x + w / 2 + 4, y_mid + 4),
-                    kBlack, 1, cv::LINE_8);
+                    black(), 1, cv::LINE_8);
       return;
     case Swatch::rock:  // a light rim so the dark rock shows on the dark strip
-      cv::circle(img, cv::Point(x + w / 2, y_mid), 5, kRockFill, cv::FILLED, cv::LINE_8);
+      cv::circle(img, cv::Point(x + w / 2, y_mid), 5, rock_fill(), cv::FILLED, cv::LINE_8);
       cv::circle(img, cv::Point(x + w / 2, y_mid), 5, cv::Scalar(150, 150, 150), 1, cv::LINE_8);
       return;
     case Swatch::hazard_rock:
-      cv::circle(img, cv::Point(x + w / 2, y_mid), 5, kRockFill, cv::FILLED, cv::LINE_8);
+      cv::circle(img, cv::Point(x + w / 2, y_mid), 5, rock_fill(), cv::FILLED, cv::LINE_8);
       cv::circle(img, cv::Point(x + w / 2, y_mid), 5, item.colour, 2, cv::LINE_8);
       return;
     case Swatch::keepout:
       cv::circle(img, cv::Point(x + w / 2, y_mid), 6, item.colour, 2, cv::LINE_8);
       return;
     case Swatch::cross:
-      cv::drawMarker(img, cv::Point(x + w / 2, y_mid), kWhite, cv::MARKER_CROSS, 11, 4, cv::LINE_8);
+      cv::drawMarker(img, cv::Point(x + w / 2, y_mid), white(), cv::MARKER_CROSS, 11, 4, cv::LINE_8);
       cv::drawMarker(img, cv::Point(x + w / 2, y_mid), item.colour, cv::MARKER_CROSS, 11, 2,
                      cv::LINE_8);
       return;
@@ -313,11 +313,11 @@ void draw_rocks(cv::Mat& map_area, const MapGeometry& g, const Terrain& terrain)
       continue;
     }
     const int rad = std::max(1, static_cast<int>(std::lround(radius_px)));
-    cv::circle(map_area, p, rad, kRockFill, cv::FILLED, cv::LINE_8);
+    cv::circle(map_area, p, rad, rock_fill(), cv::FILLED, cv::LINE_8);
     if (hazardous) {
       cv::circle(map_area, p, std::max(rad, 2), to_scalar(kMapHazardRockBgr), 2, cv::LINE_8);
     } else if (rad >= 3) {
-      cv::circle(map_area, p, rad, kRockOutline, 1, cv::LINE_8);
+      cv::circle(map_area, p, rad, rock_outline(), 1, cv::LINE_8);
     }
   }
 }
@@ -342,11 +342,11 @@ void draw_paths(cv::Mat& map_area, const MapGeometry& g, const std::vector<Telem
   }
   if (!true_path.empty()) {
     const cv::Point s = true_path.front();
-    cv::circle(map_area, s, 6, kWhite, cv::FILLED, cv::LINE_8);
-    cv::circle(map_area, s, 6, kBlack, 1, cv::LINE_8);
+    cv::circle(map_area, s, 6, white(), cv::FILLED, cv::LINE_8);
+    cv::circle(map_area, s, 6, black(), 1, cv::LINE_8);
     const cv::Point e = true_path.back();
-    cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), kWhite, cv::FILLED, cv::LINE_8);
-    cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), kBlack, 1, cv::LINE_8);
+    cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), white(), cv::FILLED, cv::LINE_8);
+    cv::rectangle(map_area, e - cv::Point(5, 5), e + cv::Point(5, 5), black(), 1, cv::LINE_8);
   }
 }
 
@@ -357,7 +357,7 @@ void draw_legend(cv::Mat& img, const MapGeometry& g, int width) {
     const int y_mid = g.map_height_px + kLegendPad_px + placed.row * kLegendRow_px + kLegendRow_px / 2;
     draw_swatch(img, item, placed.x, y_mid, g.pixels_per_m);
     cv::putText(img, item.label, cv::Point(placed.x + swatch_width_px(item, g.pixels_per_m) + 4, y_mid + 4),
-                kFont, kFontScale, kWhite, 1, cv::LINE_8);
+                kFont, kFontScale, white(), 1, cv::LINE_8);
   }
 }
 
@@ -367,7 +367,7 @@ tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrai
   }
   const MapGeometry g = map_geometry(terrain);
   const int width = g.image_width_px();
-  cv::Mat img(g.image_height_px(), width, CV_8UC3, kLegendBackground);
+  cv::Mat img(g.image_height_px(), width, CV_8UC3, legend_background());
   draw_terrain(img, g, terrain);
   if (run.map && run.map->cols > 0 && run.map->rows > 0) draw_goodness(img, g, *run.map);
   // Everything else is clipped to the map area (the legend strip stays clean).
@@ -380,8 +380,8 @@ tl::expected<cv::Mat, std::string> render_map(const RunRecord& run, const Terrai
   draw_paths(map_area, g, run.telemetry);
   for (const HazardEvent& h : run.safety.events) {
     const cv::Point p = pixel(g, h.x_m, h.y_m);
-    cv::drawMarker(map_area, p, kWhite, cv::MARKER_CROSS, 13, 4, cv::LINE_8);
-    cv::drawMarker(map_area, p, kHazardCross, cv::MARKER_CROSS, 13, 2, cv::LINE_8);
+    cv::drawMarker(map_area, p, white(), cv::MARKER_CROSS, 13, 4, cv::LINE_8);
+    cv::drawMarker(map_area, p, hazard_cross(), cv::MARKER_CROSS, 13, 2, cv::LINE_8);
   }
   draw_legend(img, g, width);
   return img;

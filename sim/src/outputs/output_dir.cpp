@@ -177,7 +177,7 @@ tl::expected<void, std::string> install_link(const fs::path& dir, const std::str
   return replace_with_link(dir, name, link_text(name));
 }
 
-enum class Target { absent, linked, plain };
+enum class Target : std::uint8_t { absent, linked, plain };
 
 void notify(const CommitObserver& observer, std::string_view step) {
   if (observer) observer(step);

@@ -13,7 +13,7 @@ tl::expected<std::vector<OutputFile>, std::string> output_files(const RunRecord&
   if (!png) {
     return tl::make_unexpected("cannot render map.png for '" + dir.string() + "': " + png.error());
   }
-  const std::vector<OutputFile> files = {
+  std::vector<OutputFile> files = {
       {kOutputFileNames[0], report_json(run)},
       {kOutputFileNames[1], telemetry_csv(run)},
       {kOutputFileNames[2], std::string(reinterpret_cast<const char*>(png->data()), png->size())},

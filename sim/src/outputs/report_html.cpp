@@ -171,6 +171,7 @@ void plots_section(const RunRecord& run, std::string& h) {
   Series true_xy{{}, "#0040ff", "true", false};
   Series est_xy{{}, "#d000d0", "estimated", true};
   std::vector<Series> currents;
+  currents.reserve(kernel::kMotorCount);
   for (std::size_t m = 0; m < kernel::kMotorCount; ++m) {
     currents.push_back({{}, kMotorColours[m], std::string(kMotorNames[m]), m >= kernel::kDriveMotorCount});
   }

@@ -16,6 +16,7 @@ namespace mer::sim {
 [[nodiscard]] inline std::vector<std::pair<std::string_view, std::uint32_t>> vetoes_by_name(
     const KernelRecord& kernel) {
   std::vector<std::pair<std::string_view, std::uint32_t>> out;
+  out.reserve(kernel.vetoed.size());
   for (const auto& [reason, count] : kernel.vetoed) out.emplace_back(kernel::name(reason), count);
   std::sort(out.begin(), out.end());
   return out;

@@ -429,7 +429,7 @@ tl::expected<std::string, InputError> read_file(const std::string& path) {
       too_large = true;
       break;
     }
-    if (n < buffer.size()) break;
+    if (n < buffer.size() || std::feof(f) != 0 || std::ferror(f) != 0) break;
   }
   const bool read_error = std::ferror(f) != 0;
   std::fclose(f);

@@ -9,13 +9,14 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 
 #include "mer/kernel/kernel.hpp"
 
 namespace mer::kernel::testing {
 
-inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kPi = std::numbers::pi;
 inline double deg(double d) { return d * kPi / 180.0; }
 
 // A nominal 8 Hz sample: level, suspension at rest, small currents, pose at `pose`.
@@ -89,7 +90,7 @@ class KernelDriver {
   void set_clock(Stamp s) { now_ = s; }
 
   ActionList send(const EventBody& body) {
-    StepResult r = step(state_, Event{now_, body});
+    const StepResult r = step(state_, Event{now_, body});
     state_ = r.state;
     return r.actions;
   }

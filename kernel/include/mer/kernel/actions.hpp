@@ -82,7 +82,10 @@ class ActionList {
   [[nodiscard]] bool overflowed() const noexcept { return overflowed_; }
   [[nodiscard]] const Action& operator[](std::size_t i) const noexcept { return items_[i]; }
   [[nodiscard]] const Action* begin() const noexcept { return items_.data(); }
-  [[nodiscard]] const Action* end() const noexcept { return items_.data() + size_; }
+  // One past the last action (size_ <= the capacity): the range's end.
+  [[nodiscard]] const Action* end() const noexcept {
+    return items_.data() + size_;  // NOLINT(cppcoreguidelines-pro-bounds-pointer-arithmetic)
+  }
 
   template <class T>
   [[nodiscard]] std::size_t count() const noexcept {

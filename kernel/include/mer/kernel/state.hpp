@@ -87,7 +87,11 @@ enum class ModeId : std::uint8_t { idle, latched, stationary, moving };
   return "?";
 }
 
-[[nodiscard]] inline ModeId mode_id(const Mode& m) noexcept { return static_cast<ModeId>(m.index()); }
+// Mode's alternatives are declared in ModeId's order, so index() is always a valid ModeId.
+static_assert(std::variant_size_v<Mode> == 4 && ModeId::moving == static_cast<ModeId>(3));
+[[nodiscard]] inline ModeId mode_id(const Mode& m) noexcept {
+  return static_cast<ModeId>(m.index());  // NOLINT(clang-analyzer-optin.core.EnumCastOutOfRange): see above
+}
 
 // Starts all false: nothing is granted until the platform says so.
 struct Resources {

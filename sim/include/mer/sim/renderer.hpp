@@ -84,8 +84,8 @@ struct RoverBox {
   math::Vec3 centre_R = math::Vec3::Zero();
   math::Vec3 half_R = math::Vec3::Zero();
 };
-inline const RoverBox kStowedArm{{0.70, 0.0, 0.50}, {0.025, 0.30, 0.025}};
-inline const RoverBox kSolarPanel{{-0.30, 0.0, 0.615}, {0.62, 0.70, 0.015}};
+[[nodiscard]] inline RoverBox stowed_arm() { return {{0.70, 0.0, 0.50}, {0.025, 0.30, 0.025}}; }
+[[nodiscard]] inline RoverBox solar_panel() { return {{-0.30, 0.0, 0.615}, {0.62, 0.70, 0.015}}; }
 
 // What a pixel's ray met first.
 enum class Surface : std::uint8_t { sky, ground, rock, wheel, arm, panel };

@@ -31,6 +31,7 @@
 //   if (auto ok = out->commit(files); !ok) std::cerr << ok.error() << "\n";
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <span>
@@ -47,7 +48,7 @@ struct OutputFile {
 };
 
 // Why OutputDir::open refused a directory.
-enum class OutputDirErrorKind {
+enum class OutputDirErrorKind : std::uint8_t {
   unusable,  // cannot be created, is not a directory, cannot be written (read-only, /proc, …)
   busy,      // another process holds it (an OutputDir is open on it)
 };
