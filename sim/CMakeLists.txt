@@ -129,3 +129,17 @@ mer_sim_library(mer_sim_runner
           include/mer/sim/perception_record.hpp include/mer/sim/expectation.hpp
   PUBLIC_LIBS mer_sim_params mer_sim_camera mer_sim_scenario mer_sim_physics mer_sim_truth
               mer_autonomy mer_platform mer_version)
+
+# Campaigns (issue 12; README "rover campaign"): the independent run monitors over a RunRecord
+# (mer_sim_monitors: no kernel code, only its vocabulary), and the campaign core — seeds, random
+# fault schedules, shards, runs.jsonl, summary.json, the table and campaign.html (mer_sim_campaign).
+mer_sim_library(mer_sim_monitors
+  SOURCES src/campaign/monitors.cpp
+  HEADERS include/mer/sim/campaign/monitors.hpp
+  PUBLIC_LIBS mer_sim_types mer_sim_scenario)
+mer_sim_library(mer_sim_campaign
+  SOURCES src/campaign/plan.cpp src/campaign/results.cpp src/campaign/run_log.cpp
+  HEADERS include/mer/sim/campaign/plan.hpp include/mer/sim/campaign/results.hpp
+          include/mer/sim/campaign/run_log.hpp
+  PUBLIC_LIBS mer_sim_monitors mer_sim_scenario mer_sim_terrain mer_sim_types
+  PRIVATE_LIBS mer_sim_outputs mer_platform nlohmann_json::nlohmann_json)

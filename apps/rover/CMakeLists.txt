@@ -4,9 +4,10 @@ add_executable(rover
   options.cpp
   params.cpp
   drive.cpp
+  campaign.cpp
   check.cpp
   stereo.cpp
   kernel_demo.cpp)
-target_link_libraries(rover PRIVATE mer_kernel mer_platform mer_version mer_sim_scenario mer_sim_runner mer_sim_outputs
+target_link_libraries(rover PRIVATE mer_kernel mer_platform mer_version mer_sim_scenario mer_sim_runner mer_sim_outputs mer_sim_campaign
                       mer_autonomy mer_autonomy_opencv mer_camera_json)
 mer_strict_flags(rover)

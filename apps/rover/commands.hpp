@@ -30,6 +30,7 @@ extern const Subcommand kParamsCommand;  // params.cpp
 extern const Subcommand kDriveCommand;   // drive.cpp
 extern const Subcommand kCheckCommand;   // check.cpp
 extern const Subcommand kStereoCommand;  // stereo.cpp
+extern const Subcommand kCampaignCommand;  // campaign.cpp
 
 // The kernel demonstration (kernel_demo.cpp): what `rover kernel-demo` runs (the safety kernel
 // alone, no simulator). Returns an exit code.

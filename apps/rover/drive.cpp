@@ -20,6 +20,7 @@
 #include "options.hpp"
 #include "mer/autonomy/stereo_files.hpp"
 #include "mer/platform/camera_model_json.hpp"
+#include "mer/sim/campaign/plan.hpp"
 #include "mer/sim/outputs.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
@@ -36,6 +37,7 @@ struct DriveArgs {
   std::optional<std::string> scenario_path;
   std::string out_dir = "rover-out";
   sim::RunOptions options;
+  bool campaign_faults = false;  // --campaign-faults: add the campaign: block's draw for this seed
 };
 
 // One option with its value (from "--flag value" or "--flag=value"); an error message or nothing.
@@ -78,6 +80,8 @@ std::optional<std::string> parse_args(Args args, DriveArgs& d) {
       d.options.progress = false;
     } else if (a == "--save-images") {
       d.options.save_images = true;
+    } else if (a == "--campaign-faults") {
+      d.campaign_faults = true;
     } else if (a.starts_with("-")) {
       return "unknown option '" + std::string(a) + "' (see 'rover drive --help')";
     } else if (d.scenario_path) {
@@ -118,6 +122,12 @@ int run_drive(Args args) {
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().text().c_str());
     return kExitBadInput;
+  }
+  if (d.campaign_faults) {
+    if (!scenario->campaign || !scenario->campaign->faults) {
+      return bad("--campaign-faults: " + sim::terminal_safe(scenario->file) + " has no campaign: faults: block");
+    }
+    scenario = sim::campaign::with_campaign_faults(*scenario, options.seed.value_or(scenario->seed)).scenario;
   }
   // --out is checked (created, writable, not in use by another run) and locked before simulating.
   auto out = sim::OutputDir::open(out_dir);
@@ -168,7 +178,7 @@ const Subcommand kDriveCommand{
     "drive",
     "one simulated sol: terrain, flight software, faults, report",
     "usage: rover drive [SCENARIO] [--out DIR] [--seed N] [--profile spirit|opportunity]\n"
-    "                   [--param NAME=VALUE]... [--save-images] [--quiet]\n"
+    "                   [--param NAME=VALUE]... [--save-images] [--campaign-faults] [--quiet]\n"
     "\n"
     "One simulated sol: builds the scenario's terrain, runs its command sequence through the flight\n"
     "software (platform objects, the safety kernel, path selection) against the Bullet rover,\n"
@@ -186,6 +196,8 @@ const Subcommand kDriveCommand{
     "  --param NAME=VALUE  overrides a parameter (see 'rover params'); checked against its range\n"
     "  --save-images       also write every stereo pair IMG took (PNG) with its camera models\n"
     "                      (JSON) under DIR/images/; report.html links them per step\n"
+    "  --campaign-faults   also inject the random fault schedule the scenario's campaign: block\n"
+    "                      draws for this seed: exactly what run 'rover campaign' gave that seed\n"
     "  --quiet             no progress on stderr\n"
     "  -h, --help          this text\n"
     "\n"

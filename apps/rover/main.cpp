@@ -37,8 +37,8 @@ const Subcommand kKernelDemoCommand{
     &run_kernel_demo_command,
 };
 
-const std::array<const Subcommand*, 5> kSubcommands = {&kDriveCommand, &kCheckCommand, &kStereoCommand,
-                                                       &kParamsCommand, &kKernelDemoCommand};
+const std::array<const Subcommand*, 6> kSubcommands = {&kDriveCommand,  &kCampaignCommand, &kCheckCommand,
+                                                       &kStereoCommand, &kParamsCommand,   &kKernelDemoCommand};
 
 bool is_help(std::string_view arg) noexcept { return arg == "--help" || arg == "-h"; }
 

@@ -121,6 +121,7 @@ void RunRecorder::on_done(double ts, const platform::CommandDone& cd) {
   if (cd.index >= record_.commands.size()) return;
   CommandRecord& c = record_.commands[cd.index];
   c.end_s = ts;
+  ++c.completions;
   // One scenario command may be several uplinks (KEEPOUT add lists): the first outcome other than
   // success stays.
   if (!completed_[cd.index] || c.outcome == CommandOutcome::success) {

@@ -72,7 +72,7 @@ struct Realtime {
 // One 8 Hz telemetry row: the true state, and the flight software's reports (its pose estimate,
 // the kernel's mode, the primitive in motion) as telemetry shows them.
 TelemetryRow telemetry_row(double t_s, const TrueRoverState& now, const platform::HardwareFrame& frame,
-                           const platform::FlightSoftware& fsw) {
+                           const platform::FlightSoftware& fsw, const platform::ActuatorFrame& actuators) {
   TelemetryRow row;
   row.t_s = t_s;
   row.true_pose = pose_of(now);
@@ -84,6 +84,9 @@ TelemetryRow telemetry_row(double t_s, const TrueRoverState& now, const platform
   for (std::size_t i = 0; i < kernel::kMotorCount; ++i) row.current_a[i] = frame.motors[i].current_a;
   row.kernel_mode = kernel::mode_id(fsw.kernel_state().mode);
   if (const auto p = fsw.active_primitive()) row.primitive = p->kind;
+  for (std::size_t i = 0; i < kernel::kMotorCount; ++i) {
+    if (actuators.motors[i].enabled) row.motors_powered = static_cast<std::uint16_t>(row.motors_powered | (1U << i));
+  }
   return row;
 }
 
@@ -256,7 +259,7 @@ double run_loop(Sol& sol, const RunOptions& options, double hard_stop, WallTimes
     sol.recorder.truth(now);
     for (const platform::LogEntry& e : sol.fsw.drain_log()) sol.recorder.log(e);
     sol.recorder.end_cycle();
-    if (options.telemetry) sol.recorder.telemetry(telemetry_row(t, now, frame, sol.fsw));
+    if (options.telemetry) sol.recorder.telemetry(telemetry_row(t, now, frame, sol.fsw, actuators));
     if (options.progress && t >= next_progress) {
       next_progress += 600.0;
       std::fprintf(stderr, "rover: t = %6.0f s  driven %6.1f m  steps %u  (%.0fx real time)\n", t,
@@ -331,6 +334,10 @@ void record_images(const std::vector<SavedPair>& pairs, RunRecord& rec) {
 }
 
 }  // namespace
+
+tl::expected<platform::ParamSet, RunError> run_parameters(const Scenario& scenario, const RunOptions& options) {
+  return run_params(scenario, options, options.profile.value_or(scenario.profile));
+}
 
 tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const RunOptions& options) {
   const Clock::time_point wall0 = Clock::now();

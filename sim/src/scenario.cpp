@@ -200,7 +200,7 @@ struct Loader {
   Scenario load(const Value& root) {
     const Mapping top = root.mapping();
     top.allow({"name", "seed", "profile", "params", "terrain", "rover", "sol", "sequence",
-               "realtime", "faults", "expect"});
+               "realtime", "faults", "expect", "campaign"});
 
     const Value name_value = top.require("name");
     out.name = name_value.string();
@@ -245,6 +245,7 @@ struct Loader {
       }
     }
     if (const auto v = top.get("expect")) load_expect(v->mapping(), top.key_line("expect"));
+    if (const auto v = top.get("campaign")) load_campaign(v->mapping(), top.key_line("campaign"));
     return std::move(out);
   }
 
@@ -561,6 +562,31 @@ struct Loader {
     return deg;
   }
 
+  // A fault's magnitude within its kind's bounds; kinds without one refuse it.
+  static double check_magnitude(FaultKind kind, const Value& v) {
+    switch (kind) {
+      case FaultKind::imu_bias: return v.in_range(-bounds::kMaxImuBias_deg_per_s, bounds::kMaxImuBias_deg_per_s);
+      case FaultKind::imu_spike: return v.in_range(-bounds::kMaxImuSpike_deg, bounds::kMaxImuSpike_deg);
+      case FaultKind::message_delay: return positive_at_most(v, bounds::kMaxMessageDelay_s);
+      case FaultKind::motor_stall:
+      case FaultKind::motor_overheat:
+      case FaultKind::encoder_loss:
+      case FaultKind::pot_bad:
+      case FaultKind::imu_dropout:
+      case FaultKind::camera_fail:
+      case FaultKind::image_corrupt:
+      case FaultKind::tables_corrupt:
+      case FaultKind::idd_unstow:
+      case FaultKind::contact_switch:
+      case FaultKind::arb_rescind:
+      case FaultKind::acm_not_ok:
+      case FaultKind::sw_disable:
+      case FaultKind::message_loss: break;
+    }
+    v.fail(Kind::not_allowed, "fault kind " + std::string(name(kind)) +
+                                  " takes no magnitude (only imu_bias [deg/s], imu_spike [deg], message_delay [s])");
+  }
+
   static FaultSpec load_fault(const Mapping& f) {
     f.allow({"at_s", "at_step", "kind", "target", "duration_s", "magnitude"});
     FaultSpec s;
@@ -581,33 +607,63 @@ struct Loader {
       check_target(s.kind, s.target, *v);
     }
     if (const auto v = f.get("duration_s")) s.duration_s = time_s(*v);
-    if (const auto v = f.get("magnitude")) {
-      switch (s.kind) {
-        case FaultKind::imu_bias:
-          s.magnitude = v->in_range(-bounds::kMaxImuBias_deg_per_s, bounds::kMaxImuBias_deg_per_s);
-          break;
-        case FaultKind::imu_spike: s.magnitude = v->in_range(-bounds::kMaxImuSpike_deg, bounds::kMaxImuSpike_deg); break;
-        case FaultKind::message_delay: s.magnitude = positive_at_most(*v, bounds::kMaxMessageDelay_s); break;
-        case FaultKind::motor_stall:
-        case FaultKind::motor_overheat:
-        case FaultKind::encoder_loss:
-        case FaultKind::pot_bad:
-        case FaultKind::imu_dropout:
-        case FaultKind::camera_fail:
-        case FaultKind::image_corrupt:
-        case FaultKind::tables_corrupt:
-        case FaultKind::idd_unstow:
-        case FaultKind::contact_switch:
-        case FaultKind::arb_rescind:
-        case FaultKind::acm_not_ok:
-        case FaultKind::sw_disable:
-        case FaultKind::message_loss:
-          v->fail(Kind::not_allowed,
-                  "fault kind " + std::string(name(s.kind)) +
-                      " takes no magnitude (only imu_bias [deg/s], imu_spike [deg], message_delay [s])");
+    if (const auto v = f.get("magnitude")) s.magnitude = check_magnitude(s.kind, *v);
+    return s;
+  }
+
+  // A [lo, hi] range with lo <= hi, each end checked by `one`.
+  template <typename F>
+  static std::array<double, 2> range_of(const Value& v, F one) {
+    const std::vector<Value> ends = v.list();
+    if (ends.size() != 2) v.fail(Kind::wrong_type, "must be a range [lo, hi]");
+    const std::array<double, 2> r{one(ends[0]), one(ends[1])};
+    if (r[0] > r[1]) v.fail(Kind::inconsistent, "lo " + yaml::format_number(r[0]) + " > hi " + yaml::format_number(r[1]));
+    return r;
+  }
+
+  static CampaignFaultKind load_campaign_kind(const Mapping& f) {
+    f.allow({"kind", "targets", "duration_s", "magnitude"});
+    CampaignFaultKind k;
+    k.line = f.self().line();
+    k.kind = f.require("kind").name_in<FaultKind>("fault kind", kFaultKindNames, parse_fault_kind);
+    if (const auto v = f.get("targets")) {
+      for (const Value& t : v->non_empty_list("at least one target")) {
+        k.targets.push_back(t.string());
+        check_target(k.kind, k.targets.back(), t);
       }
     }
-    return s;
+    if (const auto v = f.get("duration_s")) k.duration_s = range_of(*v, [](const Value& e) { return time_s(e); });
+    if (const auto v = f.get("magnitude")) {
+      // The same bounds as a plain fault's magnitude (load_fault), on both ends.
+      k.magnitude = range_of(*v, [&](const Value& e) { return check_magnitude(k.kind, e); });
+    }
+    return k;
+  }
+
+  void load_campaign(const Mapping& c, int line) {
+    c.allow({"faults"});
+    CampaignSpec spec;
+    spec.line = line;
+    if (const auto v = c.get("faults")) {
+      const Mapping f = v->mapping();
+      f.allow({"rate_per_hour", "window_s", "max_count", "kinds"});
+      CampaignFaults cf;
+      cf.line = c.key_line("faults");
+      cf.rate_per_hour = f.require("rate_per_hour").in_range(0.0, 1.0e6);
+      cf.window_s = range_of(f.require("window_s"), [](const Value& e) { return e.in_range(0.0, bounds::kMaxTime_s); });
+      if (const auto m = f.get("max_count")) {
+        const std::uint64_t n = m->unsigned_integer(1);
+        if (n > bounds::kMaxFaults) m->fail(Kind::out_of_range, "is more than " + std::to_string(bounds::kMaxFaults));
+        cf.max_count = static_cast<std::uint32_t>(n);
+      }
+      const Value kinds = f.require("kinds");
+      static_cast<void>(list_at_most(kinds, bounds::kMaxFaults, "fault kinds"));
+      for (const Value& k : kinds.non_empty_list("at least one fault kind")) {
+        cf.kinds.push_back(load_campaign_kind(k.mapping()));
+      }
+      spec.faults = std::move(cf);
+    }
+    out.campaign = std::move(spec);
   }
 
   // "FROM->TO" with both ends objects of the message bus.

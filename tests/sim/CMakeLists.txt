@@ -53,3 +53,6 @@ mer_add_gtest(sim_rendered_stereo_test LABELS sim stereo SOURCES rendered_stereo
 foreach(_t sim_ground_truth_test sim_renderer_test sim_rendered_stereo_test)
   target_include_directories(${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+
+# The campaign core (sim/campaign): monitors, plan, results, run log (label campaign).
+add_subdirectory(campaign)

@@ -43,6 +43,9 @@ struct CommandRecord {
   double end_s = 0.0;
   bool realtime = false;
   std::optional<platform::ParamErrorKind> param_error;  // SET_PARAM refused by CMD (vetoed): why
+  std::uint32_t completions = 0;       // completion reports CMD sent for it (one per uplink: a
+                                       // KEEPOUT add of n zones is n uplinks); the run monitors
+                                       // count them (not in report.json)
 };
 
 struct FaultRecord {
@@ -81,6 +84,9 @@ struct TelemetryRow {
   std::array<double, kernel::kMotorCount> current_a{};
   kernel::ModeId kernel_mode = kernel::ModeId::idle;
   std::optional<kernel::PrimitiveKind> primitive;  // the primitive in motion, if any
+  std::uint16_t motors_powered = 0;  // bit i: motor i (kernel::Motor order) enabled in the actuator
+                                     // frame the flight software emitted this cycle (the run
+                                     // monitors read it; not in telemetry.csv)
 };
 
 // A ground-truth contact event (FCL): which part, against what, where.

@@ -27,6 +27,7 @@
 
 #include <tl/expected.hpp>
 
+#include "mer/platform/registry.hpp"
 #include "mer/sim/expectation.hpp"
 #include "mer/sim/run_record.hpp"
 #include "mer/sim/scenario.hpp"
@@ -81,6 +82,12 @@ struct RunResult {
   std::vector<std::string> expectation_failures;  // empty when `expect:` is met or absent
   std::vector<SavedPair> images;                  // with RunOptions::save_images: every pair IMG took
 };
+
+// The parameters a run uses: the profile (options, else the scenario's), the scenario's
+// `params:`, then --param; and the faults checked as run_scenario checks them. The campaign's
+// monitors take the run's limits from it.
+[[nodiscard]] tl::expected<platform::ParamSet, RunError> run_parameters(const Scenario& scenario,
+                                                                       const RunOptions& options);
 
 [[nodiscard]] tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario,
                                                             const RunOptions& options);

@@ -122,6 +122,41 @@ struct FaultSpec {
   int line = 0;
 };
 
+// ---- a campaign's random fault schedules (the optional top-level `campaign:` block) ---------
+//
+// Read only by `rover campaign` and by `rover drive --campaign-faults` (the replay of one of its
+// runs); a plain `rover drive` ignores it. The draw is mer::sim::draw_fault_schedule
+// (campaign/plan.hpp), seeded from the run's seed:
+//
+//   campaign:
+//     faults:
+//       rate_per_hour: 6        # Poisson rate of fault onsets inside the window
+//       window_s: [0, 1200]     # onsets uniform in [from, to] seconds after the sol's start
+//       max_count: 4            # at most this many a run (default 8)
+//       kinds:                  # each onset picks one entry uniformly
+//         - {kind: motor_stall, targets: [wheel_lf, wheel_rr], duration_s: [5, 60]}
+//         - {kind: imu_spike, magnitude: [35, 60]}
+struct CampaignFaultKind {
+  FaultKind kind = FaultKind::motor_stall;
+  std::vector<std::string> targets;                  // one drawn uniformly; empty = the default
+  std::optional<std::array<double, 2>> duration_s;   // uniform in [lo, hi]; absent = to the end
+  std::optional<std::array<double, 2>> magnitude;    // uniform in [lo, hi] (kinds with a magnitude)
+  int line = 0;
+};
+
+struct CampaignFaults {
+  double rate_per_hour = 0.0;           // >= 0
+  std::array<double, 2> window_s{};     // 0 <= from <= to <= kMaxTime_s
+  std::uint32_t max_count = 8;          // 1 .. kMaxFaults
+  std::vector<CampaignFaultKind> kinds; // at least one
+  int line = 0;
+};
+
+struct CampaignSpec {
+  std::optional<CampaignFaults> faults;
+  int line = 0;  // where `campaign:` is in the file
+};
+
 // ---- the scenario ---------------------------------------------------------------------------
 
 struct RoverStart {
@@ -187,6 +222,7 @@ struct Scenario {
   std::vector<RealtimeCommand> realtime;
   std::vector<FaultSpec> faults;
   Expectation expect;                  // `expect:`; empty() when absent
+  std::optional<CampaignSpec> campaign;  // `campaign:`; only campaigns read it
 };
 
 // What is wrong with a scenario file: kind, file, line, key path, message (input_error.hpp).
