@@ -131,10 +131,12 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::string replay_command(const sim::Scenario& s, std::uint64_t run, std::uint64_t seed, const std::string& out) {
+// The replay writes to ./replay-<stem>-<run>: a name of the run alone, so that the line (and the
+// summary) does not depend on which --out or shard made it.
+std::string replay_command(const sim::Scenario& s, std::uint64_t run, std::uint64_t seed) {
   std::string cmd = "rover drive " + shell_quote(s.file) + " --seed " + std::to_string(seed);
   if (s.campaign && s.campaign->faults) cmd += " --campaign-faults";
-  return cmd + " --out " + shell_quote(out + "/replay/" + fs::path(s.file).stem().string() + "-" + std::to_string(run));
+  return cmd + " --out " + shell_quote("replay-" + fs::path(s.file).stem().string() + "-" + std::to_string(run));
 }
 
 cmp::MonitorLimits limits_of(const platform::ParamSet& p) {
@@ -146,7 +148,7 @@ cmp::MonitorLimits limits_of(const platform::ParamSet& p) {
 }
 
 // One run, start to line: the scenario with its drawn faults, the simulator, the monitors.
-std::string run_one(const sim::Scenario& scenario, const PlannedRun& p, const std::string& out_dir) {
+std::string run_one(const sim::Scenario& scenario, const PlannedRun& p) {
   const Clock::time_point t0 = Clock::now();
   cmp::CampaignRun cr = cmp::with_campaign_faults(scenario, p.seed);
   sim::RunOptions options;
@@ -156,7 +158,7 @@ std::string run_one(const sim::Scenario& scenario, const PlannedRun& p, const st
   facts.run = p.run;
   facts.seed = p.seed;
   facts.drawn = cr.drawn;
-  facts.replay = replay_command(scenario, p.run, p.seed, out_dir);
+  facts.replay = replay_command(scenario, p.run, p.seed);
   auto params = sim::run_parameters(cr.scenario, options);
   tl::expected<sim::RunResult, sim::RunError> result = params ? sim::run_scenario(cr.scenario, options)
                                                               : tl::expected<sim::RunResult, sim::RunError>(
@@ -174,8 +176,7 @@ std::string run_one(const sim::Scenario& scenario, const PlannedRun& p, const st
 // A worker process: runs todo[w], todo[w + J], … and appends each line; one byte on `progress`
 // per finished run. Dies with its parent (a killed campaign leaves no orphan still appending).
 [[noreturn]] void worker(const std::vector<sim::Scenario>& scenarios, const std::vector<PlannedRun>& todo,
-                         std::size_t w, std::size_t jobs, const cmp::RunLog& parent_log, int progress_fd,
-                         const std::string& out_dir) {
+                         std::size_t w, std::size_t jobs, const cmp::RunLog& parent_log, int progress_fd) {
   static_cast<void>(::prctl(PR_SET_PDEATHSIG, SIGKILL));
   auto log = parent_log.reopen();
   if (!log) {
@@ -183,7 +184,7 @@ std::string run_one(const sim::Scenario& scenario, const PlannedRun& p, const st
     ::_exit(kExitInternalError);
   }
   for (std::size_t k = w; k < todo.size(); k += jobs) {
-    const std::string line = run_one(scenarios[todo[k].scenario], todo[k], out_dir);
+    const std::string line = run_one(scenarios[todo[k].scenario], todo[k]);
     if (auto ok = log->append(line); !ok) {
       std::fprintf(stderr, "rover campaign: %s\n", ok.error().c_str());
       ::_exit(kExitInternalError);
@@ -208,7 +209,7 @@ bool run_workers(const std::vector<sim::Scenario>& scenarios, const std::vector<
     if (pid < 0) return false;
     if (pid == 0) {
       ::close(pipe_fd[0]);
-      worker(scenarios, todo, w, jobs, log, pipe_fd[1], c.out_dir);
+      worker(scenarios, todo, w, jobs, log, pipe_fd[1]);
     }
     pids.push_back(pid);
   }

@@ -10,3 +10,11 @@ mer_add_gtest(rover_stereo_cli_test LABELS unit SOURCES rover_stereo_cli_test.cp
   LIBS mer_platform mer_camera_json opencv_core opencv_imgcodecs)
 target_compile_definitions(rover_stereo_cli_test PRIVATE MER_ROVER_EXE="$<TARGET_FILE:rover>")
 add_dependencies(rover_stereo_cli_test rover)
+
+# `rover campaign` (issue 12, label campaign): jobs, shards + merge, resume, a SIGKILL, replay,
+# bad input, on scenarios/campaign-faults.yaml (~40 short runs in all).
+mer_add_gtest(rover_campaign_cli_test LABELS campaign SOURCES rover_campaign_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(rover_campaign_cli_test PRIVATE MER_ROVER_EXE="$<TARGET_FILE:rover>"
+  MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(rover_campaign_cli_test rover)
