@@ -18,3 +18,11 @@ mer_add_gtest(rover_campaign_cli_test LABELS campaign SOURCES rover_campaign_cli
 target_compile_definitions(rover_campaign_cli_test PRIVATE MER_ROVER_EXE="$<TARGET_FILE:rover>"
   MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(rover_campaign_cli_test rover)
+
+# The campaign on a real single-node Slurm (munged + slurmctld + slurmd on localhost, a 4-task
+# array, merge == one process). Skipped (exit 77, one line) where the daemons cannot start: not
+# root, or slurm-wlm/munge not installed.
+add_test(NAME rover_campaign_slurm_test
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign_test.sh" "$<TARGET_FILE:rover>"
+          "${PROJECT_SOURCE_DIR}/scenarios/campaign-faults.yaml" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(rover_campaign_slurm_test PROPERTIES LABELS campaign SKIP_RETURN_CODE 77 TIMEOUT 300)

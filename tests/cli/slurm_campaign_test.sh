@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# slurm_campaign_test.sh ROVER SCENARIO REPO — the campaign on a real Slurm (label campaign):
+# starts a single-node cluster on localhost (scripts/slurm/local-cluster.sh: munged, slurmctld,
+# slurmd, a generated slurm.conf), submits a 4-task array of scripts/slurm/campaign.sbatch,
+# waits, merges the shards and checks that the merged summary.json equals the one-process run's
+# apart from `timing`, and that the shards split the runs. Exit 77 (ctest: skipped) with one line
+# only where the daemons cannot start.
+set -euo pipefail
+rover=$1
+scenario=$2
+repo=$3
+runs=8
+work=$(mktemp -d "${TMPDIR:-/tmp}/mer_slurm_test.XXXXXX")
+cluster="$work/cluster"
+cleanup() {
+  "$repo/scripts/slurm/local-cluster.sh" stop "$cluster" || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+status=0
+"$repo/scripts/slurm/local-cluster.sh" start "$cluster" >/dev/null || status=$?
+if [ "$status" -ne 0 ]; then
+  exit "$status"  # 77: skipped, with local-cluster's one line
+fi
+export SLURM_CONF="$cluster/slurm.conf"
+
+"$rover" campaign "$scenario" --runs "$runs" --quiet --out "$work/single" >/dev/null
+(cd "$work" && ROVER="$rover" timeout 240 sbatch --wait --array=0-3 --export=ALL \
+  "$repo/scripts/slurm/campaign.sbatch" "$work/array" "$runs" "$scenario" >/dev/null)
+"$rover" campaign merge "$work"/array/shard-* --out "$work/merged" >/dev/null
+
+python3 - "$work" "$runs" <<'PY'
+import json, pathlib, sys
+work, runs = pathlib.Path(sys.argv[1]), int(sys.argv[2])
+def summary(d):
+    s = json.loads((work / d / "summary.json").read_text())
+    s.pop("timing")
+    return s
+counts = [len((work / "array" / f"shard-{i}" / "runs.jsonl").read_text().splitlines()) for i in range(4)]
+assert counts == [runs // 4] * 4, f"the shards did not split the runs: {counts}"
+single, merged = summary("single"), summary("merged")
+assert single["runs"] == runs, single["runs"]
+if single != merged:
+    for key in single:
+        if single[key] != merged.get(key):
+            print(f"summary differs at {key}: single {single[key]} merged {merged.get(key)}")
+    sys.exit(1)
+print(f"slurm: 4 array tasks, {runs} runs, merged summary equals the single-process one")
+PY
