@@ -26,3 +26,12 @@ add_test(NAME rover_campaign_slurm_test
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign_test.sh" "$<TARGET_FILE:rover>"
           "${PROJECT_SOURCE_DIR}/scenarios/campaign-faults.yaml" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(rover_campaign_slurm_test PROPERTIES LABELS campaign SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# report.html and campaign.html in headless Chromium (label campaign): no errors, every image
+# decoded, every plot laid out and drawn, a screenshot that is not blank. Skipped with one line
+# where chromium is not installed.
+mer_add_gtest(rover_pages_browser_test LABELS campaign SOURCES rover_pages_browser_test.cpp
+  LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+target_compile_definitions(rover_pages_browser_test PRIVATE MER_ROVER_EXE="$<TARGET_FILE:rover>"
+  MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(rover_pages_browser_test rover)

@@ -95,8 +95,8 @@ std::string success_grid(const std::vector<ParsedRun>& runs) {
   for (const auto& [file, list] : by_file) rows += 1 + static_cast<int>((list.size() + kPerRow - 1) / kPerRow);
   const int h = 30 + rows * (kCell + 4) + 10;
   std::string s = svg::svg_open(svg::kPlotW, h, "Success by seed");
-  s += "<text x=\"8\" y=\"18\" font-size=\"13\" font-weight=\"bold\">Success by seed (one cell a run, in run order; "
-       "green pass, amber fault, red monitor violation, grey not started)</text>\n";
+  s += "<text x=\"8\" y=\"18\" font-size=\"13\" font-weight=\"bold\">Success by seed: a cell a run in run order "
+       "(green pass, amber fault, red violation, grey error)</text>\n";
   int y = 30;
   for (const auto& [file, list] : by_file) {
     s += "<text x=\"8\" y=\"" + std::to_string(y + kCell) + "\" font-size=\"11\">" + html_escape(file) + "</text>\n";
@@ -211,6 +211,14 @@ std::string campaign_html(const std::vector<ParsedRun>& runs, const Json& summar
   h += "<figure id=\"success\">" + success_grid(runs) + "</figure>\n";
   h += "<figure id=\"distance\">" + histogram(distances) + "</figure>\n";
   h += "<figure id=\"ends\">" + scatter("End points (true, site frame)", "x (m)", "y (m)", ends, true) + "</figure>\n";
+  std::set<std::string> kinds;
+  for (const auto& o : onsets) {
+    const std::string& tip = std::get<3>(o);
+    if (!tip.starts_with("reported ")) kinds.insert(tip.substr(0, tip.find(' ')));
+  }
+  h += "<p>fault kinds:";
+  for (const std::string& k : kinds) h += " <span style=\"color:" + kind_colour(k) + "\">&#9679; " + html_escape(k) + "</span>";
+  h += " <span>&#9679; reported (black)</span></p>\n";
   h += "<figure id=\"faults\">" +
        scatter("Faults over time (coloured: injected, by kind; black: reported by the flight software)",
                "time (s)", "run (in summary order)", onsets, false) +
