@@ -15,6 +15,11 @@ sequence:
   - {cmd: GO_TO_WAYPOINT, x: 4, y: 0, tolerance_m: 0.5, mode: blind_goto, timeout_s: 600}
   - {cmd: CLEAR_MOTION_ERROR}
   - {cmd: GO_TO_WAYPOINT, x: 8, y: 0, tolerance_m: 0.5, mode: blind_goto, timeout_s: 600}
+# The plain drive (seed 12, no drawn faults): the first waypoint is reached; a wheel climbing a
+# rock on the way to the second stops the drive on SUSPENSION at ~7.4 m.
+expect:
+  outcomes: [success, success, motion_error]
+  faults: [SUSPENSION]
 campaign:
   faults:
     rate_per_hour: 30        # mean 1.5 onsets in the 180 s window
