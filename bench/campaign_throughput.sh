@@ -12,8 +12,10 @@
 # Prints, from /usr/bin/time (user + sys of every process: workers included):
 #   - CPU seconds per drive for `rover campaign --jobs 1` and for `rover drive --seed S` of the
 #     same seeds, and their ratio (the campaign's own per-run cost: fork, monitors, the line);
-#   - the start-up alone (`rover check`: terrain, Bullet world, FCL, 1 s settle, one cycle) as a
-#     share of one drive's CPU time;
+#   - the process start alone (`rover --version`: loading the shared libraries), and a run's
+#     start-up inside a process (`rover check` − that: terrain, Bullet world, FCL, 1 s settle, one
+#     cycle) as a share of a campaign drive's CPU time (campaign workers are forked, so they pay
+#     the start-up but not the process start, which `rover drive` pays per run);
 #   - drives per hour per core (3600 / CPU s per drive) and the real-time factor by CPU time;
 #   - wall time of --jobs 1 and --jobs 2 and the speed-up, with the load average beside it: on a
 #     shared machine the wall figures say more about the neighbours than about the campaign.
@@ -50,12 +52,13 @@ for seed in $(python3 -c "import json,sys; [print(json.loads(l)['seed']) for l i
 done
 sim_total=$(python3 -c "import json,sys; print(sum(json.loads(l)['sim_s'] for l in open(sys.argv[1])))" "$work/j1/runs.jsonl")
 /usr/bin/time -v "$rover" check "$scenario" >/dev/null 2>"$work/c.time" || true
+/usr/bin/time -v "$rover" --version >/dev/null 2>"$work/v.time" || true
 c1=$(cpu_of "$work/j1.time")
-awk -v runs="$runs" -v c1="$c1" -v c2="$(cpu_of "$work/j2.time")" -v d="$drive_cpu" -v chk="$(cpu_of "$work/c.time")" \
+awk -v runs="$runs" -v c1="$c1" -v c2="$(cpu_of "$work/j2.time")" -v d="$drive_cpu" -v chk="$(cpu_of "$work/c.time")" -v ver="$(cpu_of "$work/v.time")" \
     -v w1="$(wall_of "$work/j1.time")" -v w2="$(wall_of "$work/j2.time")" -v sim="$sim_total" -v l1="$l1" -v l2="$l2" 'BEGIN {
   printf "CPU s per drive:   campaign --jobs 1 %.3f   rover drive (reference) %.3f   ratio %.3f\n", c1 / runs, d / runs, c1 / d
   printf "CPU s per drive:   campaign --jobs 2 %.3f\n", c2 / runs
-  printf "start-up (rover check) %.3f CPU s = %.1f %% of a drive\n", chk, 100 * chk / (d / runs)
+  printf "process start (rover --version) %.3f CPU s; a run'"'"'s start-up inside a process (rover check - that) %.3f CPU s = %.1f %% of a campaign drive\n", ver, chk - ver, 100 * (chk - ver) / (c1 / runs)
   printf "drives per hour per core: %.0f (campaign), %.0f (rover drive); real-time factor by CPU time %.0fx\n", 3600 * runs / c1, 3600 * runs / d, sim / c1
   printf "wall: --jobs 1 %.2f s (load %s), --jobs 2 %.2f s (load %s), speed-up %.2fx\n", w1, l1, w2, l2, w1 / w2
 }'

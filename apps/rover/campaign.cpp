@@ -216,9 +216,9 @@ bool run_workers(const std::vector<sim::Scenario>& scenarios, const std::vector<
   ::close(pipe_fd[1]);
   const Clock::time_point t0 = Clock::now();
   std::size_t finished = 0;
-  char buffer[64];
+  std::array<char, 64> buffer{};
   while (true) {
-    const ssize_t n = ::read(pipe_fd[0], buffer, sizeof buffer);
+    const ssize_t n = ::read(pipe_fd[0], buffer.data(), buffer.size());
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     finished += static_cast<std::size_t>(n);
@@ -241,20 +241,27 @@ bool run_workers(const std::vector<sim::Scenario>& scenarios, const std::vector<
   return ok;
 }
 
-// Summary, table, campaign.html from the lines; publishes summary.json and campaign.html.
-int finish(sim::OutputDir& out, std::vector<std::string> lines, bool print_failed) {
-  auto outputs = cmp::summarize(std::move(lines));
+// Summary, table, campaign.html from the lines; publishes summary.json and campaign.html (and,
+// for a merge, the merged runs.jsonl in the same set); prints the table and every run not passed
+// with its replay command.
+int finish(sim::OutputDir& out, const std::vector<std::string>& lines, bool with_runs_file) {
+  auto outputs = cmp::summarize(lines);
   if (!outputs) {
     std::fprintf(stderr, "rover campaign: %s\n", outputs.error().c_str());
     return kExitInternalError;
   }
-  const std::vector<sim::OutputFile> files = {{"summary.json", outputs->summary_json}, {"campaign.html", outputs->html}};
+  std::vector<sim::OutputFile> files = {{"summary.json", outputs->summary_json}, {"campaign.html", outputs->html}};
+  if (with_runs_file) {
+    std::string merged;
+    for (const std::string& l : outputs->lines) merged += l + "\n";
+    files.push_back({kRunsFile, std::move(merged)});
+  }
   if (auto ok = out.commit(files); !ok) {
     std::fprintf(stderr, "rover campaign: %s\n", ok.error().c_str());
     return kExitInternalError;
   }
   std::fputs(outputs->table.c_str(), stdout);
-  if (print_failed && !outputs->failed.empty()) {
+  if (!outputs->failed.empty()) {
     std::printf("runs not passed (each line replays one exactly):\n");
     for (const std::string& f : outputs->failed) std::printf("  %s\n", sim::terminal_safe(f).c_str());
   }
@@ -264,26 +271,31 @@ int finish(sim::OutputDir& out, std::vector<std::string> lines, bool print_faile
   return violated ? kExitMonitorViolated : kExitOk;
 }
 
-int run_campaign(Args args) {
-  CampaignArgs c;
-  if (auto err = parse_args(args, c)) return bad(*err);
+// Every SCENARIO loaded, and refused before any output when run_scenario would refuse every run
+// of it (parameters, faults); an error message (already printed) otherwise.
+std::optional<std::vector<sim::Scenario>> load_all(const CampaignArgs& c) {
   std::vector<sim::Scenario> scenarios;
   for (const std::string& path : c.scenarios) {
     auto s = sim::load_scenario(path);
     if (!s) {
       std::fprintf(stderr, "%s\n", s.error().text().c_str());
-      return kExitBadInput;
+      return std::nullopt;
     }
-    // Refused before any output: what run_scenario would refuse for every run (parameters, faults).
     if (auto p = sim::run_parameters(*s, {}); !p) {
       std::fprintf(stderr, "rover campaign: %s\n", p.error().text().c_str());
-      return kExitBadInput;
+      return std::nullopt;
     }
     scenarios.push_back(*std::move(s));
   }
-  // The plan: every (scenario, run) of this shard, with its derived seed.
+  return scenarios;
+}
+
+using RunId = std::pair<std::string, std::uint64_t>;  // (file, run)
+
+// The plan: every (scenario, run) of this shard, with its derived seed.
+std::vector<PlannedRun> make_plan(const std::vector<sim::Scenario>& scenarios, const CampaignArgs& c,
+                                  std::map<RunId, std::uint64_t>& seed_of) {
   std::vector<PlannedRun> plan;
-  std::map<std::pair<std::string, std::uint64_t>, std::uint64_t> seed_of;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     const std::uint64_t base = c.seed_base.value_or(scenarios[s].seed);
     for (std::uint64_t i = 0; i < *c.runs; ++i) {
@@ -292,6 +304,30 @@ int run_campaign(Args args) {
       seed_of[{scenarios[s].file, i}] = plan.back().seed;
     }
   }
+  return plan;
+}
+
+// Resume: the runs already in the log, which must all be runs of this plan with its seeds; the
+// index of the first line that is not, otherwise.
+tl::expected<std::set<RunId>, std::size_t> finished_runs(const cmp::RunLog& log, const std::map<RunId, std::uint64_t>& seed_of) {
+  std::set<RunId> done;
+  for (std::size_t i = 0; i < log.lines().size(); ++i) {
+    auto key = cmp::key_of(log.lines()[i]);
+    if (!key) return tl::unexpected(i);
+    const auto planned = seed_of.find({key->file, key->run});
+    if (planned == seed_of.end() || planned->second != key->seed) return tl::unexpected(i);
+    done.insert({key->file, key->run});
+  }
+  return done;
+}
+
+int run_campaign(Args args) {
+  CampaignArgs c;
+  if (auto err = parse_args(args, c)) return bad(*err);
+  const auto scenarios = load_all(c);
+  if (!scenarios) return kExitBadInput;
+  std::map<RunId, std::uint64_t> seed_of;
+  const std::vector<PlannedRun> plan = make_plan(*scenarios, c, seed_of);
   auto out = sim::OutputDir::open(c.out_dir);
   if (!out) return bad("--out: " + sim::terminal_safe(out.error().message));
   auto log = cmp::RunLog::open(out->path() / kRunsFile);
@@ -303,27 +339,21 @@ int run_campaign(Args args) {
     std::fprintf(stderr, "rover campaign: removed a torn last line (%zu bytes) from %s; that run is rerun\n",
                  log->torn_bytes(), kRunsFile);
   }
-  // Resume: the lines already there must be runs of this plan, with its seeds.
-  std::set<std::pair<std::string, std::uint64_t>> done;
-  for (std::size_t i = 0; i < log->lines().size(); ++i) {
-    auto key = cmp::key_of(log->lines()[i]);
-    const auto planned = key ? seed_of.find({key->file, key->run}) : seed_of.end();
-    if (!key || planned == seed_of.end() || planned->second != key->seed) {
-      return bad("--out: " + out->path().string() + "/" + kRunsFile + " line " + std::to_string(i + 1) +
-                 " is not a run of this campaign (other scenarios, --runs, --shard or --seed-base); use another --out");
-    }
-    done.insert({key->file, key->run});
+  const auto done = finished_runs(*log, seed_of);
+  if (!done) {
+    return bad("--out: " + out->path().string() + "/" + kRunsFile + " line " + std::to_string(done.error() + 1) +
+               " is not a run of this campaign (other scenarios, --runs, --shard or --seed-base); use another --out");
   }
   std::vector<PlannedRun> todo;
   for (const PlannedRun& p : plan) {
-    if (done.count({scenarios[p.scenario].file, p.run}) == 0) todo.push_back(p);
+    if (!done->contains({(*scenarios)[p.scenario].file, p.run})) todo.push_back(p);
   }
   if (c.progress) {
     std::fprintf(stderr, "rover campaign: %zu runs in this shard (%u/%u), %zu done before, %zu to run on %u jobs\n",
                  plan.size(), c.shard.index, c.shard.count, plan.size() - todo.size(), todo.size(), c.jobs);
   }
   const std::size_t jobs = std::min<std::size_t>(c.jobs, std::max<std::size_t>(todo.size(), 1));
-  if (!todo.empty() && !run_workers(scenarios, todo, jobs, *log, plan.size() - todo.size(), plan.size(), c)) {
+  if (!todo.empty() && !run_workers(*scenarios, todo, jobs, *log, plan.size() - todo.size(), plan.size(), c)) {
     std::fprintf(stderr, "rover campaign: a worker failed; the finished runs are kept, rerun to resume\n");
     return kExitInternalError;
   }
@@ -332,7 +362,7 @@ int run_campaign(Args args) {
     std::fprintf(stderr, "rover campaign: %s\n", lines.error().c_str());
     return kExitInternalError;
   }
-  return finish(*out, *std::move(lines), true);
+  return finish(*out, *lines, false);
 }
 
 // `rover campaign merge DIR… [--out DIR]`: the runs.jsonl of every DIR, as one campaign.
@@ -361,26 +391,7 @@ int run_merge(Args args) {
   if (auto check = cmp::summarize(lines); !check) return bad_input("campaign merge", check.error());
   auto out = sim::OutputDir::open(out_dir);
   if (!out) return bad_input("campaign merge", "--out: " + sim::terminal_safe(out.error().message));
-  // The merged runs.jsonl, sorted, written as the set's own file (complete or absent).
-  auto outputs = cmp::summarize(lines);
-  std::string merged;
-  for (const std::string& l : outputs->lines) merged += l + "\n";
-  const std::vector<sim::OutputFile> files = {{"summary.json", outputs->summary_json},
-                                              {"campaign.html", outputs->html},
-                                              {"runs.jsonl", merged}};
-  if (auto ok = out->commit(files); !ok) {
-    std::fprintf(stderr, "rover campaign merge: %s\n", ok.error().c_str());
-    return kExitInternalError;
-  }
-  std::fputs(outputs->table.c_str(), stdout);
-  if (!outputs->failed.empty()) {
-    std::printf("runs not passed (each line replays one exactly):\n");
-    for (const std::string& f : outputs->failed) std::printf("  %s\n", sim::terminal_safe(f).c_str());
-  }
-  std::printf("outputs: %s/{runs.jsonl,summary.json,campaign.html}\n", out->path().c_str());
-  const bool violated = std::any_of(outputs->failed.begin(), outputs->failed.end(),
-                                    [](const std::string& f) { return f.starts_with("violation "); });
-  return violated ? kExitMonitorViolated : kExitOk;
+  return finish(*out, lines, true);
 }
 
 int dispatch_campaign(Args args) {

@@ -128,6 +128,7 @@ int run_drive(Args args) {
       return bad("--campaign-faults: " + sim::terminal_safe(scenario->file) + " has no campaign: faults: block");
     }
     scenario = sim::campaign::with_campaign_faults(*scenario, options.seed.value_or(scenario->seed)).scenario;
+    scenario->expect = {};  // expect: describes the plain drive, not one with drawn faults
   }
   // --out is checked (created, writable, not in use by another run) and locked before simulating.
   auto out = sim::OutputDir::open(out_dir);
@@ -198,6 +199,7 @@ const Subcommand kDriveCommand{
     "                      (JSON) under DIR/images/; report.html links them per step\n"
     "  --campaign-faults   also inject the random fault schedule the scenario's campaign: block\n"
     "                      draws for this seed: exactly what run 'rover campaign' gave that seed\n"
+    "                      (the scenario's expect: block, written for the plain drive, is not checked)\n"
     "  --quiet             no progress on stderr\n"
     "  -h, --help          this text\n"
     "\n"

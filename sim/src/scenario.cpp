@@ -581,10 +581,11 @@ struct Loader {
       case FaultKind::arb_rescind:
       case FaultKind::acm_not_ok:
       case FaultKind::sw_disable:
-      case FaultKind::message_loss: break;
+      case FaultKind::message_loss:
+        v.fail(Kind::not_allowed, "fault kind " + std::string(name(kind)) +
+                                      " takes no magnitude (only imu_bias [deg/s], imu_spike [deg], message_delay [s])");
     }
-    v.fail(Kind::not_allowed, "fault kind " + std::string(name(kind)) +
-                                  " takes no magnitude (only imu_bias [deg/s], imu_spike [deg], message_delay [s])");
+    return 0.0;  // not reached: every case returns or fails
   }
 
   static FaultSpec load_fault(const Mapping& f) {

@@ -161,12 +161,40 @@ std::uint16_t relevant_motors(const FaultSpec& f) {
   return m ? static_cast<std::uint16_t>(1U << static_cast<unsigned>(*m)) : kAny;
 }
 
-// KRN-FLT-001 / Table 1: an injected fault whose effect reaches a powered rover (the first
-// min_powered_s of consecutive cycles inside its active window with a relevant motor powered) is reported as its Table 1 type within
-// report_grace_s of that cycle — by the kernel or as a command's completion fault. A different
-// fault reported in the same interval is accepted (one fault per step, KRN-FLT-002: it may
-// shadow this one) and said so in the evidence only when it is a violation. A fault that never
-// meets a powered rover (vetoed before motion, or struck an idle rover) asks nothing.
+// The effect of an injected fault: the first run of min_powered_s of consecutive cycles inside
+// [on, off) with a motor it affects powered (a motor powered for one cycle towards the goal it
+// already holds cannot stall: the controller flags a stall only when commanded motion does not
+// come). Null when there is none.
+const TelemetryRow* effect_of(const RunRecord& rec, double on, double off, std::uint16_t motors,
+                              const MonitorLimits& limits) {
+  const TelemetryRow* run_start = nullptr;
+  for (const TelemetryRow& row : rec.telemetry) {
+    const bool powered = row.t_s + kEps_s >= on && row.t_s < off && (row.motors_powered & motors) != 0;
+    if (!powered) {
+      run_start = nullptr;
+      continue;
+    }
+    if (run_start == nullptr) run_start = &row;
+    if (row.t_s - run_start->t_s + kCycle_s >= limits.min_powered_s - kEps_s) return run_start;
+  }
+  return nullptr;
+}
+
+// Whether the flight software reported some fault in [lo, hi] — by the kernel or as a command's
+// completion fault.
+bool reported_in(const RunRecord& rec, double lo, double hi) {
+  const bool by_kernel = std::any_of(rec.kernel.faults.begin(), rec.kernel.faults.end(),
+                                     [&](const FaultRecord& r) { return r.t_s >= lo && r.t_s <= hi; });
+  const bool by_completion = std::any_of(rec.commands.begin(), rec.commands.end(), [&](const CommandRecord& c) {
+    return c.fault.has_value() && c.end_s >= lo && c.end_s <= hi;
+  });
+  return by_kernel || by_completion;
+}
+
+// KRN-FLT-001 / Table 1: an injected fault whose effect reaches a powered rover (effect_of) is
+// reported within report_grace_s of it as its Table 1 type — or as any other fault, which may
+// shadow it (one fault per step, KRN-FLT-002). A fault that never meets a powered rover (vetoed
+// before motion, or struck an idle rover) asks nothing.
 std::optional<Violation> fault_typing(const MonitorInput& in) {
   const RunRecord& rec = in.record;
   for (const FaultSpec& f : in.injected) {
@@ -179,37 +207,10 @@ std::optional<Violation> fault_typing(const MonitorInput& in) {
     if (!on) continue;
     const bool lasting = f.kind == FaultKind::imu_spike || f.kind == FaultKind::tables_corrupt || !f.duration_s;
     const double off = lasting ? std::numeric_limits<double>::infinity() : *on + *f.duration_s;
-    const std::uint16_t motors = relevant_motors(f);
-    // The effect: the first run of min_powered_s of cycles inside the window with a relevant
-    // motor powered (a motor powered for one cycle towards the goal it already holds cannot
-    // stall: the controller flags a stall only when commanded motion does not come).
-    const TelemetryRow* effect = nullptr;
-    const TelemetryRow* run_start = nullptr;
-    for (const TelemetryRow& row : rec.telemetry) {
-      const bool powered = row.t_s + kEps_s >= *on && row.t_s < off && (row.motors_powered & motors) != 0;
-      if (!powered) {
-        run_start = nullptr;
-        continue;
-      }
-      if (run_start == nullptr) run_start = &row;
-      if (row.t_s - run_start->t_s + kCycle_s >= in.limits.min_powered_s - kEps_s) {
-        effect = run_start;
-        break;
-      }
-    }
+    const TelemetryRow* effect = effect_of(rec, *on, off, relevant_motors(f), in.limits);
     if (effect == nullptr) continue;
-    const double lo = *on - kCycle_s - kEps_s;
     const double hi = effect->t_s + in.limits.report_grace_s + kEps_s;
-    bool typed = false;
-    bool other = false;
-    for (const FaultRecord& r : rec.kernel.faults) {
-      if (r.t_s < lo || r.t_s > hi) continue;
-      (r.type == *expected ? typed : other) = true;
-    }
-    for (const CommandRecord& c : rec.commands) {
-      if (c.fault && c.end_s >= lo && c.end_s <= hi) (*c.fault == *expected ? typed : other) = true;
-    }
-    if (typed || other) continue;
+    if (reported_in(rec, *on - kCycle_s - kEps_s, hi)) continue;
     return Violation{MonitorId::fault_typing, effect->t_s,
                      printf_string("fault %s injected at t=%.3f s met a powered rover at t=%.3f s (motors %s) and no "
                                    "%s (nor any fault) was reported by t=%.3f s",

@@ -95,19 +95,19 @@ std::string success_grid(const std::vector<ParsedRun>& runs) {
   for (const auto& [file, list] : by_file) rows += 1 + static_cast<int>((list.size() + kPerRow - 1) / kPerRow);
   const int h = 30 + rows * (kCell + 4) + 10;
   std::string s = svg::svg_open(svg::kPlotW, h, "Success by seed");
-  s += "<text x=\"8\" y=\"18\" font-size=\"13\" font-weight=\"bold\">Success by seed: a cell a run in run order "
+  s += R"(<text x="8" y="18" font-size="13" font-weight="bold">Success by seed: a cell a run in run order )"
        "(green pass, amber fault, red violation, grey error)</text>\n";
   int y = 30;
   for (const auto& [file, list] : by_file) {
-    s += "<text x=\"8\" y=\"" + std::to_string(y + kCell) + "\" font-size=\"11\">" + html_escape(file) + "</text>\n";
+    s += R"(<text x="8" y=")" + std::to_string(y + kCell) + R"(" font-size="11">)" + html_escape(file) + "</text>\n";
     y += kCell + 4;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const int x = 8 + static_cast<int>(i % kPerRow) * kCell;
       if (i > 0 && i % kPerRow == 0) y += kCell + 4;
       const std::string result = jstr(list[i]->j, "result");
-      s += "<rect class=\"run\" x=\"" + std::to_string(x) + "\" y=\"" + std::to_string(y) + "\" width=\"" +
-           std::to_string(kCell - 1) + "\" height=\"" + std::to_string(kCell) + "\" fill=\"" + result_colour(result) +
-           "\"><title>run " + std::to_string(list[i]->key.run) + " seed " + std::to_string(list[i]->key.seed) + ": " +
+      s += R"(<rect class="run" x=")" + std::to_string(x) + R"(" y=")" + std::to_string(y) + R"(" width=")" +
+           std::to_string(kCell - 1) + R"(" height=")" + std::to_string(kCell) + R"(" fill=")" + result_colour(result) +
+           R"("><title>run )" + std::to_string(list[i]->key.run) + " seed " + std::to_string(list[i]->key.seed) + ": " +
            result + "</title></rect>\n";
     }
     y += kCell + 4;
@@ -135,8 +135,8 @@ std::string histogram(const std::vector<double>& distances) {
     const double x0 = a.px(a.x.lo + b * w);
     const double x1 = a.px(a.x.lo + (b + 1) * w);
     const double y0 = a.py(bins[static_cast<std::size_t>(b)]);
-    s += "<rect class=\"bar\" x=\"" + svg::num(x0, 1) + "\" y=\"" + svg::num(y0, 1) + "\" width=\"" +
-         svg::num(std::max(1.0, x1 - x0 - 1), 1) + "\" height=\"" + svg::num(a.py(0) - y0, 1) + "\" fill=\"#4a7ab5\"/>\n";
+    s += R"(<rect class="bar" x=")" + svg::num(x0, 1) + R"(" y=")" + svg::num(y0, 1) + R"(" width=")" +
+         svg::num(std::max(1.0, x1 - x0 - 1), 1) + R"(" height=")" + svg::num(a.py(0) - y0, 1) + R"(" fill="#4a7ab5"/>)" + "\n";
   }
   return s + "</svg>\n";
 }
@@ -149,18 +149,12 @@ std::string scatter(const std::string& title, const std::string& xlabel, const s
   a.top = 30;
   a.x = svg::nice_range(svg::data_range({all}, 0));
   a.y = svg::nice_range(svg::data_range({all}, 1));
-  if (equal_aspect) {
-    const double mpp = std::max((a.x.hi - a.x.lo) / a.width, (a.y.hi - a.y.lo) / a.height);
-    const double cx = 0.5 * (a.x.lo + a.x.hi);
-    const double cy = 0.5 * (a.y.lo + a.y.hi);
-    a.x = {cx - 0.5 * mpp * a.width, cx + 0.5 * mpp * a.width};
-    a.y = {cy - 0.5 * mpp * a.height, cy + 0.5 * mpp * a.height};
-  }
+  if (equal_aspect) svg::equalise_aspect(a);
   std::string s = svg::svg_open(svg::kPlotW, a.svg_height(), title);
   s += svg::svg_axes(a, title, xlabel, ylabel);
   for (const auto& [x, y, colour, tip] : pts) {
-    s += "<circle class=\"pt\" cx=\"" + svg::num(a.px(x), 1) + "\" cy=\"" + svg::num(a.py(y), 1) + "\" r=\"3\" fill=\"" +
-         colour + "\"><title>" + html_escape(tip) + "</title></circle>\n";
+    s += R"(<circle class="pt" cx=")" + svg::num(a.px(x), 1) + R"(" cy=")" + svg::num(a.py(y), 1) + R"(" r="3" fill=")" +
+         colour + R"("><title>)" + html_escape(tip) + "</title></circle>\n";
   }
   return s + "</svg>\n";
 }
@@ -275,21 +269,21 @@ std::string_view name(RunResultClass r) noexcept {
   return "?";
 }
 
-std::string run_line(const RunFacts& f) {
+std::string run_line(const RunFacts& facts) {
   Json j;
-  j["scenario"] = valid_utf8(f.scenario->name);
-  j["file"] = valid_utf8(f.scenario->file);
-  j["run"] = f.run;
-  j["seed"] = f.seed;
+  j["scenario"] = valid_utf8(facts.scenario->name);
+  j["file"] = valid_utf8(facts.scenario->file);
+  j["run"] = facts.run;
+  j["seed"] = facts.seed;
   Json injected = Json::array();
-  for (const FaultSpec& s : f.drawn) injected.push_back(fault_json(s));
+  for (const FaultSpec& s : facts.drawn) injected.push_back(fault_json(s));
   j["faults_injected"] = injected;
-  j["result"] = std::string(name(classify(f)));
-  j["outcome"] = first_outcome(f);
-  if (f.record != nullptr) {
-    const RunRecord& r = *f.record;
+  j["result"] = std::string(name(classify(facts)));
+  j["outcome"] = first_outcome(facts);
+  if (facts.record != nullptr) {
+    const RunRecord& r = *facts.record;
     j["distance_m"] = r.drive.true_distance_m;
-    j["start"] = Json::array({f.scenario->rover.x_m, f.scenario->rover.y_m});
+    j["start"] = Json::array({facts.scenario->rover.x_m, facts.scenario->rover.y_m});
     j["end"] = Json::array({r.drive.final_pose_true.x_m, r.drive.final_pose_true.y_m});
     Json reported = Json::array();
     Json reported_at = Json::array();
@@ -303,12 +297,12 @@ std::string run_line(const RunFacts& f) {
     j["keepout_entries"] = r.safety.keepout_entries;
     Json monitors = Json::object();
     for (const MonitorId m : kMonitors) {
-      const bool bad = std::any_of(f.violations.begin(), f.violations.end(), [&](const Violation& v) { return v.monitor == m; });
+      const bool bad = std::any_of(facts.violations.begin(), facts.violations.end(), [&](const Violation& v) { return v.monitor == m; });
       monitors[std::string(name(m))] = bad ? "violated" : "ok";
     }
     j["monitors"] = monitors;
     Json violations = Json::array();
-    for (const Violation& v : f.violations) {
+    for (const Violation& v : facts.violations) {
       Json rows = Json::array();
       for (const TelemetryRow& row : telemetry_slice(r, v.t_s)) rows.push_back(row_json(row));
       violations.push_back(Json{{"monitor", std::string(name(v.monitor))},
@@ -322,10 +316,10 @@ std::string run_line(const RunFacts& f) {
     j["violations"] = violations;
     j["sim_s"] = r.timing.sim_time_s;
   } else {
-    j["error"] = valid_utf8(f.error);
+    j["error"] = valid_utf8(facts.error);
   }
-  j["wall_s"] = f.wall_s;
-  j["replay"] = f.replay;
+  j["wall_s"] = facts.wall_s;
+  j["replay"] = facts.replay;
   return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
@@ -345,7 +339,7 @@ tl::expected<RunKey, std::string> key_of(const std::string& line) {
 std::array<double, 2> wilson95(std::uint64_t k, std::uint64_t n) noexcept {
   if (n == 0) return {0.0, 1.0};
   constexpr double z = 1.959963984540054;
-  const double nn = static_cast<double>(n);
+  const auto nn = static_cast<double>(n);
   const double p = static_cast<double>(k) / nn;
   const double denom = 1.0 + z * z / nn;
   const double centre = (p + z * z / (2.0 * nn)) / denom;
@@ -353,8 +347,13 @@ std::array<double, 2> wilson95(std::uint64_t k, std::uint64_t n) noexcept {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-tl::expected<CampaignOutputs, std::string> summarize(std::vector<std::string> lines) {
+namespace {
+
+// The lines parsed, sorted by (file, run), each run once; an error for a bad line or a run that
+// appears with two seeds.
+tl::expected<std::vector<ParsedRun>, std::string> unique_runs(const std::vector<std::string>& lines) {
   std::vector<ParsedRun> runs;
+  runs.reserve(lines.size());
   for (std::size_t i = 0; i < lines.size(); ++i) {
     auto key = key_of(lines[i]);
     if (!key) return tl::unexpected("line " + std::to_string(i + 1) + ": " + key.error());
@@ -375,18 +374,58 @@ tl::expected<CampaignOutputs, std::string> summarize(std::vector<std::string> li
     }
     unique.push_back(std::move(r));
   }
-  Json s;
+  return unique;
+}
+
+Json distance_json(std::vector<double> distances) {
+  std::sort(distances.begin(), distances.end());
+  double mean = 0.0;
+  for (const double d : distances) mean += d;
+  if (!distances.empty()) mean /= static_cast<double>(distances.size());
+  return Json{{"min", distances.empty() ? 0.0 : distances.front()},
+              {"p10", percentile(distances, 0.1)},
+              {"median", percentile(distances, 0.5)},
+              {"p90", percentile(distances, 0.9)},
+              {"max", distances.empty() ? 0.0 : distances.back()},
+              {"mean", mean}};
+}
+
+// Wall-clock figures differ between any two runs of the same campaign: kept apart (as
+// report.json's timing), so that everything else compares equal.
+Json timing_json(const std::vector<ParsedRun>& runs) {
+  double wall_total = 0.0;
+  double sim_total = 0.0;
+  std::vector<const ParsedRun*> by_wall;
+  by_wall.reserve(runs.size());
+  for (const ParsedRun& r : runs) {
+    wall_total += jnum(r.j, "wall_s");
+    sim_total += jnum(r.j, "sim_s");
+    by_wall.push_back(&r);
+  }
+  std::stable_sort(by_wall.begin(), by_wall.end(),
+                   [](const ParsedRun* a, const ParsedRun* b) { return jnum(a->j, "wall_s") > jnum(b->j, "wall_s"); });
+  Json slowest = Json::array();
+  for (std::size_t i = 0; i < by_wall.size() && i < 5; ++i) {
+    slowest.push_back(Json{{"file", by_wall[i]->key.file}, {"run", by_wall[i]->key.run}, {"seed", by_wall[i]->key.seed},
+                           {"wall_s", jnum(by_wall[i]->j, "wall_s")}});
+  }
+  return Json{{"wall_s_total", wall_total}, {"sim_s_total", sim_total}, {"slowest", slowest}};
+}
+
+}  // namespace
+
+tl::expected<CampaignOutputs, std::string> summarize(const std::vector<std::string>& lines) {
+  auto parsed = unique_runs(lines);
+  if (!parsed) return tl::unexpected(parsed.error());
+  const std::vector<ParsedRun>& unique = *parsed;
   std::map<std::string, std::uint64_t> results{{"pass", 0}, {"fault", 0}, {"violation", 0}, {"error", 0}};
   std::map<std::string, std::uint64_t> fault_types;
   std::map<std::string, std::uint64_t> injected;
   std::map<std::string, std::uint64_t> violations;
   for (const MonitorId m : kMonitors) violations[std::string(name(m))] = 0;
   std::vector<double> distances;
-  Json scenarios = Json::array();
   Json failed = Json::array();
   CampaignOutputs out;
-  double wall_total = 0.0;
-  double sim_total = 0.0;
   std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> per_file;  // runs, passed
   std::map<std::string, std::string> file_name;
   for (const ParsedRun& r : unique) {
@@ -400,8 +439,6 @@ tl::expected<CampaignOutputs, std::string> summarize(std::vector<std::string> li
     for (const Json& t : r.j.value("faults_reported", Json::array())) ++fault_types[t.get<std::string>()];
     for (const Json& f : r.j.value("faults_injected", Json::array())) ++injected[f.value("kind", "")];
     for (const Json& v : r.j.value("violations", Json::array())) ++violations[v.value("monitor", "")];
-    wall_total += jnum(r.j, "wall_s");
-    sim_total += jnum(r.j, "sim_s");
     if (result != "pass") {
       failed.push_back(Json{{"file", r.key.file}, {"run", r.key.run}, {"seed", r.key.seed}, {"result", result},
                             {"outcome", jstr(r.j, "outcome")}, {"replay", jstr(r.j, "replay")}});
@@ -410,6 +447,7 @@ tl::expected<CampaignOutputs, std::string> summarize(std::vector<std::string> li
     }
     out.lines.push_back(r.text);
   }
+  Json s;
   const std::uint64_t n = unique.size();
   const std::uint64_t k = results["pass"];
   s["runs"] = n;
@@ -418,36 +456,17 @@ tl::expected<CampaignOutputs, std::string> summarize(std::vector<std::string> li
   const auto w = wilson95(k, n);
   s["success_wilson95"] = Json::array({w[0], w[1]});
   s["results"] = results;
-  std::sort(distances.begin(), distances.end());
-  double mean = 0.0;
-  for (const double d : distances) mean += d;
-  if (!distances.empty()) mean /= static_cast<double>(distances.size());
-  s["distance_m"] = Json{{"min", distances.empty() ? 0.0 : distances.front()},
-                         {"p10", percentile(distances, 0.1)},
-                         {"median", percentile(distances, 0.5)},
-                         {"p90", percentile(distances, 0.9)},
-                         {"max", distances.empty() ? 0.0 : distances.back()},
-                         {"mean", mean}};
+  s["distance_m"] = distance_json(std::move(distances));
   s["fault_types"] = fault_types;
   s["injected_faults"] = injected;
   s["monitor_violations"] = violations;
+  Json scenarios = Json::array();
   for (const auto& [file, counts] : per_file) {
     scenarios.push_back(Json{{"file", file}, {"scenario", file_name[file]}, {"runs", counts.first}, {"passed", counts.second}});
   }
   s["scenarios"] = scenarios;
   s["failed_runs"] = failed;
-  std::vector<const ParsedRun*> by_wall;
-  for (const ParsedRun& r : unique) by_wall.push_back(&r);
-  std::stable_sort(by_wall.begin(), by_wall.end(),
-                   [](const ParsedRun* a, const ParsedRun* b) { return jnum(a->j, "wall_s") > jnum(b->j, "wall_s"); });
-  Json slowest = Json::array();
-  for (std::size_t i = 0; i < by_wall.size() && i < 5; ++i) {
-    slowest.push_back(Json{{"file", by_wall[i]->key.file}, {"run", by_wall[i]->key.run}, {"seed", by_wall[i]->key.seed},
-                           {"wall_s", jnum(by_wall[i]->j, "wall_s")}});
-  }
-  // Wall-clock figures differ between any two runs of the same campaign: kept apart (as
-  // report.json's timing), so that everything else compares equal.
-  s["timing"] = Json{{"wall_s_total", wall_total}, {"sim_s_total", sim_total}, {"slowest", slowest}};
+  s["timing"] = timing_json(unique);
   out.table = table_text(s);
   out.summary_json = s.dump(2) + "\n";
   out.html = campaign_html(unique, s, out.table);

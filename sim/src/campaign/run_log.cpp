@@ -52,8 +52,8 @@ tl::expected<RunLog, std::string> RunLog::open(const std::filesystem::path& path
     static_cast<void>(::flock(fd, LOCK_UN));
     return tl::unexpected(text.error());
   }
-  auto [lines, torn] = split_lines(*text);
-  log.lines_ = std::move(lines);
+  auto [complete, torn] = split_lines(*text);
+  log.lines_ = std::move(complete);
   log.torn_bytes_ = torn;
   if (torn > 0 && (::ftruncate(fd, static_cast<off_t>(text->size() - torn)) != 0 || ::fsync(fd) != 0)) {
     static_cast<void>(::flock(fd, LOCK_UN));

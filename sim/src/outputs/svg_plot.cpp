@@ -188,6 +188,15 @@ std::string svg_legend(const LegendPlacement& legend, const std::vector<Series>&
   return s;
 }
 
+void equalise_aspect(Axes& a) {
+  // Same metres per pixel on both axes: widen the tighter range around its centre.
+  const double mpp = std::max((a.x.hi - a.x.lo) / a.width, (a.y.hi - a.y.lo) / a.height);
+  const double cx = 0.5 * (a.x.lo + a.x.hi);
+  const double cy = 0.5 * (a.y.lo + a.y.hi);
+  a.x = {cx - 0.5 * mpp * a.width, cx + 0.5 * mpp * a.width};
+  a.y = {cy - 0.5 * mpp * a.height, cy + 0.5 * mpp * a.height};
+}
+
 std::string line_plot(std::string_view title, std::string_view xlabel, std::string_view ylabel,
                           std::vector<Series> series, bool equal_aspect) {
   const LegendPlacement legend = place_legend(series);
@@ -195,14 +204,7 @@ std::string line_plot(std::string_view title, std::string_view xlabel, std::stri
   // Time axes span the data exactly; value axes (and the plane) round out to ticks.
   a.x = equal_aspect ? nice_range(data_range(series, 0)) : data_range(series, 0);
   a.y = nice_range(data_range(series, 1));
-  if (equal_aspect) {
-    // Same metres per pixel on both axes: widen the tighter range around its centre.
-    const double mpp = std::max((a.x.hi - a.x.lo) / a.width, (a.y.hi - a.y.lo) / a.height);
-    const double cx = 0.5 * (a.x.lo + a.x.hi);
-    const double cy = 0.5 * (a.y.lo + a.y.hi);
-    a.x = {cx - 0.5 * mpp * a.width, cx + 0.5 * mpp * a.width};
-    a.y = {cy - 0.5 * mpp * a.height, cy + 0.5 * mpp * a.height};
-  }
+  if (equal_aspect) equalise_aspect(a);
   std::string s = svg_open(kPlotW, a.svg_height(), title);
   s += svg_axes(a, title, xlabel, ylabel);
   s += "<g clip-path=\"none\">\n";

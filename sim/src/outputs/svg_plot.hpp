@@ -77,6 +77,9 @@ struct LegendPlacement {
 // Axes whose top leaves room for the title and the legend rows.
 [[nodiscard]] Axes axes_below_legend(const LegendPlacement& legend);
 [[nodiscard]] std::string svg_legend(const LegendPlacement& legend, const std::vector<Series>& series);
+// Widens the tighter of the two ranges about its centre so that both axes have the same units
+// per pixel (maps, the plane).
+void equalise_aspect(Axes& a);
 // A whole line plot. Time axes span the data exactly; value axes (and the plane, with
 // equal_aspect: the same metres per pixel on both axes) round out to ticks.
 [[nodiscard]] std::string line_plot(std::string_view title, std::string_view xlabel,

@@ -67,7 +67,7 @@ struct CampaignOutputs {
 // From the lines of one campaign or of several shards: an error when a line is not a run line
 // or one (file, run) appears twice with different seeds (two campaigns mixed). Exact duplicates
 // (a shard merged twice) count once.
-[[nodiscard]] tl::expected<CampaignOutputs, std::string> summarize(std::vector<std::string> lines);
+[[nodiscard]] tl::expected<CampaignOutputs, std::string> summarize(const std::vector<std::string>& lines);
 
 // The 95 % Wilson score interval of k successes in n trials ([0, 1] for n = 0).
 [[nodiscard]] std::array<double, 2> wilson95(std::uint64_t k, std::uint64_t n) noexcept;
