@@ -18,6 +18,8 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# Ports of our own (two test runs on one machine must not meet on 16817).
+export SLURM_PORT_BASE=$((20000 + ($$ % 10000) * 2))
 status=0
 "$repo/scripts/slurm/local-cluster.sh" start "$cluster" >/dev/null || status=$?
 if [ "$status" -ne 0 ]; then
