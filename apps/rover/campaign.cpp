@@ -72,7 +72,7 @@ std::optional<std::string> apply_option(std::string_view flag, std::string_view 
   } else if (flag == "--runs") {
     const auto n = parse_u64(v);
     if (!n || *n == 0 || *n > 10'000'000) return "--runs '" + std::string(v) + "' is not a whole number in 1 .. 10000000";
-    c.runs = *n;
+    c.runs = n;
   } else if (flag == "--jobs") {
     const auto n = parse_u64(v);
     if (!n || *n == 0 || *n > 1024) return "--jobs '" + std::string(v) + "' is not a whole number in 1 .. 1024";
@@ -84,7 +84,7 @@ std::optional<std::string> apply_option(std::string_view flag, std::string_view 
   } else {  // --seed-base
     const auto n = parse_u64(v);
     if (!n) return "--seed-base '" + std::string(v) + "' is not a non-negative integer";
-    c.seed_base = *n;
+    c.seed_base = n;
   }
   return std::nullopt;
 }

@@ -72,7 +72,7 @@ std::optional<Violation> motion_latch(const MonitorInput& in) {
         return Violation{MonitorId::motion_latch, row.t_s,
                          printf_string("the true rover moved %.3f m (more than %.3f m) since t=%.3f s while the Motion "
                                        "error %s reported at t=%.3f s is latched",
-                                       moved, in.limits.settle_m, anchor->t_s, kernel::name(f.type).data(), f.t_s)};
+                                       moved, in.limits.settle_m, anchor->t_s, std::string(kernel::name(f.type)).c_str(), f.t_s)};
       }
     }
   }
@@ -129,8 +129,8 @@ std::optional<Violation> one_completion(const MonitorInput& in) {
     const std::uint32_t expected = c.outcome == CommandOutcome::not_run ? 0 : (spec != nullptr ? uplink_count(*spec) : 1);
     if (c.completions != expected) {
       return Violation{MonitorId::one_completion, c.end_s,
-                       printf_string("command %zu (%s, %s) has %u completions, expected %u", i, name(c.cmd).data(),
-                                     name(c.outcome).data(), c.completions, expected)};
+                       printf_string("command %zu (%s, %s) has %u completions, expected %u", i, std::string(name(c.cmd)).c_str(),
+                                     std::string(name(c.outcome)).c_str(), c.completions, expected)};
     }
     if (i >= n_seq || c.outcome == CommandOutcome::not_run) continue;
     if (previous_end != nullptr && c.start_s + kEps_s < *previous_end) {
@@ -145,7 +145,7 @@ std::optional<Violation> one_completion(const MonitorInput& in) {
 
 // When an injected fault takes effect: at_s, or when the at_step-th primitive was admitted.
 std::optional<double> onset_of(const FaultSpec& f, const RunRecord& rec) {
-  if (f.at_s) return *f.at_s;
+  if (f.at_s) return f.at_s;
   std::uint32_t admitted = 0;
   for (const StepRecord& s : rec.steps) {
     if (s.admitted && ++admitted == f.at_step.value_or(0)) return s.t_s;
@@ -214,8 +214,8 @@ std::optional<Violation> fault_typing(const MonitorInput& in) {
     return Violation{MonitorId::fault_typing, effect->t_s,
                      printf_string("fault %s injected at t=%.3f s met a powered rover at t=%.3f s (motors %s) and no "
                                    "%s (nor any fault) was reported by t=%.3f s",
-                                   name(f.kind).data(), *on, effect->t_s, powered_names(effect->motors_powered).c_str(),
-                                   kernel::name(*expected).data(), hi)};
+                                   std::string(name(f.kind)).c_str(), *on, effect->t_s, powered_names(effect->motors_powered).c_str(),
+                                   std::string(kernel::name(*expected)).c_str(), hi)};
   }
   return std::nullopt;
 }
@@ -245,7 +245,7 @@ std::optional<Violation> autonomous_safety(const MonitorInput& in) {
       if (e.t_s + kEps_s >= c.start_s && e.t_s <= c.end_s + kEps_s) {
         return Violation{MonitorId::autonomous_safety, e.t_s,
                          printf_string("hazard contact (%s against %s at %.2f, %.2f) during autonomous command %zu",
-                                       name(e.part).data(), name(e.what).data(), e.x_m, e.y_m, i)};
+                                       std::string(name(e.part)).c_str(), std::string(name(e.what)).c_str(), e.x_m, e.y_m, i)};
       }
     }
     for (const TelemetryRow& row : rec.telemetry) {

@@ -33,7 +33,7 @@ std::pair<std::vector<std::string>, std::size_t> split_lines(const std::string& 
 }
 
 tl::expected<std::string, std::string> slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  const std::ifstream in(path, std::ios::binary);
   if (!in) return tl::unexpected(os_error(path, "cannot read"));
   std::ostringstream s;
   s << in.rdbuf();
@@ -89,7 +89,7 @@ tl::expected<void, std::string> RunLog::append(std::string_view line) const {
   if (::flock(fd_, LOCK_EX) != 0) return tl::unexpected(os_error(path_, "cannot lock"));
   const off_t before = ::lseek(fd_, 0, SEEK_END);
   const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
-  const bool whole = n == static_cast<ssize_t>(bytes.size());
+  const bool whole = n >= 0 && static_cast<std::size_t>(n) == bytes.size();
   const int write_errno = errno;
   // A short write (disk full) would glue the next line onto a torn one: take it back.
   if (!whole && n > 0 && before >= 0) static_cast<void>(::ftruncate(fd_, before));
