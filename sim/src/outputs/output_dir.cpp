@@ -9,9 +9,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cerrno>
+#include <climits>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <set>
 #include <system_error>
@@ -100,6 +104,86 @@ std::optional<std::string> read_link(const fs::path& p) {
 }
 
 std::string link_text(const std::string& name) { return std::string(kCurrentName) + "/" + name; }
+
+// ---- Cleanup on a terminating signal ----------------------------------------------------------
+// An OutputDir that created its directory and has not committed yet is undone by its destructor
+// (release); a SIGINT/SIGTERM/SIGHUP/SIGQUIT during the long computation between open and commit
+// runs no destructor, so the handler below does the same work: it unlinks the lock file and
+// removes the directories open created, deepest first (rmdir: only empty ones), then re-raises
+// the signal with its default action, so the process still dies of it. A handler may only call
+// async-signal-safe functions (unlink, rmdir, getpid, strlen, sigaction, raise): the paths are
+// copied into static buffers when the slot is armed, and a slot belongs to the process that armed
+// it (a forked child, such as a campaign worker, leaves its parent's directory alone). Handlers
+// are installed once, for signals whose disposition is still the default (a SIG_IGN set by nohup
+// or a shell stays). Paths longer than the buffer, or more open directories than slots, keep the
+// old behaviour (leftovers that the destructor would have removed).
+struct SignalCleanup {
+  std::atomic<bool> armed{false};
+  pid_t owner = 0;
+  std::array<char, PATH_MAX> lock{};
+  std::array<char, PATH_MAX> dir{};
+  std::size_t created_len = 0;  // strlen of the topmost created directory (a prefix of dir)
+};
+constexpr std::size_t kCleanupSlots = 4;
+std::array<SignalCleanup, kCleanupSlots> g_cleanups;  // NOLINT(cppcoreguidelines-avoid-non-const-global-variables): the handler's only state
+std::atomic<bool> g_handlers_installed{false};
+constexpr std::array<int, 4> kTerminatingSignals = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+extern "C" void undo_created_and_reraise(int sig) {
+  const pid_t me = ::getpid();
+  for (SignalCleanup& c : g_cleanups) {
+    if (!c.armed.load(std::memory_order_acquire) || c.owner != me) continue;
+    ::unlink(c.lock.data());
+    std::size_t len = std::strlen(c.dir.data());
+    while (len >= c.created_len && ::rmdir(c.dir.data()) == 0 && len > c.created_len) {
+      while (len > 1 && c.dir[len - 1] != '/') --len;  // cut the last component
+      if (len <= 1) break;
+      c.dir[--len] = '\0';
+    }
+  }
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  ::sigaction(sig, &dfl, nullptr);
+  ::raise(sig);  // delivered when this handler returns: the process dies of the signal
+}
+
+void install_cleanup_handlers() {
+  if (g_handlers_installed.exchange(true)) return;
+  for (const int sig : kTerminatingSignals) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;  // NOLINT(cppcoreguidelines-pro-type-union-access)
+    struct sigaction act {};
+    act.sa_handler = undo_created_and_reraise;  // NOLINT(cppcoreguidelines-pro-type-union-access)
+    sigemptyset(&act.sa_mask);
+    for (const int other : kTerminatingSignals) sigaddset(&act.sa_mask, other);
+    ::sigaction(sig, &act, nullptr);
+  }
+}
+
+// Arms a slot for DIR (created from `created` down); -1 when none is free or a path is too long.
+int arm_cleanup(const fs::path& dir, const fs::path& created) {
+  const std::string lock = (dir / kLockName).string();
+  const std::string d = dir.string();
+  const std::string top = created.string();
+  if (lock.size() >= PATH_MAX || top.empty() || !d.starts_with(top)) return -1;
+  for (std::size_t i = 0; i < g_cleanups.size(); ++i) {
+    SignalCleanup& c = g_cleanups[i];
+    if (c.armed.load(std::memory_order_acquire)) continue;
+    std::memcpy(c.lock.data(), lock.c_str(), lock.size() + 1);
+    std::memcpy(c.dir.data(), d.c_str(), d.size() + 1);
+    c.created_len = top.size();
+    c.owner = ::getpid();
+    install_cleanup_handlers();
+    c.armed.store(true, std::memory_order_release);
+    return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void disarm_cleanup(int slot) noexcept {
+  if (slot >= 0) g_cleanups[static_cast<std::size_t>(slot)].armed.store(false, std::memory_order_release);
+}
 
 // Blocks the terminating signals a user or a scheduler sends while a commit runs; they are
 // delivered (and act) when the commit is over.
@@ -230,14 +314,16 @@ tl::expected<OutputDir, OutputDirError> OutputDir::open(const fs::path& dir) {
     ::close(fd);
     return unusable("cannot remove " + quoted(*probe) + ": " + os_reason(err));
   }
-  return OutputDir(std::move(target), fd, std::move(created));
+  const int slot = created.empty() ? -1 : arm_cleanup(target, created);
+  return OutputDir(std::move(target), fd, std::move(created), slot);
 }
 
 OutputDir::OutputDir(OutputDir&& other) noexcept
     : dir_(std::move(other.dir_)),
       lock_fd_(std::exchange(other.lock_fd_, -1)),
       created_(std::move(other.created_)),
-      committed_(other.committed_) {}
+      committed_(other.committed_),
+      cleanup_slot_(std::exchange(other.cleanup_slot_, -1)) {}
 
 OutputDir& OutputDir::operator=(OutputDir&& other) noexcept {
   if (this != &other) {
@@ -246,6 +332,7 @@ OutputDir& OutputDir::operator=(OutputDir&& other) noexcept {
     lock_fd_ = std::exchange(other.lock_fd_, -1);
     created_ = std::move(other.created_);
     committed_ = other.committed_;
+    cleanup_slot_ = std::exchange(other.cleanup_slot_, -1);
   }
   return *this;
 }
@@ -254,6 +341,7 @@ OutputDir::~OutputDir() { release(); }
 
 void OutputDir::release() noexcept {
   if (lock_fd_ < 0) return;
+  disarm_cleanup(std::exchange(cleanup_slot_, -1));
   if (!committed_ && !created_.empty()) {
     // Nothing was published in directories this open made: take them away again (rmdir only
     // removes empty ones, so anything put there meanwhile stays).
@@ -385,6 +473,7 @@ tl::expected<void, std::string> OutputDir::commit(std::span<const OutputFile> fi
   if (auto ok = flip(dir_, fresh.name()); !ok) return ok;
   fresh.keep();
   committed_ = true;
+  disarm_cleanup(std::exchange(cleanup_slot_, -1));  // the directory now holds a set: keep it
   notify(observer, "flipped");
   // 7. Clean up: older generations, and links to names the new set no longer has.
   remove_leftovers(dir_, fresh.name());

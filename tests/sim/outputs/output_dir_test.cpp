@@ -400,6 +400,54 @@ TEST_F(OutputsWriteTest, ATerminationSignalDuringACommitActsAfterIt) {
   EXPECT_EQ(set_tag(out), "B");
 }
 
+// A terminating signal between open and the first commit (a user's Ctrl-C, a scheduler's SIGTERM
+// during the simulation) removes what open created, as the destructor would, and the process
+// still dies of the signal. An existing directory keeps its files; a forked child that gets the
+// signal (a campaign worker) leaves its parent's directory alone; after a commit nothing goes.
+TEST_F(OutputsWriteTest, ATerminationSignalBeforeTheCommitRemovesWhatOpenCreated) {
+  fs::create_directories(base / "old");
+  std::ofstream(base / "old" / "keep.txt") << "mine\n";
+  for (const int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT}) {
+    const fs::path fresh = base / ("new" + std::to_string(sig));
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      auto created = OutputDir::open(fresh / "a" / "b");
+      auto existing = OutputDir::open(base / "old");
+      if (!created || !existing) ::_exit(10);
+      const pid_t worker = ::fork();  // a worker process that dies of the same signal first
+      if (worker == 0) {
+        ::raise(sig);
+        ::_exit(12);
+      }
+      int ws = 0;
+      if (worker < 0 || ::waitpid(worker, &ws, 0) != worker || !WIFSIGNALED(ws)) ::_exit(13);
+      if (!fs::is_directory(fresh / "a" / "b")) ::_exit(14);  // the worker removed our directory
+      ::raise(sig);  // "during the simulation"
+      ::_exit(11);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ": status " << status;
+    EXPECT_FALSE(fs::exists(fresh)) << "signal " << sig << " left " << fresh;
+    EXPECT_EQ(entries(base / "old"), (std::set<std::string>{"keep.txt"})) << "signal " << sig;
+  }
+  // After a commit the directory holds a set: a signal leaves it.
+  const fs::path out = base / "committed";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto dir = OutputDir::open(out / "x");
+    if (!dir || !dir->commit(tagged_set("A"))) ::_exit(10);
+    ::raise(SIGTERM);
+    ::_exit(11);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  EXPECT_EQ(set_tag(out / "x"), "A");
+}
+
 // --out on another filesystem than its parent (a tmpfs mounted here: a mount point, where the old
 // temp-directory-in-the-parent design failed with EXDEV after the whole run).
 TEST_F(OutputsWriteTest, WritesIntoAMountPoint) {

@@ -18,7 +18,10 @@
 // complete and synced. A process killed at any step (SIGKILL included) leaves the old or the new
 // set; the hidden leftovers (a generation, a ".rover-current.tmp-*" link) are removed by the next
 // commit on DIR. SIGINT, SIGTERM, SIGHUP and SIGQUIT are blocked while a commit runs, so they take
-// effect right after it. Other files in DIR are left alone.
+// effect right after it. One of them arriving between open and the first commit (during the
+// simulation) removes what open created, as the destructor would, before the process dies of it
+// (an async-signal-safe handler; SIGKILL cannot be caught and leaves the empty directory and its
+// lock file). Other files in DIR are left alone.
 //
 // Concurrency: OutputDir::open takes an exclusive, non-blocking flock on DIR/.rover.lock and holds
 // it until the OutputDir is destroyed (the kernel releases it if the process dies), so two runs on
@@ -85,13 +88,14 @@ class OutputDir {
   [[nodiscard]] const std::filesystem::path& path() const { return dir_; }
 
  private:
-  OutputDir(std::filesystem::path dir, int lock_fd, std::filesystem::path created)
-      : dir_(std::move(dir)), lock_fd_(lock_fd), created_(std::move(created)) {}
+  OutputDir(std::filesystem::path dir, int lock_fd, std::filesystem::path created, int cleanup_slot)
+      : dir_(std::move(dir)), lock_fd_(lock_fd), created_(std::move(created)), cleanup_slot_(cleanup_slot) {}
   void release() noexcept;
   std::filesystem::path dir_;
   int lock_fd_ = -1;
   std::filesystem::path created_;  // the topmost directory open created; empty: none
   bool committed_ = false;
+  int cleanup_slot_ = -1;  // the signal-cleanup slot armed for created_ (output_dir.cpp); -1: none
 };
 
 // OutputDir::open(dir) then commit(files), with open's refusal as the message.
