@@ -95,26 +95,39 @@ for c in $checks; do
   echo "   baseline $c: pass"
 done
 
-killed=0
-declare -A by_check=()
-printf '%-4s %-22s %s\n' "#" "mutant" "killed by"
-for k in $mutants; do
-  kind=$(sed -n "s/^$k | \([^:]*\):.*/\1/p" "$catalogue")
-  lib="$bld/mutants/$k"
-  [ -f "$lib/libmer_kernel.so" ] || { echo "mutation: no $lib/libmer_kernel.so"; exit 1; }
-  mine=$checks
+# Mutants run $jobs at a time (the test is RUN_SERIAL: it has the machine); each writes its
+# killers to a result file, printed in catalogue order once all are done.
+run_mutant() {
+  local k=$1 lib="$bld/mutants/$1" mine=$checks killers="" c
   if echo " $guard_mutants " | grep -q " $k "; then
     mine="unit:$k property exhaustive z3:$k fcl spin"
   fi
-  killers=""
   for c in $mine; do
     # Fast mode (the default, as in CI): stop at the first check that kills the mutant.
     [ -z "$killers" ] || [ "$full" = 1 ] || break
     if ! check "$c" "$lib" "$bld/runs/m$k/${c%%:*}" >"$bld/m$k.${c%%:*}.log" 2>&1; then
       killers="$killers ${c%%:*}"
-      by_check[${c%%:*}]=$(( ${by_check[${c%%:*}]:-0} + 1 ))
     fi
   done
+  echo "$killers" >"$bld/result.m$k"
+}
+for k in $mutants; do
+  [ -f "$bld/mutants/$k/libmer_kernel.so" ] || { echo "mutation: no $bld/mutants/$k/libmer_kernel.so"; exit 1; }
+  rm -f "$bld/result.m$k"
+done
+for k in $mutants; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
+  run_mutant "$k" &
+done
+wait
+
+killed=0
+declare -A by_check=()
+printf '%-4s %-22s %s\n' "#" "mutant" "killed by"
+for k in $mutants; do
+  kind=$(sed -n "s/^$k | \([^:]*\):.*/\1/p" "$catalogue")
+  killers=$(cat "$bld/result.m$k" 2>/dev/null || echo "")
+  for c in $killers; do by_check[$c]=$(( ${by_check[$c]:-0} + 1 )); done
   if [ -n "$killers" ]; then killed=$((killed + 1)); else killers=" SURVIVED (logs: $bld/m$k.*.log)"; fi
   printf '%-4s %-22s%s\n' "$k" "$kind" "$killers"
 done
