@@ -3,11 +3,14 @@
 # directory; `rover drive scenarios/default.yaml` runs the same sol (only report.json's
 # `scenario_file` differs: "<built-in default>" for the embedded copy).
 #
-# SPEC.md describes it as an autonomous 100 m drive across Viking-Lander-1-like terrain. Terrain
-# assessment (stereo + GESTALT) does not exist yet, so it drives with path selection only
-# (mode blind_goto) rather than autonav; switch to `mode: autonav` when the hazard-avoidance
-# pipeline lands. With no `expect:` block it is not one of the scenario tests (tests/drive).
-name: vl1-blind-100m
+# SPEC.md: an autonomous 100 m drive across Viking-Lander-1-like terrain. Autonav (Table 2 row 7)
+# with Spirit's front HAZCAMs: every step imaged, stereo, GESTALT, obstacle and waypoint votes,
+# the kernel's predictive gate. What it measured (README "The default drive"): with the simulated
+# 256x256 HAZCAM pair reliable only to about 1.3 m, the rover sees too little around it on this
+# seed and ends with an honest NO_PATH near the start, with no hazard contact; the blind drive of
+# the same terrain (mode: blind_goto) went 48 m with 5 hazard contacts. With no `expect:` block it
+# is not one of the scenario tests (tests/drive).
+name: vl1-autonav-100m
 seed: 7                       # terrain and noise; --seed overrides
 profile: spirit
 params: {}
@@ -17,5 +20,5 @@ terrain:
 rover: {x: 0, y: 0, heading_deg: 0}
 sol: {start: "11:00", tod_limit: "15:30"}
 sequence:
-  - {cmd: GO_TO_WAYPOINT, x: 100, y: 0, tolerance_m: 1.0, mode: blind_goto, timeout_s: 20000}
+  - {cmd: GO_TO_WAYPOINT, x: 100, y: 0, tolerance_m: 1.0, mode: autonav, timeout_s: 20000}
 faults: []

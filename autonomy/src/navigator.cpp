@@ -1,36 +1,154 @@
-// WaypointNavigator (navigator.hpp).
+// WaypointNavigator (navigator.hpp): path selection in every mode, the autonav step (stereo,
+// GESTALT, obstacle votes) in the modes with terrain assessment.
 #include "mer/autonomy/navigator.hpp"
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
+#include "mer/autonomy/stereo.hpp"
+#include "mer/platform/camera_model.hpp"
+#include "mer/platform/camera_rig.hpp"
+#include "mer/platform/math.hpp"
+
 namespace mer::autonomy {
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr std::size_t kMaxStops = 256;
+constexpr double kFootprintHalfLength_m = 0.625;  // paper §1: wheels 1.25 m front to back
+constexpr double kFootprintHalfWidth_m = 0.5;     // and 1 m side to side
+
+// The pose a primitive ends at, driven exactly (arc: constant curvature; turn: in place).
+kernel::Pose2 pose_after(const kernel::Pose2& X, const kernel::Primitive& p) {
+  kernel::Pose2 out = X;
+  switch (p.kind) {
+    case kernel::PrimitiveKind::turn_in_place:
+      out.heading_rad = math::wrap_pi(X.heading_rad + p.turn_rad);
+      return out;
+    case kernel::PrimitiveKind::steer:
+    case kernel::PrimitiveKind::cal_steering: return out;
+    case kernel::PrimitiveKind::arc: break;
+  }
+  const double k = p.curvature_per_m;
+  const double s = p.length_m;
+  const double dh = k * s;
+  if (std::fabs(k) < 1e-9) {
+    out.x_m += s * std::cos(X.heading_rad);
+    out.y_m += s * std::sin(X.heading_rad);
+  } else {
+    out.x_m += (std::sin(X.heading_rad + dh) - std::sin(X.heading_rad)) / k;
+    out.y_m += (std::cos(X.heading_rad) - std::cos(X.heading_rad + dh)) / k;
+  }
+  out.heading_rad = math::wrap_pi(X.heading_rad + dh);
+  return out;
+}
+
+// The rover pose of an acquisition in the site frame: SAPP's position and heading, the IMU's
+// pitch and roll (level when the attitude is not valid). z = 0: GESTALT's fits are local to one
+// update, so only elevations relative to the rover matter.
+math::Pose3 acquisition_pose(const platform::AcquisitionPose& a) {
+  double pitch = 0.0;
+  double roll = 0.0;
+  if (a.attitude_valid) {
+    const math::HeadingPitchRoll hpr = math::heading_pitch_roll(a.q_SB);
+    pitch = hpr.pitch_rad;
+    roll = hpr.roll_rad;
+  }
+  math::Pose3 X = math::Pose3::Identity();
+  X.linear() = math::from_heading_pitch_roll(a.pose.heading_rad, pitch, roll).toRotationMatrix();
+  X.translation() = math::Vec3(a.pose.x_m, a.pose.y_m, 0.0);
+  return X;
+}
+
+// Where on level ground (z = 0, rover frame) the ray of a pixel lands; nullopt above the horizon.
+std::optional<math::Vec2> ground_point(const platform::CameraModel& m, double x, double y) {
+  const auto ray = platform::unproject(m, math::Vec2(x, y));
+  if (!ray || ray->direction.z() > -1e-3) return std::nullopt;
+  const double t = -ray->origin.z() / ray->direction.z();
+  const math::Vec3 p = ray->origin + t * ray->direction;
+  return math::Vec2(p.x(), p.y());
+}
+
+}  // namespace
+
+// One camera pair's stereo pipeline and its ground field of view (rover frame), built on first
+// use for the image size NAV hands over.
+struct WaypointNavigator::Perception {
+  struct Pair {
+    platform::CameraId camera = platform::CameraId::navcam;
+    int width = 0;
+    double pan_rad = 0.0;
+    double tilt_rad = 0.0;
+    std::optional<StereoPipeline> stereo;
+    math::Vec2 apex_R = math::Vec2::Zero();  // the left camera over the ground
+    double heading_R = 0.0;                   // the sector's centre azimuth, rover frame
+    double half_angle = 0.0;
+    double r_min = 0.0;
+    double r_max = 0.0;
+    bool sector = false;
+  };
+  std::vector<Pair> pairs;
+  StereoResult result;  // reused between runs
+  std::vector<math::Vec3> points_R;
+};
+
 WaypointNavigator::WaypointNavigator(const platform::ParamSet& params)
-    : params_(NavParams::from(params)), limit_(LimitCycleCheck::from(params)) {}
+    : params_set_(params),
+      params_(NavParams::from(params)),
+      limit_(LimitCycleCheck::from(params)),
+      perception_(std::make_unique<Perception>()) {
+  configure(params);
+}
+
+WaypointNavigator::~WaypointNavigator() = default;
 
 void WaypointNavigator::configure(const platform::ParamSet& params) {
+  params_set_ = params;
   params_ = NavParams::from(params);
+  terrain_params_ = params_;
+  terrain_params_.step_m = std::min(params_.step_m, params.get("max_image_step_m"));
   const LimitCycleCheck limit = LimitCycleCheck::from(params);
   if (limit.steps() != limit_.steps() || limit.min_progress_m() != limit_.min_progress_m()) {
     limit_ = limit;
   }
+  auto vp = ObstacleVoteParams::from(params);
+  vote_params_ = vp ? std::optional<ObstacleVoteParams>(*vp) : std::nullopt;
+  auto gp = GestaltParams::from(params);
+  if (!gp) {
+    gestalt_params_.reset();
+    gestalt_.reset();
+  } else {
+    const bool same_geometry = gestalt_params_ && gestalt_params_->cell_m == gp->cell_m &&
+                               gestalt_params_->grid_size_m == gp->grid_size_m;
+    gestalt_params_ = *gp;
+    if (!same_geometry || !gestalt_) {
+      auto m = GestaltMap::create(*gp);
+      gestalt_ = m ? std::optional<GestaltMap>(*std::move(m)) : std::nullopt;
+    }
+  }
+  perception_->pairs.clear();  // stereo parameters or camera geometry may have changed
 }
 
 void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) { limit_.reset(); }
 
 platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& request,
-                                             std::span<const platform::StereoPairView> /*images*/,
+                                             std::span<const platform::StereoPairView> images,
                                              std::span<const int> blocked) {
   using platform::PlanVerdict;
+  if (kernel::traits(request.mode).terrain_assessment) return plan_terrain(request, images, blocked);
+  snapshot_ = kernel::GoodnessMap{};
   platform::PlanResult out;
   const Point2 goal{request.goal_x_m, request.goal_y_m};
   if (goal_reached(request.pose, goal, request.tolerance_m)) {
     out.verdict = PlanVerdict::goal_reached;
-    return out;
-  }
-  if (kernel::traits(request.mode).terrain_assessment) {
-    out.verdict = PlanVerdict::no_path;  // no GESTALT map to vote with yet
     return out;
   }
   if (request.attempt == 0) {
@@ -52,6 +170,273 @@ platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& reques
   out.verdict = PlanVerdict::propose;
   out.primitive = choice->primitive;
   out.candidate = choice->candidate;
+  return out;
+}
+
+void WaypointNavigator::note_stop(const kernel::Pose2& pose) {
+  const math::Vec2 p(pose.x_m, pose.y_m);
+  if (!p.allFinite()) return;
+  if (stops_S_.empty() || (stops_S_.back() - p).norm() > 1e-6) stops_S_.push_back(p);
+  last_heading_rad_ = pose.heading_rad;
+  const double keep = gestalt_params_ ? gestalt_params_->map_radius_m + 2.0 : 7.0;
+  std::erase_if(stops_S_, [&](const math::Vec2& q) { return (q - p).norm() > keep; });
+  if (stops_S_.size() > kMaxStops) stops_S_.erase(stops_S_.begin());
+}
+
+kernel::GoodnessMap WaypointNavigator::driven_over(kernel::GoodnessMap map) const {
+  if (!vote_params_ || map.rows == 0 || map.cols == 0) return map;
+  const kernel::Limits& limits = vote_params_->limits;
+  const double reach = limits.map_path_radius_m + 0.70710678118654757 * map.cell_m;
+  const auto fill = [&](const kernel::SweptPath& path, const math::Vec2& a, const math::Vec2& b) {
+    const double lo_x = std::min(a.x(), b.x()) - reach;
+    const double hi_x = std::max(a.x(), b.x()) + reach;
+    const double lo_y = std::min(a.y(), b.y()) - reach;
+    const double hi_y = std::max(a.y(), b.y()) + reach;
+    const auto c0 = static_cast<long>(std::floor((lo_x - map.origin_x_m) / map.cell_m));
+    const auto c1 = static_cast<long>(std::floor((hi_x - map.origin_x_m) / map.cell_m));
+    const auto r0 = static_cast<long>(std::floor((lo_y - map.origin_y_m) / map.cell_m));
+    const auto r1 = static_cast<long>(std::floor((hi_y - map.origin_y_m) / map.cell_m));
+    for (long r = std::max(0L, r0); r <= std::min<long>(r1, map.rows - 1); ++r) {
+      for (long c = std::max(0L, c0); c <= std::min<long>(c1, map.cols - 1); ++c) {
+        const auto ur = static_cast<std::size_t>(r);
+        const auto uc = static_cast<std::size_t>(c);
+        if (map.known(ur, uc)) continue;
+        const double cx = map.origin_x_m + (static_cast<double>(c) + 0.5) * map.cell_m;
+        const double cy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m;
+        if (kernel::distance_lower_bound(path, cx, cy) <= reach) {
+          map.set(ur, uc, static_cast<std::uint8_t>(limits.goodness_threshold));
+        }
+      }
+    }
+  };
+  // The rover's own footprint at its latest stop (wheelbase 1.25 m × track 1 m, paper §1): the
+  // ground it stands on now.
+  if (!stops_S_.empty()) {
+    const double c = std::cos(last_heading_rad_);
+    const double s = std::sin(last_heading_rad_);
+    const math::Vec2 p = stops_S_.back();
+    for (std::size_t r = 0; r < map.rows; ++r) {
+      for (std::size_t col = 0; col < map.cols; ++col) {
+        if (map.known(r, col)) continue;
+        const double dx = map.origin_x_m + (static_cast<double>(col) + 0.5) * map.cell_m - p.x();
+        const double dy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m - p.y();
+        const double along = c * dx + s * dy;
+        const double across = -s * dx + c * dy;
+        if (std::fabs(along) <= kFootprintHalfLength_m && std::fabs(across) <= kFootprintHalfWidth_m) {
+          map.set(r, col, static_cast<std::uint8_t>(limits.goodness_threshold));
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < stops_S_.size(); ++i) {
+    const math::Vec2 a = stops_S_[i];
+    const math::Vec2 b = i + 1 < stops_S_.size() ? stops_S_[i + 1] : a;
+    const math::Vec2 d = b - a;
+    const kernel::Pose2 start{a.x(), a.y(), std::atan2(d.y(), d.x())};
+    // Consecutive stops farther apart than two steps are not one driven segment (a stop was
+    // dropped): only the stops themselves count then.
+    const bool segment = d.norm() <= 2.0 * std::max(terrain_params_.step_m, params_.backup_m) + 0.1;
+    const kernel::Primitive p = kernel::Primitive::arc(0.0, segment ? d.norm() : 0.0);
+    fill(kernel::swept_path(start, p), a, segment ? b : a);
+  }
+  return map;
+}
+
+bool WaypointNavigator::assess(std::span<const platform::StereoPairView> images) {
+  if (!gestalt_) return false;
+  Perception& per = *perception_;
+  bool any = false;
+  for (const platform::StereoPairView& view : images) {
+    const Clock::time_point t0 = Clock::now();
+    const double pan = view.acquired.mast ? view.acquired.mast->pan_rad : 0.0;
+    const double tilt = view.acquired.mast ? view.acquired.mast->tilt_rad : 0.0;
+    auto it = std::find_if(per.pairs.begin(), per.pairs.end(), [&](const Perception::Pair& p) {
+      return p.camera == view.camera && p.width == view.left.width && p.pan_rad == pan && p.tilt_rad == tilt;
+    });
+    if (it == per.pairs.end()) {
+      Perception::Pair pair;
+      pair.camera = view.camera;
+      pair.width = view.left.width;
+      pair.pan_rad = pan;
+      pair.tilt_rad = tilt;
+      auto rig = view.camera == platform::CameraId::navcam
+                     ? platform::rover_stereo_rig(view.camera, params_set_, platform::MastPointing{pan, tilt})
+                     : platform::rover_stereo_rig(view.camera, params_set_);
+      if (rig && view.left.width > 0 && rig->left.width_px % view.left.width == 0) {
+        const int factor = rig->left.width_px / view.left.width;
+        const auto left = platform::downsample(rig->left, factor);
+        const auto right = platform::downsample(rig->right, factor);
+        if (left && right) {
+          StereoParams sp = StereoParams::from(params_set_);
+          sp.downsample = 1;  // IMG reads the detector out binned to the processed size
+          StereoSetup setup;
+          setup.cameras = StereoCameras{*left, *right};
+          setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, left->width_px, left->height_px);
+          // The ground field of view: the unmasked columns' rays where they meet level ground, at
+          // the bottom row and two rows above it; the narrowest azimuth on each side wins.
+          int c_lo = 0;
+          int c_hi = left->width_px - 1;
+          const int mid_row = left->height_px / 2;
+          while (c_lo < c_hi && setup.fixed_mask.row(mid_row)[c_lo] != 0) ++c_lo;
+          while (c_hi > c_lo && setup.fixed_mask.row(mid_row)[c_hi] != 0) --c_hi;
+          const auto centre = ground_point(*left, 0.5 * (c_lo + c_hi), left->height_px - 1.0);
+          const math::Vec2 apex(left->c().x(), left->c().y());
+          if (centre) {
+            pair.apex_R = apex;
+            pair.heading_R = std::atan2(centre->y() - apex.y(), centre->x() - apex.x());
+            pair.half_angle = math::kPi;
+            pair.r_min = (*centre - apex).norm();
+            for (const double frac : {1.0, 0.85, 0.7}) {
+              const double row = frac * (left->height_px - 1.0);
+              for (const int col : {c_lo + 4, c_hi - 4}) {
+                const auto g = ground_point(*left, col, row);
+                if (!g) continue;
+                const double az = math::wrap_pi(std::atan2(g->y() - apex.y(), g->x() - apex.x()) - pair.heading_R);
+                pair.half_angle = std::min(pair.half_angle, std::fabs(az));
+              }
+            }
+            pair.r_min = std::max(pair.r_min, sp.min_range_m);
+            pair.r_max = std::min(sp.max_range_m, gestalt_params_->map_radius_m);
+            pair.sector = pair.half_angle < math::kHalfPi && pair.r_max > pair.r_min;
+          }
+          auto stereo = StereoPipeline::create(sp, std::move(setup));
+          if (stereo) pair.stereo = std::move(*stereo);
+        }
+      }
+      per.pairs.push_back(std::move(pair));
+      it = per.pairs.end() - 1;
+    }
+    if (!it->stereo) {
+      ++stats_.stereo_failures;
+      continue;
+    }
+    const auto ran = it->stereo->run(view.left, view.right, per.result);
+    if (!ran) {
+      ++stats_.stereo_failures;
+      continue;
+    }
+    per.points_R.clear();
+    // Only points within nav.assess_max_range_m of the left camera reach GESTALT: farther, the
+    // correlation of the simulated HAZCAM pair is not reliable (autonomy/README.md, measured).
+    const double gate = params_set_.get("nav.assess_max_range_m");
+    const math::Vec3 cam = it->stereo->linear_pair() ? it->stereo->linear_pair()->left.c : math::Vec3::Zero();
+    for (std::size_t i = 0; i < per.result.xyz_R.size(); ++i) {
+      if (!per.result.valid(i)) continue;
+      const auto& q = per.result.xyz_R[i];
+      const math::Vec3 p(static_cast<double>(q[0]), static_cast<double>(q[1]), static_cast<double>(q[2]));
+      if ((p - cam).norm() > gate) continue;
+      per.points_R.push_back(p);
+    }
+    ++stats_.pairs_processed;
+    stats_.points += static_cast<std::uint64_t>(per.result.valid_count);  // all valid stereo points
+    stats_.stereo_wall_s += seconds_since(t0);
+
+    const Clock::time_point t1 = Clock::now();
+    const math::Pose3 X_SR = acquisition_pose(view.acquired);
+    const std::vector<math::Vec3> p_S = to_site_frame(X_SR, per.points_R);
+    std::vector<math::Vec2> fov_S;
+    if (it->sector) {
+      const math::Vec3 apex_S = X_SR * math::Vec3(it->apex_R.x(), it->apex_R.y(), 0.0);
+      fov_S = sector_polygon(math::Vec2(apex_S.x(), apex_S.y()), view.acquired.pose.heading_rad + it->heading_R,
+                             it->half_angle, it->r_min, it->r_max);
+    }
+    const auto updated = gestalt_->update(TerrainUpdate{X_SR, p_S, fov_S});
+    stats_.gestalt_wall_s += seconds_since(t1);
+    if (updated) {
+      ++stats_.assessments;
+      any = true;
+    }
+  }
+  return any;
+}
+
+platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest& request,
+                                                     std::span<const platform::StereoPairView> images,
+                                                     std::span<const int> blocked) {
+  using platform::PlanVerdict;
+  platform::PlanResult out;
+  snapshot_ = kernel::GoodnessMap{};
+  const Point2 goal{request.goal_x_m, request.goal_y_m};
+  if (!request.directed && goal_reached(request.pose, goal, request.tolerance_m)) {
+    out.verdict = PlanVerdict::goal_reached;
+    return out;
+  }
+  if (!request.directed && request.attempt == 0) {
+    const double distance = std::hypot(goal.x_m - request.pose.x_m, goal.y_m - request.pose.y_m);
+    if (limit_.record(distance) == LimitCycleCheck::Status::no_progress) {
+      out.verdict = PlanVerdict::no_progress;
+      return out;
+    }
+  }
+  if (!gestalt_ || !vote_params_) {
+    ++stats_.no_path_steps;
+    out.verdict = PlanVerdict::no_path;  // inconsistent GESTALT parameters: nothing to vote with
+    return out;
+  }
+  if (request.attempt == 0) {
+    note_stop(request.pose);
+    if (!images.empty()) {
+      (void)assess(images);
+    } else if (!request.directed) {
+      // No pairs for a first plan: the previous step proved every path safe (assess_next false).
+      gestalt_->move_to(math::Vec3(request.pose.x_m, request.pose.y_m, 0.0));
+      gestalt_->note_skipped_assessment();
+      ++stats_.skipped_assessments;
+    }
+  }
+  const Clock::time_point t0 = Clock::now();
+  snapshot_ = driven_over(gestalt_->snapshot());
+  if (request.directed) {
+    // Guarded motion: the ground's own primitive, with the map; the kernel decides.
+    ++stats_.guarded_checks;
+    out.verdict = PlanVerdict::propose;
+    out.primitive = *request.directed;
+    out.candidate = -1;
+    out.map = snapshot_;
+    stats_.path_selection_wall_s += seconds_since(t0);
+    return out;
+  }
+  ++stats_.terrain_steps;
+  auto votes = obstacle_votes(snapshot_, request.pose, terrain_params_, *vote_params_);
+  if (!votes) {
+    ++stats_.no_path_steps;
+    out.verdict = PlanVerdict::no_path;
+    stats_.path_selection_wall_s += seconds_since(t0);
+    return out;
+  }
+  for (const int b : blocked) {
+    if (b >= 0 && static_cast<std::size_t>(b) < votes->votes.size()) votes->votes[static_cast<std::size_t>(b)] = 0.0;
+  }
+  const auto choice = select_path(PathQuery{request.pose, goal, terrain_params_}, votes->votes);
+  drawing_.pose = request.pose;
+  drawing_.candidates.clear();
+  drawing_.votes.clear();
+  drawing_.chosen = -1;
+  const int n = candidate_count(terrain_params_);
+  for (int i = 0; i < n; ++i) {
+    drawing_.candidates.push_back(candidate(terrain_params_, i).primitive);
+    const auto ui = static_cast<std::size_t>(i);
+    const double wp = choice && ui < choice->waypoint_votes.size() ? choice->waypoint_votes[ui] : 0.0;
+    drawing_.votes.push_back(votes->votes[ui] * wp);
+  }
+  if (!choice || choice->no_path) {
+    ++stats_.no_path_steps;
+    out.verdict = PlanVerdict::no_path;
+    stats_.path_selection_wall_s += seconds_since(t0);
+    return out;
+  }
+  drawing_.chosen = choice->candidate;
+  out.verdict = PlanVerdict::propose;
+  out.primitive = choice->primitive;
+  out.candidate = choice->candidate;
+  out.map = snapshot_;
+  // The skip test for the next step: the same map, from where this step ends.
+  const kernel::Pose2 next = pose_after(request.pose, choice->primitive);
+  if (!goal_reached(next, goal, request.tolerance_m)) {
+    const auto ahead = obstacle_votes(snapshot_, next, terrain_params_, *vote_params_);
+    out.assess_next = !(ahead && proves_all_safe(*ahead, terrain_params_, *vote_params_));
+  }
+  stats_.path_selection_wall_s += seconds_since(t0);
   return out;
 }
 

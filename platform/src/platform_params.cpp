@@ -99,6 +99,9 @@ constexpr std::array kNavParams = {
       "obstacle votes: an unknown cell beyond the step counts as this vote (under the step it blocks)"),
   row(ParamGroup::nav, "nav.obstacle_vote_min", ParamType::real, "-", {0.0, 1.0}, 0.25, 0.25, 0.25,
       "obstacle votes below this block the candidate; all blocked is NO_PATH"),
+  row(ParamGroup::nav, "nav.assess_max_range_m", ParamType::real, "m", {0.3, 50.0}, 1.3, 1.3, 10.0,
+      "stereo points farther than this from the left camera are not given to GESTALT (measured: the "
+      "simulated 256x256 HAZCAM pair is reliable to about 1.3 m; autonomy/README.md)"),
 };
 
 // IMG — image acquisition: the processing resolution (Table 3: 256×256 on both rovers) and the

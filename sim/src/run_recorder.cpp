@@ -95,6 +95,7 @@ void RunRecorder::on_action(double t_s, const kernel::Action& action) {
       rec.steps.push_back(step_record(admit->grant.primitive(), ts, static_cast<int>(rec.steps.size()) + 1, command));
     }
     rec.steps.back().admitted = true;
+    if (rec.steps.back().autonav) ++rec.drive.autonav_steps;
     open_step_ = rec.steps.size() - 1;
     step_true_start_m_ = true_distance_m_;
   } else if (const auto* v = std::get_if<kernel::Veto>(&action)) {
@@ -149,9 +150,9 @@ void RunRecorder::log(const platform::LogEntry& entry) {
   } else if (const auto* p = std::get_if<platform::ProposalLog>(&entry.body)) {
     StepRecord s = step_record(p->primitive, ts, static_cast<int>(record_.steps.size()) + 1,
                                static_cast<int>(p->index));
-    s.autonav = p->candidate >= 0;  // chosen by path selection
+    // Chosen by path selection on a goodness map (autonav); counted when the kernel admits it.
+    s.autonav = p->candidate >= 0 && p->terrain_assessed;
     record_.steps.push_back(s);
-    if (s.autonav) ++record_.drive.autonav_steps;
   } else if (const auto* cs = std::get_if<platform::CommandStarted>(&entry.body)) {
     on_started(ts, *cs);
   } else if (const auto* cd = std::get_if<platform::CommandDone>(&entry.body)) {

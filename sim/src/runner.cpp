@@ -300,6 +300,30 @@ void record_drive(const TrueRoverState& final_state, const platform::FlightSoftw
   rec.drive.position_error_m = std::hypot(final_true.x_m - est.x_m, final_true.y_m - est.y_m);
 }
 
+// The navigator's counts and stage times, and the modes the sequence drove in.
+void record_nav(const Scenario& scenario, const autonomy::NavStats& n, RunRecord& rec) {
+  for (const SequencedCommand& c : scenario.sequence) {
+    std::optional<kernel::DrivingMode> mode;
+    if (const auto* a = std::get_if<ArcCommand>(&c.body)) mode = a->mode;
+    if (const auto* g = std::get_if<GoToWaypointCommand>(&c.body)) mode = g->mode;
+    if (mode && std::find(rec.nav.modes.begin(), rec.nav.modes.end(), *mode) == rec.nav.modes.end()) {
+      rec.nav.modes.push_back(*mode);
+    }
+  }
+  rec.nav.pairs_processed = n.pairs_processed;
+  rec.nav.mean_points_per_pair =
+      n.pairs_processed > 0 ? static_cast<double>(n.points) / static_cast<double>(n.pairs_processed) : 0.0;
+  rec.nav.assessments = n.assessments;
+  rec.nav.skipped_assessments = n.skipped_assessments;
+  rec.nav.terrain_steps = n.terrain_steps;
+  rec.nav.no_path_steps = n.no_path_steps;
+  rec.nav.guarded_checks = n.guarded_checks;
+  rec.nav.stereo_failures = n.stereo_failures;
+  rec.timing.stereo_wall_s = n.stereo_wall_s;
+  rec.timing.gestalt_wall_s = n.gestalt_wall_s;
+  rec.timing.path_selection_wall_s = n.path_selection_wall_s;
+}
+
 }  // namespace
 
 namespace {
@@ -407,6 +431,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   rec.timing.ground_truth_wall_s = wall.truth_s;
   rec.timing.flight_software_wall_s = wall.fsw_s - camera.render_wall_s();
   rec.timing.render_wall_s = camera.render_wall_s();
+  record_nav(scenario, navigator.stats(), rec);
   // Steps actually taken: a parked rover at rest is not stepped (RoverPhysics::resting).
   rec.timing.physics_steps = wall.physics_steps - hw.physics().skipped_steps();
   rec.timing.wall_time_s = seconds_since(wall0);

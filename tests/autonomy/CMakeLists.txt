@@ -69,3 +69,9 @@ gtest_discover_tests(autonomy_gestalt_law_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2004 max_success=60")
+
+# The navigator's rules without images (unit): blind path, the driven-over/footprint rule, guarded
+# pass-through, the gate agreeing with every proposal, the image-step bound.
+mer_add_gtest(autonomy_navigator_test LABELS unit
+  SOURCES navigator_test.cpp
+  LIBS mer_autonomy mer_platform)

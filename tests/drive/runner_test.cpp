@@ -107,8 +107,29 @@ TEST(DriveRunner, BlindGoToWaypointReachesA20mGoalOnRockFreeGround) {
   ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success) << name(r.record.commands.at(0).outcome);
   const Pose6& p = r.record.drive.final_pose_true;
   EXPECT_LT(std::hypot(p.x_m - 20.0, p.y_m - 3.0), 0.6);
-  EXPECT_GT(r.record.drive.autonav_steps, 15U);
+  EXPECT_GT(r.record.drive.steps, 15U);
+  // Path selection without terrain assessment: none of them is an autonav step.
+  EXPECT_EQ(r.record.drive.autonav_steps, 0U);
   EXPECT_EQ(r.record.safety.hazard_contacts, 0U);
+}
+
+// Autonav on rock-free ground: every admitted step was chosen on a goodness map, from stereo
+// pairs the navigator processed (one per step, none skipped on a map that cannot prove the
+// look-ahead beyond what the cameras saw).
+TEST(DriveRunner, AutonavCountsItsStepsAndPairs) {
+  const RunResult r = run_text(
+      "name: autonav\nseed: 5\nprofile: spirit\nparams: {nav.lookahead_m: 1.5}\nterrain: {size_m: [20, 10]}\n"
+      "rover: {x: 0, y: 0, heading_deg: 0}\nsol: {start: \"11:00\", tod_limit: \"13:00\"}\n"
+      "sequence:\n  - {cmd: GO_TO_WAYPOINT, x: 5, y: 0, tolerance_m: 0.5, mode: autonav, timeout_s: 3000}\n");
+  ASSERT_EQ(r.record.commands.at(0).outcome, CommandOutcome::success) << name(r.record.commands.at(0).outcome);
+  EXPECT_GE(r.record.drive.steps, 4U);
+  EXPECT_EQ(r.record.drive.autonav_steps, r.record.drive.steps);
+  // One assessment (or skip) per step; the pair taken at the goal is released unprocessed.
+  EXPECT_EQ(r.record.nav.pairs_processed + r.record.nav.skipped_assessments, r.record.drive.steps);
+  EXPECT_GT(r.record.nav.mean_points_per_pair, 10000.0);
+  EXPECT_EQ(r.record.nav.no_path_steps, 0U);
+  EXPECT_EQ(r.record.safety.hazard_contacts, 0U);
+  ASSERT_TRUE(r.record.map.has_value());
 }
 
 // The oracle reads the ground's zones, not the kernel's: a real-time KEEPOUT lost on its way to

@@ -136,7 +136,7 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
   const auto s = parse_scenario(mer::sim::default_scenario_yaml(), "<built-in>");
   ASSERT_TRUE(s.has_value()) << s.error().text();
   EXPECT_EQ(s->file, "<built-in>");
-  EXPECT_EQ(s->name, "vl1-blind-100m");
+  EXPECT_EQ(s->name, "vl1-autonav-100m");
   EXPECT_EQ(s->profile, mer::sim::ProfileName::spirit);
   EXPECT_EQ(s->terrain.size_x_m, 130.0);
   EXPECT_EQ(s->terrain.size_y_m, 40.0);
@@ -156,7 +156,7 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
   EXPECT_EQ(g.x_m, 100.0);
   EXPECT_EQ(g.y_m, 0.0);
   EXPECT_EQ(g.tolerance_m, 1.0);
-  EXPECT_EQ(g.mode, mer::kernel::DrivingMode::blind_goto);
+  EXPECT_EQ(g.mode, mer::kernel::DrivingMode::autonav);
   EXPECT_EQ(*s->sequence[0].timeout_s, 20000.0);
   EXPECT_TRUE(s->faults.empty());
   EXPECT_TRUE(s->expect.empty());

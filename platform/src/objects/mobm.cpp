@@ -39,7 +39,8 @@ void Mobm::receive(const Envelope& e, Bus& bus) {
     switch (r->verdict) {
       case PlanVerdict::propose:
         a->proposed = r->primitive;
-        log_.add(bus.now_s(), ProposalLog{r->primitive, a->index, r->candidate});
+        a->assess_next = r->assess_next;
+        log_.add(bus.now_s(), ProposalLog{r->primitive, a->index, r->candidate, kernel::traits(a->mode).terrain_assessment});
         bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::Proposal{r->primitive, r->map}});
         return;
       case PlanVerdict::goal_reached: return post_report(kernel::Report::goal_reached, bus);
@@ -67,11 +68,12 @@ void Mobm::on_images(const ImageReady& img, Bus& bus) {
     log_.add(bus.now_s(), NoteLog{"MOBM: visual odometry is not built yet: images taken, no pose update"});
     visodom_noted_ = true;
   }
-  if (a->goal) {
-    step_images_ = img.pair;  // NAV gets them with the step's first plan, and releases them
+  if (a->goal || kernel::traits(a->mode).terrain_assessment) {
+    // NAV gets them with the step's first plan (a guarded arc's step too), and releases them.
+    step_images_ = img.pair;
   } else {
-    // A directed step in an imaging mode: nothing consumes the pair yet (visual odometry and
-    // guarded terrain assessment are not built), so MOBM gives it back.
+    // A directed step in a visodom mode: nothing consumes the pair yet (visual odometry is not
+    // built), so MOBM gives it back.
     bus.post(ObjectId::mobm, ObjectId::img, ImageRelease{img.pair.left, img.pair.right});
   }
   plan(bus);
@@ -152,7 +154,10 @@ void Mobm::next_step(Bus& bus) {
     return post_report(kernel::Report::nav_no_path, bus);
   }
   const kernel::ModeTraits t = kernel::traits(a->mode);
-  if (t.terrain_assessment || t.visual_odometry) {
+  // The Extended Mission's skip: NAV said the map already proves the next step's paths safe.
+  const bool skip = a->goal && t.terrain_assessment && !t.visual_odometry && !a->assess_next;
+  a->assess_next = true;
+  if ((t.terrain_assessment || t.visual_odometry) && !skip) {
     bus.post(ObjectId::mobm, ObjectId::img, ImageRequest{++image_serial_, step_camera(a->mode)});
     return;
   }
@@ -162,30 +167,40 @@ void Mobm::next_step(Bus& bus) {
 void Mobm::plan(Bus& bus) {
   Active* a = driving_ ? find(*driving_) : nullptr;
   if (a == nullptr) return;
-  if (a->goal) {
+  // What NAV is asked for a step: the pose, the mode, and the step's pair (handed over once).
+  const auto request = [&] {
     PlanRequest req;
     req.pose = pose_.pose;
-    req.goal_x_m = a->waypoint.x_m;
-    req.goal_y_m = a->waypoint.y_m;
-    req.tolerance_m = a->waypoint.tolerance_m;
     req.mode = a->mode;
     req.attempt = a->attempt;
-    req.new_command = a->first_step;
-    req.goal = a->waypoint;
     if (step_images_) {
       req.images[0] = *step_images_;
       req.image_count = 1;
       step_images_.reset();
     }
+    return req;
+  };
+  if (a->goal) {
+    PlanRequest req = request();
+    req.goal_x_m = a->waypoint.x_m;
+    req.goal_y_m = a->waypoint.y_m;
+    req.tolerance_m = a->waypoint.tolerance_m;
+    req.new_command = a->first_step;
+    req.goal = a->waypoint;
     a->first_step = false;
     bus.post(ObjectId::mobm, ObjectId::nav, req);
     return;
   }
   if (a->stepped_arc) {
-    // The next imaging step of a directed arc; terrain assessment (for the guarded modes) is not
-    // built yet, so the map that goes with it is all unknown and the kernel decides.
     const double step = std::min(std::fabs(a->remaining_m), params_.get("max_image_step_m"));
     a->proposed = kernel::Primitive::arc(a->curvature_per_m, std::copysign(step, a->remaining_m));
+    if (kernel::traits(a->mode).terrain_assessment) {
+      // Guarded motion: NAV assesses the step's pairs and proposes this very step with the map.
+      PlanRequest req = request();
+      req.directed = a->proposed;
+      bus.post(ObjectId::mobm, ObjectId::nav, req);
+      return;
+    }
     log_.add(bus.now_s(), ProposalLog{a->proposed, a->index, -1});
     bus.post(ObjectId::mobm, ObjectId::krn, KernelInput{kernel::Proposal{a->proposed, kernel::GoodnessMap{}}});
   }

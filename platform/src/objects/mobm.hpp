@@ -38,6 +38,7 @@ class Mobm final : public Object {
     std::uint32_t attempt = 0;
     kernel::Primitive proposed;
     bool awaiting_kernel = false;
+    bool assess_next = true;       // NAV: image before the next step (false: the map proves it safe)
   };
   static constexpr std::uint32_t kMaxPlanAttempts = 32;
   void on_command(const MobilityCommand& m, Bus& bus);

@@ -102,6 +102,18 @@ Json document(const RunRecord& run, bool with_timing) {
                       {"failures", run.visodom.failures},
                       {"max_slip", number(run.visodom.max_slip)}};
 
+  Json modes = Json::array();
+  for (const kernel::DrivingMode m : run.nav.modes) modes.push_back(std::string(name(m)));
+  j["nav"] = Json{{"modes", std::move(modes)},
+                  {"stereo_pairs_processed", run.nav.pairs_processed},
+                  {"mean_xyz_points_per_pair", number(run.nav.mean_points_per_pair)},
+                  {"assessments", run.nav.assessments},
+                  {"skipped_assessments", run.nav.skipped_assessments},
+                  {"terrain_steps", run.nav.terrain_steps},
+                  {"no_path_steps", run.nav.no_path_steps},
+                  {"guarded_checks", run.nav.guarded_checks},
+                  {"stereo_failures", run.nav.stereo_failures}};
+
   if (with_timing) {
     const TimingRecord& t = run.timing;
     j["timing"] = Json{{"sim_time_s", number(t.sim_time_s)},
@@ -111,6 +123,9 @@ Json document(const RunRecord& run, bool with_timing) {
                        {"ground_truth_wall_s", number(t.ground_truth_wall_s)},
                        {"flight_software_wall_s", number(t.flight_software_wall_s)},
                        {"render_wall_s", number(t.render_wall_s)},
+                       {"stereo_wall_s", number(t.stereo_wall_s)},
+                       {"gestalt_wall_s", number(t.gestalt_wall_s)},
+                       {"path_selection_wall_s", number(t.path_selection_wall_s)},
                        {"physics_steps", t.physics_steps}};
   }
 

@@ -66,6 +66,21 @@ std::string summary_text(const RunRecord& run) {
   }
   if (shown != 0) faults += ")";
   s += faults + "\n";
+  // Which mode drove, and what terrain assessment did.
+  std::string nav = "nav: ";
+  for (std::size_t i = 0; i < run.nav.modes.size(); ++i) {
+    nav += (i == 0 ? "" : ", ") + std::string(name(run.nav.modes[i]));
+  }
+  if (run.nav.modes.empty()) nav += "no drive command";
+  if (run.nav.pairs_processed > 0 || run.nav.terrain_steps > 0) {
+    nav += "; " + std::to_string(run.nav.pairs_processed) + " stereo pairs (" +
+           fixed(run.nav.mean_points_per_pair, 0, "?") + " XYZ points each), " +
+           std::to_string(run.nav.skipped_assessments) + " skipped assessments, " +
+           std::to_string(run.nav.no_path_steps) + " NO_PATH steps";
+  } else {
+    nav += "; no terrain assessment";
+  }
+  s += nav + "\n";
   s += "visodom: " + std::to_string(run.visodom.updates) + " updates, " +
        std::to_string(run.visodom.failures) + " failures, max slip " +
        fixed(run.visodom.max_slip, 3, "?") + "\n";

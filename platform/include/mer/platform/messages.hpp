@@ -223,6 +223,9 @@ struct PlanRequest {
   // and releases them.
   std::array<ImagePair, kMaxPairsPerPlan> images{};
   std::uint8_t image_count = 0;
+  // Guarded motion (Table 2 row 5): the step of a directed arc, imaged first. NAV assesses the
+  // pairs and proposes exactly this primitive with the map (no path selection, no goal).
+  std::optional<kernel::Primitive> directed;
 };
 enum class PlanVerdict : std::uint8_t { propose, goal_reached, no_path, no_progress };
 struct PlanResult {
@@ -230,6 +233,9 @@ struct PlanResult {
   kernel::Primitive primitive;
   int candidate = -1;
   kernel::GoodnessMap map;  // the snapshot the primitive was chosen on
+  // False when the map already proves every candidate of the next step safe (the Extended
+  // Mission's skip): MOBM then plans the next step without imaging.
+  bool assess_next = true;
 };
 
 // Why IMG could not deliver (each one an IMG error, Table 1, reported by IMG to the kernel).

@@ -28,6 +28,7 @@ struct ProposalLog {
   kernel::Primitive primitive;
   std::uint32_t index = 0;  // the uplink it belongs to
   int candidate = -1;       // NAV's candidate; -1 for MOBM's own (stepped directed arcs)
+  bool terrain_assessed = false;  // proposed with a goodness map (autonav, guarded modes)
 };
 // CMD started an uplinked command.
 struct CommandStarted {

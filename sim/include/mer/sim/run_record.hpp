@@ -66,7 +66,7 @@ struct StepRecord {
   double true_distance_m = 0.0;  // admitted: distance the rover's centre actually moved
   double odometry_distance_m = 0.0;
   double max_tilt_deg = 0.0;
-  bool autonav = false;   // chosen by path selection (counts in DriveRecord::autonav_steps)
+  bool autonav = false;   // chosen by path selection on a goodness map (DriveRecord::autonav_steps)
 };
 
 // One 8 Hz cycle.
@@ -104,7 +104,7 @@ struct DriveRecord {
   double odometry_distance_m = 0.0;
   double true_distance_m = 0.0;
   std::uint32_t steps = 0;          // admitted drive primitives
-  std::uint32_t autonav_steps = 0;  // admitted primitives chosen by path selection
+  std::uint32_t autonav_steps = 0;  // admitted primitives chosen by path selection with terrain assessment
   Pose6 final_pose_true;
   Pose6 final_pose_estimated;
   double position_error_m = 0.0;    // horizontal distance true - estimated
@@ -122,6 +122,19 @@ struct VisodomRecord {
   double max_slip = 0.0;
 };
 
+// What terrain assessment did (report.json `nav`; autonomy::NavStats): zero in blind sols.
+struct NavRecord {
+  std::vector<kernel::DrivingMode> modes;  // the sequence's drive commands' modes, in order, once each
+  std::uint64_t pairs_processed = 0;       // stereo pairs run through the pipeline
+  double mean_points_per_pair = 0.0;       // valid XYZ points per processed pair
+  std::uint64_t assessments = 0;           // GESTALT updates
+  std::uint64_t skipped_assessments = 0;   // steps planned on the existing map (Extended Mission)
+  std::uint64_t terrain_steps = 0;         // plans made on a goodness map
+  std::uint64_t no_path_steps = 0;         // terrain-assessment plans that found no path
+  std::uint64_t guarded_checks = 0;        // guarded directed steps imaged and assessed
+  std::uint64_t stereo_failures = 0;
+};
+
 struct TimingRecord {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
@@ -131,6 +144,9 @@ struct TimingRecord {
   double flight_software_wall_s = 0.0;  // without the cameras' rendering
   std::uint64_t physics_steps = 0;
   double render_wall_s = 0.0;           // the simulated cameras' ray casting
+  double stereo_wall_s = 0.0;           // the navigator's stages (inside flight_software_wall_s)
+  double gestalt_wall_s = 0.0;
+  double path_selection_wall_s = 0.0;   // snapshot, obstacle votes, select_path, the skip test
 };
 
 struct TerrainRecord {
@@ -169,6 +185,7 @@ struct RunRecord {
   KernelRecord kernel;
   SafetyRecord safety;
   VisodomRecord visodom;
+  NavRecord nav;
   TimingRecord timing;
   TerrainRecord terrain;
   std::vector<StepRecord> steps;
