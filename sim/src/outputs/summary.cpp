@@ -8,6 +8,28 @@
 
 namespace mer::sim {
 
+namespace {
+
+// Which mode drove, and what terrain assessment did.
+std::string nav_line(const RunRecord& run) {
+  std::string nav = "nav: ";
+  for (std::size_t i = 0; i < run.nav.modes.size(); ++i) {
+    nav += (i == 0 ? "" : ", ") + std::string(name(run.nav.modes[i]));
+  }
+  if (run.nav.modes.empty()) nav += "no drive command";
+  if (run.nav.pairs_processed > 0 || run.nav.terrain_steps > 0) {
+    nav += "; " + std::to_string(run.nav.pairs_processed) + " stereo pairs (" +
+           fixed(run.nav.mean_points_per_pair, 0, "?") + " XYZ points each), " +
+           std::to_string(run.nav.skipped_assessments) + " skipped assessments, " +
+           std::to_string(run.nav.no_path_steps) + " NO_PATH steps";
+  } else {
+    nav += "; no terrain assessment";
+  }
+  return nav + "\n";
+}
+
+}  // namespace
+
 std::string summary_text(const RunRecord& run) {
   std::string s;
   s += "rover drive: " + terminal_safe(run.scenario) + " (seed " + std::to_string(run.seed) +
@@ -66,21 +88,7 @@ std::string summary_text(const RunRecord& run) {
   }
   if (shown != 0) faults += ")";
   s += faults + "\n";
-  // Which mode drove, and what terrain assessment did.
-  std::string nav = "nav: ";
-  for (std::size_t i = 0; i < run.nav.modes.size(); ++i) {
-    nav += (i == 0 ? "" : ", ") + std::string(name(run.nav.modes[i]));
-  }
-  if (run.nav.modes.empty()) nav += "no drive command";
-  if (run.nav.pairs_processed > 0 || run.nav.terrain_steps > 0) {
-    nav += "; " + std::to_string(run.nav.pairs_processed) + " stereo pairs (" +
-           fixed(run.nav.mean_points_per_pair, 0, "?") + " XYZ points each), " +
-           std::to_string(run.nav.skipped_assessments) + " skipped assessments, " +
-           std::to_string(run.nav.no_path_steps) + " NO_PATH steps";
-  } else {
-    nav += "; no terrain assessment";
-  }
-  s += nav + "\n";
+  s += nav_line(run);
   s += "visodom: " + std::to_string(run.visodom.updates) + " updates, " +
        std::to_string(run.visodom.failures) + " failures, max slip " +
        fixed(run.visodom.max_slip, 3, "?") + "\n";

@@ -106,7 +106,7 @@ class WaypointNavigator final : public platform::Navigator {
   // Stereo + GESTALT on the step's pairs; false when nothing could be assessed.
   bool assess(std::span<const platform::StereoPairView> images);
   void note_stop(const kernel::Pose2& pose);
-  [[nodiscard]] kernel::GoodnessMap driven_over(kernel::GoodnessMap snapshot) const;
+  [[nodiscard]] kernel::GoodnessMap driven_over(kernel::GoodnessMap map) const;
 
   platform::ParamSet params_set_;
   NavParams params_;
