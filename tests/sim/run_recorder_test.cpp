@@ -88,7 +88,7 @@ TEST(RunRecorder, AScriptedLogGivesTheExpectedRecord) {
   r.end_cycle();
   // GO_TO_WAYPOINT: a proposal vetoed on the keep-out, then a TILT.
   r.log(entry(0.5, platform::CommandStarted{1, 2, false}));
-  r.log(entry(0.5, platform::ProposalLog{kernel::Primitive::arc(0.5, 1.2), 1, 3}));
+  r.log(entry(0.5, platform::ProposalLog{kernel::Primitive::arc(0.5, 1.2), 1, 3, true}));
   r.log(entry(0.5, kernel::Action{kernel::Veto{kernel::VetoReason::keepout, std::nullopt}}));
   r.log(entry(0.625, kernel::Action{kernel::FaultRaised{kernel::FaultType::TILT, kernel::FaultClass::motion}}));
   r.log(entry(0.625, platform::CommandDone{1, 2, false, kernel::Outcome::motion_error,
@@ -145,7 +145,8 @@ TEST(RunRecorder, AScriptedLogGivesTheExpectedRecord) {
 
   EXPECT_EQ(rec.kernel.admitted, 1U);
   EXPECT_EQ(rec.drive.steps, 1U);
-  EXPECT_EQ(rec.drive.autonav_steps, 1U);
+  // The autonav proposal was vetoed: autonav_steps counts admitted primitives only.
+  EXPECT_EQ(rec.drive.autonav_steps, 0U);
   EXPECT_EQ(rec.kernel.vetoed.at(kernel::VetoReason::keepout), 1U);
   ASSERT_EQ(rec.kernel.faults.size(), 1U);
   EXPECT_EQ(rec.kernel.faults[0].type, kernel::FaultType::TILT);

@@ -29,7 +29,7 @@ TEST_F(OutputsTest, ReportJsonHasEverySpecFieldInOrderWithTypesAndValues) {
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   const std::vector<std::string> expected = {
       "scenario", "scenario_file", "seed",   "profile", "version", "commands", "drive",   "kernel",
-      "safety",   "visodom",       "timing", "terrain", "steps",   "keepouts", "messages"};
+      "safety",   "visodom",       "nav",    "timing", "terrain", "steps",   "keepouts", "messages"};
   EXPECT_EQ(keys, expected);
 
   EXPECT_EQ(j["scenario"], run.scenario);  // round-trips through the escaping
@@ -98,6 +98,16 @@ TEST_F(OutputsTest, ReportJsonHasEverySpecFieldInOrderWithTypesAndValues) {
   EXPECT_EQ(j["visodom"]["updates"], 12);
   EXPECT_EQ(j["visodom"]["failures"], 1);
   EXPECT_DOUBLE_EQ(j["visodom"]["max_slip"].get<double>(), 0.35);
+
+  const auto& n = j["nav"];
+  EXPECT_EQ(n["modes"], (std::vector<std::string>{"autonav", "guarded"}));
+  EXPECT_EQ(n["stereo_pairs_processed"], 3);
+  EXPECT_DOUBLE_EQ(n["mean_xyz_points_per_pair"].get<double>(), 15000.5);
+  EXPECT_EQ(n["skipped_assessments"], 1);
+  EXPECT_EQ(n["no_path_steps"], 1);
+  EXPECT_DOUBLE_EQ(j["timing"]["stereo_wall_s"].get<double>(), 0.004);
+  EXPECT_DOUBLE_EQ(j["timing"]["gestalt_wall_s"].get<double>(), 0.002);
+  EXPECT_DOUBLE_EQ(j["timing"]["path_selection_wall_s"].get<double>(), 0.001);
 
   EXPECT_DOUBLE_EQ(j["timing"]["sim_time_s"].get<double>(), 12.5);
   EXPECT_DOUBLE_EQ(j["timing"]["wall_time_s"].get<double>(), 0.5);
