@@ -79,24 +79,160 @@ std::optional<math::Vec2> ground_point(const platform::CameraModel& m, double x,
 
 }  // namespace
 
-// One camera pair's stereo pipeline and its ground field of view (rover frame), built on first
-// use for the image size NAV hands over.
-struct WaypointNavigator::Perception {
-  struct Pair {
-    platform::CameraId camera = platform::CameraId::navcam;
-    int width = 0;
-    double pan_rad = 0.0;
-    double tilt_rad = 0.0;
-    std::optional<StereoPipeline> stereo;
-    math::Vec2 apex_R = math::Vec2::Zero();  // the left camera over the ground
-    double heading_R = 0.0;                   // the sector's centre azimuth, rover frame
-    double half_angle = 0.0;
-    double r_min = 0.0;
-    double r_max = 0.0;
-    bool sector = false;
+// (Not in the anonymous namespace: the navigator's Perception holds these.)
+namespace navigator_internal {
+// One camera pair's stereo pipeline and its ground field of view (rover frame).
+struct CameraPair {
+  platform::CameraId camera = platform::CameraId::navcam;
+  int width = 0;
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+  std::optional<StereoPipeline> stereo;
+  math::Vec2 apex_R = math::Vec2::Zero();  // the left camera over the ground
+  double heading_R = 0.0;                   // the sector's centre azimuth, rover frame
+  double half_angle = 0.0;
+  double r_min = 0.0;
+  double r_max = 0.0;
+  bool sector = false;
+};
+}  // namespace navigator_internal
+
+namespace {
+
+using navigator_internal::CameraPair;
+
+// The ground field of view of a left camera: the unmasked columns' rays where they meet level
+// ground, at the bottom row and two rows above it; the narrowest azimuth on each side wins.
+void ground_sector(const platform::CameraModel& left, const platform::GrayImage& mask, double r_min_m,
+                   double r_max_m, CameraPair& pair) {
+  int c_lo = 0;
+  int c_hi = left.width_px - 1;
+  const int mid_row = left.height_px / 2;
+  if (!mask.empty()) {
+    while (c_lo < c_hi && mask.row(mid_row)[c_lo] != 0) ++c_lo;
+    while (c_hi > c_lo && mask.row(mid_row)[c_hi] != 0) --c_hi;
+  }
+  const auto centre = ground_point(left, 0.5 * (c_lo + c_hi), left.height_px - 1.0);
+  if (!centre) return;
+  const math::Vec2 apex(left.c().x(), left.c().y());
+  pair.apex_R = apex;
+  pair.heading_R = std::atan2(centre->y() - apex.y(), centre->x() - apex.x());
+  pair.half_angle = math::kPi;
+  for (const double frac : {1.0, 0.85, 0.7}) {
+    for (const int col : {c_lo + 4, c_hi - 4}) {
+      const auto g = ground_point(left, col, frac * (left.height_px - 1.0));
+      if (!g) continue;
+      const double az = math::wrap_pi(std::atan2(g->y() - apex.y(), g->x() - apex.x()) - pair.heading_R);
+      pair.half_angle = std::min(pair.half_angle, std::fabs(az));
+    }
+  }
+  pair.r_min = std::max((*centre - apex).norm(), r_min_m);
+  pair.r_max = r_max_m;
+  pair.sector = pair.half_angle < math::kHalfPi && pair.r_max > pair.r_min;
+}
+
+// The pipeline for one pair as IMG reads it out (the rig's models downsampled to the image
+// size, Table 3's fixed mask); without a valid rig or model the pair has no pipeline.
+CameraPair make_camera_pair(const platform::StereoPairView& view, const platform::ParamSet& params,
+                            double map_radius_m) {
+  CameraPair pair;
+  pair.camera = view.camera;
+  pair.width = view.left.width;
+  pair.pan_rad = view.acquired.mast ? view.acquired.mast->pan_rad : 0.0;
+  pair.tilt_rad = view.acquired.mast ? view.acquired.mast->tilt_rad : 0.0;
+  auto rig = view.camera == platform::CameraId::navcam
+                 ? platform::rover_stereo_rig(view.camera, params, platform::MastPointing{pair.pan_rad, pair.tilt_rad})
+                 : platform::rover_stereo_rig(view.camera, params);
+  if (!rig || view.left.width <= 0 || rig->left.width_px % view.left.width != 0) return pair;
+  const int factor = rig->left.width_px / view.left.width;
+  const auto left = platform::downsample(rig->left, factor);
+  const auto right = platform::downsample(rig->right, factor);
+  if (!left || !right) return pair;
+  StereoParams sp = StereoParams::from(params);
+  sp.downsample = 1;  // IMG reads the detector out binned to the processed size
+  StereoSetup setup;
+  setup.cameras = StereoCameras{*left, *right};
+  setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, left->width_px, left->height_px);
+  ground_sector(*left, setup.fixed_mask, sp.min_range_m, std::min(sp.max_range_m, map_radius_m), pair);
+  auto stereo = StereoPipeline::create(sp, std::move(setup));
+  if (stereo) pair.stereo = std::move(*stereo);
+  return pair;
+}
+
+// Valid points of a stereo result within gate_m of the camera centre, rover frame.
+void gated_points(const StereoResult& result, const math::Vec3& camera_R, double gate_m,
+                  std::vector<math::Vec3>& out) {
+  out.clear();
+  for (std::size_t i = 0; i < result.xyz_R.size(); ++i) {
+    if (!result.valid(i)) continue;
+    const auto& q = result.xyz_R[i];
+    const math::Vec3 p(static_cast<double>(q[0]), static_cast<double>(q[1]), static_cast<double>(q[2]));
+    if ((p - camera_R).norm() <= gate_m) out.push_back(p);
+  }
+}
+
+// Marks every unknown cell the centre path touches (the gate's own test: within reach of the
+// path), between a and b, known with goodness g.
+void fill_touched(kernel::GoodnessMap& map, const kernel::SweptPath& path, const math::Vec2& a,
+                  const math::Vec2& b, double reach, std::uint8_t g) {
+  const auto index = [&](double v, double origin) {
+    return static_cast<long>(std::floor((v - origin) / map.cell_m));
   };
-  std::vector<Pair> pairs;
-  StereoResult result;  // reused between runs
+  const long c0 = std::max(0L, index(std::min(a.x(), b.x()) - reach, map.origin_x_m));
+  const long c1 = std::min<long>(index(std::max(a.x(), b.x()) + reach, map.origin_x_m), map.cols - 1);
+  const long r0 = std::max(0L, index(std::min(a.y(), b.y()) - reach, map.origin_y_m));
+  const long r1 = std::min<long>(index(std::max(a.y(), b.y()) + reach, map.origin_y_m), map.rows - 1);
+  for (long r = r0; r <= r1; ++r) {
+    for (long c = c0; c <= c1; ++c) {
+      const auto ur = static_cast<std::size_t>(r);
+      const auto uc = static_cast<std::size_t>(c);
+      const double cx = map.origin_x_m + (static_cast<double>(c) + 0.5) * map.cell_m;
+      const double cy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m;
+      if (!map.known(ur, uc) && kernel::distance_lower_bound(path, cx, cy) <= reach) map.set(ur, uc, g);
+    }
+  }
+}
+
+// Marks every unknown cell whose centre lies under the wheel footprint at (p, heading) known with
+// goodness g.
+void fill_footprint(kernel::GoodnessMap& map, const math::Vec2& p, double heading_rad, std::uint8_t g) {
+  const double c = std::cos(heading_rad);
+  const double s = std::sin(heading_rad);
+  for (std::size_t r = 0; r < map.rows; ++r) {
+    for (std::size_t col = 0; col < map.cols; ++col) {
+      const double dx = map.origin_x_m + (static_cast<double>(col) + 0.5) * map.cell_m - p.x();
+      const double dy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m - p.y();
+      const bool under = std::fabs(c * dx + s * dy) <= kFootprintHalfLength_m &&
+                         std::fabs(-s * dx + c * dy) <= kFootprintHalfWidth_m;
+      if (under && !map.known(r, col)) map.set(r, col, g);
+    }
+  }
+}
+
+
+// The Figure-3 record of one plan: every candidate's full primitive and merged vote.
+StepDrawing drawing_of(const kernel::Pose2& pose, const NavParams& nav, const std::vector<double>& obstacle,
+                       const PathChoice* choice) {
+  StepDrawing d;
+  d.pose = pose;
+  const int n = candidate_count(nav);
+  for (int i = 0; i < n; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    d.candidates.push_back(candidate(nav, i).primitive);
+    const double wp = choice != nullptr && ui < choice->waypoint_votes.size() ? choice->waypoint_votes[ui] : 0.0;
+    d.votes.push_back(ui < obstacle.size() ? obstacle[ui] * wp : 0.0);
+  }
+  d.chosen = choice != nullptr && !choice->no_path ? choice->candidate : -1;
+  return d;
+}
+
+}  // namespace
+
+// The rover's perception state: one stereo pipeline per camera pair (built on first use for the
+// image size NAV hands over) and the buffers reused between runs.
+struct WaypointNavigator::Perception {
+  std::vector<CameraPair> pairs;
+  StereoResult result;
   std::vector<math::Vec3> points_R;
 };
 
@@ -184,50 +320,13 @@ void WaypointNavigator::note_stop(const kernel::Pose2& pose) {
 }
 
 kernel::GoodnessMap WaypointNavigator::driven_over(kernel::GoodnessMap map) const {
-  if (!vote_params_ || map.rows == 0 || map.cols == 0) return map;
+  if (!vote_params_ || map.rows == 0 || map.cols == 0 || stops_S_.empty()) return map;
   const kernel::Limits& limits = vote_params_->limits;
+  const auto g = static_cast<std::uint8_t>(limits.goodness_threshold);
   const double reach = limits.map_path_radius_m + 0.70710678118654757 * map.cell_m;
-  const auto fill = [&](const kernel::SweptPath& path, const math::Vec2& a, const math::Vec2& b) {
-    const double lo_x = std::min(a.x(), b.x()) - reach;
-    const double hi_x = std::max(a.x(), b.x()) + reach;
-    const double lo_y = std::min(a.y(), b.y()) - reach;
-    const double hi_y = std::max(a.y(), b.y()) + reach;
-    const auto c0 = static_cast<long>(std::floor((lo_x - map.origin_x_m) / map.cell_m));
-    const auto c1 = static_cast<long>(std::floor((hi_x - map.origin_x_m) / map.cell_m));
-    const auto r0 = static_cast<long>(std::floor((lo_y - map.origin_y_m) / map.cell_m));
-    const auto r1 = static_cast<long>(std::floor((hi_y - map.origin_y_m) / map.cell_m));
-    for (long r = std::max(0L, r0); r <= std::min<long>(r1, map.rows - 1); ++r) {
-      for (long c = std::max(0L, c0); c <= std::min<long>(c1, map.cols - 1); ++c) {
-        const auto ur = static_cast<std::size_t>(r);
-        const auto uc = static_cast<std::size_t>(c);
-        if (map.known(ur, uc)) continue;
-        const double cx = map.origin_x_m + (static_cast<double>(c) + 0.5) * map.cell_m;
-        const double cy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m;
-        if (kernel::distance_lower_bound(path, cx, cy) <= reach) {
-          map.set(ur, uc, static_cast<std::uint8_t>(limits.goodness_threshold));
-        }
-      }
-    }
-  };
   // The rover's own footprint at its latest stop (wheelbase 1.25 m × track 1 m, paper §1): the
   // ground it stands on now.
-  if (!stops_S_.empty()) {
-    const double c = std::cos(last_heading_rad_);
-    const double s = std::sin(last_heading_rad_);
-    const math::Vec2 p = stops_S_.back();
-    for (std::size_t r = 0; r < map.rows; ++r) {
-      for (std::size_t col = 0; col < map.cols; ++col) {
-        if (map.known(r, col)) continue;
-        const double dx = map.origin_x_m + (static_cast<double>(col) + 0.5) * map.cell_m - p.x();
-        const double dy = map.origin_y_m + (static_cast<double>(r) + 0.5) * map.cell_m - p.y();
-        const double along = c * dx + s * dy;
-        const double across = -s * dx + c * dy;
-        if (std::fabs(along) <= kFootprintHalfLength_m && std::fabs(across) <= kFootprintHalfWidth_m) {
-          map.set(r, col, static_cast<std::uint8_t>(limits.goodness_threshold));
-        }
-      }
-    }
-  }
+  fill_footprint(map, stops_S_.back(), last_heading_rad_, g);
   for (std::size_t i = 0; i < stops_S_.size(); ++i) {
     const math::Vec2 a = stops_S_[i];
     const math::Vec2 b = i + 1 < stops_S_.size() ? stops_S_[i + 1] : a;
@@ -237,7 +336,7 @@ kernel::GoodnessMap WaypointNavigator::driven_over(kernel::GoodnessMap map) cons
     // dropped): only the stops themselves count then.
     const bool segment = d.norm() <= 2.0 * std::max(terrain_params_.step_m, params_.backup_m) + 0.1;
     const kernel::Primitive p = kernel::Primitive::arc(0.0, segment ? d.norm() : 0.0);
-    fill(kernel::swept_path(start, p), a, segment ? b : a);
+    fill_touched(map, kernel::swept_path(start, p), a, segment ? b : a, reach, g);
   }
   return map;
 }
@@ -250,83 +349,22 @@ bool WaypointNavigator::assess(std::span<const platform::StereoPairView> images)
     const Clock::time_point t0 = Clock::now();
     const double pan = view.acquired.mast ? view.acquired.mast->pan_rad : 0.0;
     const double tilt = view.acquired.mast ? view.acquired.mast->tilt_rad : 0.0;
-    auto it = std::find_if(per.pairs.begin(), per.pairs.end(), [&](const Perception::Pair& p) {
+    auto it = std::find_if(per.pairs.begin(), per.pairs.end(), [&](const CameraPair& p) {
       return p.camera == view.camera && p.width == view.left.width && p.pan_rad == pan && p.tilt_rad == tilt;
     });
     if (it == per.pairs.end()) {
-      Perception::Pair pair;
-      pair.camera = view.camera;
-      pair.width = view.left.width;
-      pair.pan_rad = pan;
-      pair.tilt_rad = tilt;
-      auto rig = view.camera == platform::CameraId::navcam
-                     ? platform::rover_stereo_rig(view.camera, params_set_, platform::MastPointing{pan, tilt})
-                     : platform::rover_stereo_rig(view.camera, params_set_);
-      if (rig && view.left.width > 0 && rig->left.width_px % view.left.width == 0) {
-        const int factor = rig->left.width_px / view.left.width;
-        const auto left = platform::downsample(rig->left, factor);
-        const auto right = platform::downsample(rig->right, factor);
-        if (left && right) {
-          StereoParams sp = StereoParams::from(params_set_);
-          sp.downsample = 1;  // IMG reads the detector out binned to the processed size
-          StereoSetup setup;
-          setup.cameras = StereoCameras{*left, *right};
-          setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, left->width_px, left->height_px);
-          // The ground field of view: the unmasked columns' rays where they meet level ground, at
-          // the bottom row and two rows above it; the narrowest azimuth on each side wins.
-          int c_lo = 0;
-          int c_hi = left->width_px - 1;
-          const int mid_row = left->height_px / 2;
-          while (c_lo < c_hi && setup.fixed_mask.row(mid_row)[c_lo] != 0) ++c_lo;
-          while (c_hi > c_lo && setup.fixed_mask.row(mid_row)[c_hi] != 0) --c_hi;
-          const auto centre = ground_point(*left, 0.5 * (c_lo + c_hi), left->height_px - 1.0);
-          const math::Vec2 apex(left->c().x(), left->c().y());
-          if (centre) {
-            pair.apex_R = apex;
-            pair.heading_R = std::atan2(centre->y() - apex.y(), centre->x() - apex.x());
-            pair.half_angle = math::kPi;
-            pair.r_min = (*centre - apex).norm();
-            for (const double frac : {1.0, 0.85, 0.7}) {
-              const double row = frac * (left->height_px - 1.0);
-              for (const int col : {c_lo + 4, c_hi - 4}) {
-                const auto g = ground_point(*left, col, row);
-                if (!g) continue;
-                const double az = math::wrap_pi(std::atan2(g->y() - apex.y(), g->x() - apex.x()) - pair.heading_R);
-                pair.half_angle = std::min(pair.half_angle, std::fabs(az));
-              }
-            }
-            pair.r_min = std::max(pair.r_min, sp.min_range_m);
-            pair.r_max = std::min(sp.max_range_m, gestalt_params_->map_radius_m);
-            pair.sector = pair.half_angle < math::kHalfPi && pair.r_max > pair.r_min;
-          }
-          auto stereo = StereoPipeline::create(sp, std::move(setup));
-          if (stereo) pair.stereo = std::move(*stereo);
-        }
-      }
-      per.pairs.push_back(std::move(pair));
+      per.pairs.push_back(make_camera_pair(view, params_set_, gestalt_params_->map_radius_m));
       it = per.pairs.end() - 1;
     }
-    if (!it->stereo) {
+    if (!it->stereo || !it->stereo->run(view.left, view.right, per.result)) {
       ++stats_.stereo_failures;
       continue;
     }
-    const auto ran = it->stereo->run(view.left, view.right, per.result);
-    if (!ran) {
-      ++stats_.stereo_failures;
-      continue;
-    }
-    per.points_R.clear();
     // Only points within nav.assess_max_range_m of the left camera reach GESTALT: farther, the
     // correlation of the simulated HAZCAM pair is not reliable (autonomy/README.md, measured).
-    const double gate = params_set_.get("nav.assess_max_range_m");
-    const math::Vec3 cam = it->stereo->linear_pair() ? it->stereo->linear_pair()->left.c : math::Vec3::Zero();
-    for (std::size_t i = 0; i < per.result.xyz_R.size(); ++i) {
-      if (!per.result.valid(i)) continue;
-      const auto& q = per.result.xyz_R[i];
-      const math::Vec3 p(static_cast<double>(q[0]), static_cast<double>(q[1]), static_cast<double>(q[2]));
-      if ((p - cam).norm() > gate) continue;
-      per.points_R.push_back(p);
-    }
+    const auto& linear = it->stereo->linear_pair();
+    gated_points(per.result, linear ? linear->left.c : math::Vec3::Zero(),
+                 params_set_.get("nav.assess_max_range_m"), per.points_R);
     ++stats_.pairs_processed;
     stats_.points += static_cast<std::uint64_t>(per.result.valid_count);  // all valid stereo points
     stats_.stereo_wall_s += seconds_since(t0);
@@ -408,24 +446,13 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
     if (b >= 0 && static_cast<std::size_t>(b) < votes->votes.size()) votes->votes[static_cast<std::size_t>(b)] = 0.0;
   }
   const auto choice = select_path(PathQuery{request.pose, goal, terrain_params_}, votes->votes);
-  drawing_.pose = request.pose;
-  drawing_.candidates.clear();
-  drawing_.votes.clear();
-  drawing_.chosen = -1;
-  const int n = candidate_count(terrain_params_);
-  for (int i = 0; i < n; ++i) {
-    drawing_.candidates.push_back(candidate(terrain_params_, i).primitive);
-    const auto ui = static_cast<std::size_t>(i);
-    const double wp = choice && ui < choice->waypoint_votes.size() ? choice->waypoint_votes[ui] : 0.0;
-    drawing_.votes.push_back(votes->votes[ui] * wp);
-  }
+  drawing_ = drawing_of(request.pose, terrain_params_, votes->votes, choice ? &*choice : nullptr);
   if (!choice || choice->no_path) {
     ++stats_.no_path_steps;
     out.verdict = PlanVerdict::no_path;
     stats_.path_selection_wall_s += seconds_since(t0);
     return out;
   }
-  drawing_.chosen = choice->candidate;
   out.verdict = PlanVerdict::propose;
   out.primitive = choice->primitive;
   out.candidate = choice->candidate;
