@@ -175,13 +175,13 @@ void gated_points(const StereoResult& result, const math::Vec3& camera_R, double
 // path), between a and b, known with goodness g.
 void fill_touched(kernel::GoodnessMap& map, const kernel::SweptPath& path, const math::Vec2& a,
                   const math::Vec2& b, double reach, std::uint8_t g) {
-  const auto index = [&](double v, double origin) {
+  const auto cell_index = [&](double v, double origin) {
     return static_cast<long>(std::floor((v - origin) / map.cell_m));
   };
-  const long c0 = std::max(0L, index(std::min(a.x(), b.x()) - reach, map.origin_x_m));
-  const long c1 = std::min<long>(index(std::max(a.x(), b.x()) + reach, map.origin_x_m), map.cols - 1);
-  const long r0 = std::max(0L, index(std::min(a.y(), b.y()) - reach, map.origin_y_m));
-  const long r1 = std::min<long>(index(std::max(a.y(), b.y()) + reach, map.origin_y_m), map.rows - 1);
+  const long c0 = std::max(0L, cell_index(std::min(a.x(), b.x()) - reach, map.origin_x_m));
+  const long c1 = std::min<long>(cell_index(std::max(a.x(), b.x()) + reach, map.origin_x_m), map.cols - 1);
+  const long r0 = std::max(0L, cell_index(std::min(a.y(), b.y()) - reach, map.origin_y_m));
+  const long r1 = std::min<long>(cell_index(std::max(a.y(), b.y()) + reach, map.origin_y_m), map.rows - 1);
   for (long r = r0; r <= r1; ++r) {
     for (long c = c0; c <= c1; ++c) {
       const auto ur = static_cast<std::size_t>(r);
