@@ -122,13 +122,14 @@ void RunRecorder::on_done(double ts, const platform::CommandDone& cd) {
   if (cd.index >= record_.commands.size()) return;
   CommandRecord& c = record_.commands[cd.index];
   c.end_s = ts;
+  ++c.completions;
   // One scenario command may be several uplinks (KEEPOUT add lists): the first outcome other than
   // success stays.
   if (!completed_[cd.index] || c.outcome == CommandOutcome::success) {
     c.outcome = to_command_outcome(cd.outcome);
-    if (cd.fault) c.fault = *cd.fault;
-    if (cd.veto) c.veto = *cd.veto;
-    if (cd.param_error) c.param_error = *cd.param_error;  // SET_PARAM refused
+    if (cd.fault) c.fault.emplace(*cd.fault);
+    if (cd.veto) c.veto.emplace(*cd.veto);
+    if (cd.param_error) c.param_error.emplace(*cd.param_error);  // SET_PARAM refused
   }
   completed_[cd.index] = true;
 }
