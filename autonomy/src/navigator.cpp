@@ -79,27 +79,31 @@ std::optional<math::Vec2> ground_point(const platform::CameraModel& m, double x,
 
 }  // namespace
 
-// (Not in the anonymous namespace: the navigator's Perception holds these.)
-namespace navigator_internal {
-// One camera pair's stereo pipeline and its ground field of view (rover frame).
-struct CameraPair {
-  platform::CameraId camera = platform::CameraId::navcam;
-  int width = 0;
-  double pan_rad = 0.0;
-  double tilt_rad = 0.0;
-  std::optional<StereoPipeline> stereo;
-  math::Vec2 apex_R = math::Vec2::Zero();  // the left camera over the ground
-  double heading_R = 0.0;                   // the sector's centre azimuth, rover frame
-  double half_angle = 0.0;
-  double r_min = 0.0;
-  double r_max = 0.0;
-  bool sector = false;
+// The rover's perception state: one stereo pipeline per camera pair (built on first use for the
+// image size NAV hands over) and the buffers reused between runs.
+struct WaypointNavigator::Perception {
+  // One camera pair's stereo pipeline and its ground field of view (rover frame).
+  struct Pair {
+    platform::CameraId camera = platform::CameraId::navcam;
+    int width = 0;
+    double pan_rad = 0.0;
+    double tilt_rad = 0.0;
+    std::optional<StereoPipeline> stereo;
+    math::Vec2 apex_R = math::Vec2::Zero();  // the left camera over the ground
+    double heading_R = 0.0;                   // the sector's centre azimuth, rover frame
+    double half_angle = 0.0;
+    double r_min = 0.0;
+    double r_max = 0.0;
+    bool sector = false;
+  };
+  std::vector<Pair> pairs;
+  StereoResult result;
+  std::vector<math::Vec3> points_R;
 };
-}  // namespace navigator_internal
 
 namespace {
 
-using navigator_internal::CameraPair;
+using CameraPair = WaypointNavigator::Perception::Pair;
 
 // The ground field of view of a left camera: the unmasked columns' rays where they meet level
 // ground, at the bottom row and two rows above it; the narrowest azimuth on each side wins.
@@ -228,13 +232,6 @@ StepDrawing drawing_of(const kernel::Pose2& pose, const NavParams& nav, const st
 
 }  // namespace
 
-// The rover's perception state: one stereo pipeline per camera pair (built on first use for the
-// image size NAV hands over) and the buffers reused between runs.
-struct WaypointNavigator::Perception {
-  std::vector<CameraPair> pairs;
-  StereoResult result;
-  std::vector<math::Vec3> points_R;
-};
 
 WaypointNavigator::WaypointNavigator(const platform::ParamSet& params)
     : params_set_(params),
