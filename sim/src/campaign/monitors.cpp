@@ -182,18 +182,28 @@ const TelemetryRow* effect_of(const RunRecord& rec, double on, double off, std::
 
 // Whether the flight software reported some fault in [lo, hi] — by the kernel or as a command's
 // completion fault.
-bool reported_in(const RunRecord& rec, double lo, double hi) {
-  const bool by_kernel = std::any_of(rec.kernel.faults.begin(), rec.kernel.faults.end(),
-                                     [&](const FaultRecord& r) { return r.t_s >= lo && r.t_s <= hi; });
+// The reports in [lo, hi] (the kernel's fault reports and the commands' completions) answer an
+// injected fault whose Table 1 type is `expected` when one of them is that type, or — a Motion
+// type expected — any Motion type: one fault is reported per step by a fixed priority in which
+// every Motion type outranks every Goal type (KRN-FLT-002), so another Motion fault may shadow it,
+// but a Goal type (which does not latch) never may. A Goal type expected may be answered by any
+// report (the spec fixes no order among the Goal types).
+bool answered_in(const RunRecord& rec, double lo, double hi, FaultType expected) {
+  const auto answers = [&](FaultType got) {
+    return got == expected || is_motion_error(got) || !is_motion_error(expected);
+  };
+  const bool by_kernel = std::any_of(rec.kernel.faults.begin(), rec.kernel.faults.end(), [&](const FaultRecord& r) {
+    return r.t_s >= lo && r.t_s <= hi && answers(r.type);
+  });
   const bool by_completion = std::any_of(rec.commands.begin(), rec.commands.end(), [&](const CommandRecord& c) {
-    return c.fault.has_value() && c.end_s >= lo && c.end_s <= hi;
+    return c.fault.has_value() && c.end_s >= lo && c.end_s <= hi && answers(*c.fault);
   });
   return by_kernel || by_completion;
 }
 
 // KRN-FLT-001 / Table 1: an injected fault whose effect reaches a powered rover (effect_of) is
-// reported within report_grace_s of it as its Table 1 type — or as any other fault, which may
-// shadow it (one fault per step, KRN-FLT-002). A fault that never meets a powered rover (vetoed
+// reported within report_grace_s of it as its Table 1 type — or as a fault that may shadow it
+// (answered_in: a Motion type for a Motion fault, one fault per step, KRN-FLT-002). A fault that never meets a powered rover (vetoed
 // before motion, or struck an idle rover) asks nothing.
 std::optional<Violation> fault_typing(const MonitorInput& in) {
   const RunRecord& rec = in.record;
@@ -210,10 +220,10 @@ std::optional<Violation> fault_typing(const MonitorInput& in) {
     const TelemetryRow* effect = effect_of(rec, *on, off, relevant_motors(f), in.limits);
     if (effect == nullptr) continue;
     const double hi = effect->t_s + in.limits.report_grace_s + kEps_s;
-    if (reported_in(rec, *on - kCycle_s - kEps_s, hi)) continue;
+    if (answered_in(rec, *on - kCycle_s - kEps_s, hi, *expected)) continue;
     return Violation{MonitorId::fault_typing, effect->t_s,
                      printf_string("fault %s injected at t=%.3f s met a powered rover at t=%.3f s (motors %s) and no "
-                                   "%s (nor any fault) was reported by t=%.3f s",
+                                   "%s (nor a fault that may shadow it) was reported by t=%.3f s",
                                    std::string(name(f.kind)).c_str(), *on, effect->t_s, powered_names(effect->motors_powered).c_str(),
                                    std::string(kernel::name(*expected)).c_str(), hi)};
   }

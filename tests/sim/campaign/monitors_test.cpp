@@ -224,6 +224,26 @@ TEST(RunMonitors, FaultTypingFailsWhenAnInjectedFaultIsNotReported) {
   EXPECT_TRUE(violated(check(scenario_with(), r, stall), MonitorId::fault_typing));
 }
 
+// A Motion fault must be answered by a Motion type (its own, or another that outranks it in the
+// step, KRN-FLT-002); a Goal type, which does not latch, is a mistyping. A Goal fault may be
+// answered by any report.
+TEST(RunMonitors, FaultTypingFailsWhenAMotionFaultIsReportedAsAGoalType) {
+  RunRecord r = clean_record();
+  stop_from(r, 8.5);
+  const std::vector<FaultSpec> stall = {injected(FaultKind::motor_stall, 8.0, 5.0)};
+  r.kernel.faults.push_back({8.25, FaultType::NO_PROGRESS, FaultClass::goal});
+  EXPECT_TRUE(violated(check(scenario_with(), r, stall), MonitorId::fault_typing));
+  r.kernel.faults.back() = {8.25, FaultType::TILT, FaultClass::motion};  // shadowed by a Motion type
+  EXPECT_FALSE(violated(check(scenario_with(), r, stall), MonitorId::fault_typing));
+  r.kernel.faults.back() = {8.25, FaultType::MOT, FaultClass::motion};
+  EXPECT_FALSE(violated(check(scenario_with(), r, stall), MonitorId::fault_typing));
+  RunRecord goal = clean_record();
+  stop_from(goal, 8.5);
+  goal.kernel.faults.push_back({8.25, FaultType::TOD, FaultClass::goal});
+  const std::vector<FaultSpec> arb = {injected(FaultKind::arb_rescind, 8.0, 5.0)};
+  EXPECT_FALSE(violated(check(scenario_with(), goal, arb), MonitorId::fault_typing));
+}
+
 TEST(RunMonitors, FaultTypingAsksNothingOfAFaultThatMeetsNoPoweredMotor) {
   RunRecord r = clean_record();
   stop_from(r, 5.0);  // idle from 5 s

@@ -34,12 +34,12 @@ struct Concrete {
   [[nodiscard]] static Bool ult(Word a, Word b) noexcept { return a < b; }
   [[nodiscard]] static Bool ule(Word a, Word b) noexcept { return a <= b; }
   [[nodiscard]] static Bool ite(Bool c, Bool a, Bool b) noexcept { return c ? a : b; }
-  [[nodiscard]] static Word sub(Word a, Word b) noexcept { return (a - b); }
+  [[nodiscard]] static Word sub(Word a, Word b) noexcept { return a - b; }
 };
 
 // A finite double: x - x is 0 for finite x and NaN for ±inf and NaN.
 template <class D>
-[[nodiscard]] D::Bool finite(typename D::Real x) {
+[[nodiscard]] typename D::Bool finite(typename D::Real x) {
   // x - x is 0 for finite x and NaN for ±inf and NaN: the branch-free finiteness test that also
   // works for z3::expr. NOLINTNEXTLINE(misc-redundant-expression): deliberate, see above.
   return (x - x) == D::lit(0.0);
@@ -55,15 +55,15 @@ template <class D>
 // the inequality trivially (∞ ≥ c·∞, 0 ≥ c·0).
 
 template <class D>
-[[nodiscard]] D::Bool attitude_trusted(typename D::Real w, typename D::Real x, typename D::Real y,
-                                       typename D::Real z, typename D::Real norm_tol) {
+[[nodiscard]] typename D::Bool attitude_trusted(typename D::Real w, typename D::Real x, typename D::Real y,
+                                  typename D::Real z, typename D::Real norm_tol) {
   const typename D::Real n = w * w + x * x + y * y + z * z;
   return D::abs(n - D::lit(1.0)) <= norm_tol;
 }
 
 template <class D>
-[[nodiscard]] D::Bool tilt_ok(typename D::Real w, typename D::Real x, typename D::Real y,
-                              typename D::Real z, typename D::Real cos_limit) {
+[[nodiscard]] typename D::Bool tilt_ok(typename D::Real w, typename D::Real x, typename D::Real y,
+                         typename D::Real z, typename D::Real cos_limit) {
   const typename D::Real n = w * w + x * x + y * y + z * z;
   const typename D::Real r33n = w * w - x * x - y * y + z * z;
 #if MER_MUTANT(1)  // mutant 1: the naive guard — NaN and ∞ slip through
@@ -78,8 +78,8 @@ template <class D>
 // North component (site +x) of the body z axis, times n: R13·n = 2(xz + wy). Northerly tilt
 // ok ⇔ asin(R13) >= min ⇔ R13 >= sin(min).
 template <class D>
-[[nodiscard]] D::Bool north_ok(typename D::Real w, typename D::Real x, typename D::Real y,
-                               typename D::Real z, typename D::Real sin_min) {
+[[nodiscard]] typename D::Bool north_ok(typename D::Real w, typename D::Real x, typename D::Real y,
+                          typename D::Real z, typename D::Real sin_min) {
   const typename D::Real n = w * w + x * x + y * y + z * z;
   const typename D::Real r13n = D::lit(2.0) * (x * z + w * y);
   return finite<D>(n) && (n > D::lit(0.0)) && (r13n >= sin_min * n);
@@ -88,15 +88,15 @@ template <class D>
 // ---- suspension and motors ------------------------------------------------------------------
 
 template <class D>
-[[nodiscard]] D::Bool suspension_ok(typename D::Real rocker, typename D::Real bogie_left,
-                                    typename D::Real bogie_right, typename D::Real rocker_limit,
-                                    typename D::Real bogie_limit) {
+[[nodiscard]] typename D::Bool suspension_ok(typename D::Real rocker, typename D::Real bogie_left,
+                               typename D::Real bogie_right, typename D::Real rocker_limit,
+                               typename D::Real bogie_limit) {
   return (D::abs(rocker) <= rocker_limit) && (D::abs(bogie_left) <= bogie_limit) &&
          (D::abs(bogie_right) <= bogie_limit);
 }
 
 template <class D>
-[[nodiscard]] D::Bool current_ok(typename D::Real current, typename D::Real limit) {
+[[nodiscard]] typename D::Bool current_ok(typename D::Real current, typename D::Real limit) {
   return D::abs(current) <= limit;
 }
 
@@ -106,8 +106,7 @@ template <class D>
 // A clock that steps backwards yields a huge elapsed value and so times out: the safe side.
 
 template <class D>
-[[nodiscard]] D::Bool timed_out(typename D::Word now, typename D::Word start,
-                                typename D::Word timeout) {
+[[nodiscard]] typename D::Bool timed_out(typename D::Word now, typename D::Word start, typename D::Word timeout) {
 #if MER_MUTANT(5)  // mutant 5: off by one — times out one millisecond late
   return D::ult(timeout, D::sub(now, start));
 #else
@@ -118,8 +117,8 @@ template <class D>
 // Time-of-day window [start, limit) that may cross local midnight; all values in [0, sol).
 // start == limit is an empty window (the limit is reached at once).
 template <class D>
-[[nodiscard]] D::Bool tod_in_window(typename D::Word now, typename D::Word start,
-                                    typename D::Word limit) {
+[[nodiscard]] typename D::Bool tod_in_window(typename D::Word now, typename D::Word start,
+                               typename D::Word limit) {
   const typename D::Bool same_sol = D::ule(start, limit);
   const typename D::Bool in_same = D::ule(start, now) && D::ult(now, limit);
   const typename D::Bool in_cross = D::ule(start, now) || D::ult(now, limit);
@@ -135,14 +134,15 @@ template <class D>
 // ---- primitive envelope ---------------------------------------------------------------------
 
 template <class D>
-[[nodiscard]] D::Bool arc_in_envelope(typename D::Real curvature, typename D::Real length,
-                                      typename D::Real max_curvature, typename D::Real max_length) {
+[[nodiscard]] typename D::Bool arc_in_envelope(typename D::Real curvature, typename D::Real length,
+                                 typename D::Real max_curvature, typename D::Real max_length) {
   return (D::abs(curvature) <= max_curvature) && (D::abs(length) <= max_length);
 }
 
 template <class D>
-[[nodiscard]] D::Bool turn_in_envelope(typename D::Real turn, typename D::Real max_turn) {
+[[nodiscard]] typename D::Bool turn_in_envelope(typename D::Real turn, typename D::Real max_turn) {
   return D::abs(turn) <= max_turn;
 }
+
 
 }  // namespace mer::kernel
