@@ -27,6 +27,13 @@ add_test(NAME rover_campaign_slurm_test
           "${PROJECT_SOURCE_DIR}/scenarios/campaign-faults.yaml" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(rover_campaign_slurm_test PROPERTIES LABELS campaign SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# The GNU parallel recipe (scripts/slurm/campaign-parallel.sh, 3 shards, merge == one process,
+# a rerun redoes nothing). Skipped (exit 77, one line) where GNU parallel is not installed.
+add_test(NAME rover_campaign_parallel_test
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/parallel_campaign_test.sh" "$<TARGET_FILE:rover>"
+          "${PROJECT_SOURCE_DIR}/scenarios/campaign-faults.yaml" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(rover_campaign_parallel_test PROPERTIES LABELS campaign SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # report.html and campaign.html in headless Chromium (label campaign): no errors, every image
 # decoded, every plot laid out and drawn, a screenshot that is not blank. Skipped with one line
 # where chromium is not installed.
