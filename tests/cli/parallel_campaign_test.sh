@@ -20,21 +20,6 @@ ROVER="$rover" PARALLEL_OPTS="-j 2" "$repo/scripts/slurm/campaign-parallel.sh" "
 after=$(cat "$work"/par/shard-*/runs.jsonl | md5sum)
 [ "$before" = "$after" ] || { echo "a rerun of the recipe changed the shards' runs.jsonl"; exit 1; }
 
-python3 - "$work" "$runs" <<'PY'
-import json, pathlib, sys
-work, runs = pathlib.Path(sys.argv[1]), int(sys.argv[2])
-def summary(d):
-    s = json.loads((work / d / "summary.json").read_text())
-    s.pop("timing")
-    return s
-counts = [len((work / "par" / f"shard-{i}" / "runs.jsonl").read_text().splitlines()) for i in range(3)]
-assert counts == [runs // 3] * 3, f"the shards did not split the runs: {counts}"
-single, merged = summary("single"), summary("par/merged")
-assert single["runs"] == runs, single["runs"]
-if single != merged:
-    for key in single:
-        if single[key] != merged.get(key):
-            print(f"summary differs at {key}: single {single[key]} merged {merged.get(key)}")
-    sys.exit(1)
-print(f"parallel: 3 shards, {runs} runs, merged summary equals the single-process one; a rerun redid nothing")
-PY
+python3 "$repo/tests/cli/compare_campaign_summaries.py" "$work/single" "$work/par/merged" "$runs" \
+  "$work"/par/shard-{0,1,2}
+echo "parallel: 3 shards, $runs runs, merged summary equals the single-process one; a rerun redid nothing"

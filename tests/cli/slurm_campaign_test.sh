@@ -32,21 +32,6 @@ export SLURM_CONF="$cluster/slurm.conf"
   "$repo/scripts/slurm/campaign.sbatch" "$work/array" "$runs" "$scenario" >/dev/null)
 "$rover" campaign merge "$work"/array/shard-* --out "$work/merged" >/dev/null
 
-python3 - "$work" "$runs" <<'PY'
-import json, pathlib, sys
-work, runs = pathlib.Path(sys.argv[1]), int(sys.argv[2])
-def summary(d):
-    s = json.loads((work / d / "summary.json").read_text())
-    s.pop("timing")
-    return s
-counts = [len((work / "array" / f"shard-{i}" / "runs.jsonl").read_text().splitlines()) for i in range(4)]
-assert counts == [runs // 4] * 4, f"the shards did not split the runs: {counts}"
-single, merged = summary("single"), summary("merged")
-assert single["runs"] == runs, single["runs"]
-if single != merged:
-    for key in single:
-        if single[key] != merged.get(key):
-            print(f"summary differs at {key}: single {single[key]} merged {merged.get(key)}")
-    sys.exit(1)
-print(f"slurm: 4 array tasks, {runs} runs, merged summary equals the single-process one")
-PY
+python3 "$repo/tests/cli/compare_campaign_summaries.py" "$work/single" "$work/merged" "$runs" \
+  "$work"/array/shard-{0,1,2,3}
+echo "slurm: 4 array tasks, $runs runs, merged summary equals the single-process one"
