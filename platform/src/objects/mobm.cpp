@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "commands.hpp"
+#include "mer/platform/camera_rig.hpp"
 #include "mer/platform/math.hpp"
 #include "param_mirror.hpp"
 
@@ -136,12 +137,11 @@ void Mobm::on_kernel(const kernel::Action& action, Bus& bus) {
 }
 
 CameraId Mobm::step_camera(kernel::DrivingMode mode) const {
-  // Terrain assessment images with the pair Table 3 names (nav.autonav_camera: 0 = the front
-  // HAZCAMs, Spirit; 1 = the NAVCAMs, Opportunity); visual odometry always with the NAVCAMs
-  // (paper §5: the HAZCAMs' wide field makes feature tracking difficult).
-  if (kernel::traits(mode).terrain_assessment) {
-    return params_.get("nav.autonav_camera") != 0.0 ? CameraId::navcam : CameraId::front_hazcam;
-  }
+  // Terrain assessment images with the pair Table 3 names (camera_rig.hpp autonav_camera:
+  // nav.autonav_camera 0 = the HAZCAMs, Spirit; 1 = the NAVCAMs, Opportunity; autonav steps are
+  // driven forward, so the front pair); visual odometry always with the NAVCAMs (paper §5: the
+  // HAZCAMs' wide field makes feature tracking difficult).
+  if (kernel::traits(mode).terrain_assessment) return autonav_camera(params_, /*driving_backward=*/false);
   return CameraId::navcam;
 }
 
