@@ -6,6 +6,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <numbers>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "mer/autonomy/stereo.hpp"
@@ -230,6 +233,25 @@ StepDrawing drawing_of(const kernel::Pose2& pose, const NavParams& nav, const st
   return d;
 }
 
+// What every goal step checks first, blind or on a map: the goal within tolerance, then (on a
+// step's first attempt) the limit-cycle check of paper §5. nullopt: plan the step.
+std::optional<platform::PlanVerdict> arrived_or_stuck(const platform::PlanRequest& request, const Point2& goal,
+                                                      LimitCycleCheck& limit) {
+  if (goal_reached(request.pose, goal, request.tolerance_m)) return platform::PlanVerdict::goal_reached;
+  if (request.attempt == 0) {
+    const double distance = std::hypot(goal.x_m - request.pose.x_m, goal.y_m - request.pose.y_m);
+    if (limit.record(distance) == LimitCycleCheck::Status::no_progress) return platform::PlanVerdict::no_progress;
+  }
+  return std::nullopt;
+}
+
+// The candidates the kernel vetoed for this step get vote 0 (they must not be proposed again).
+void block_vetoed(std::vector<double>& votes, std::span<const int> blocked) {
+  for (const int b : blocked) {
+    if (b >= 0 && static_cast<std::size_t>(b) < votes.size()) votes[static_cast<std::size_t>(b)] = 0.0;
+  }
+}
+
 }  // namespace
 
 
@@ -280,21 +302,12 @@ platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& reques
   snapshot_ = kernel::GoodnessMap{};
   platform::PlanResult out;
   const Point2 goal{request.goal_x_m, request.goal_y_m};
-  if (goal_reached(request.pose, goal, request.tolerance_m)) {
-    out.verdict = PlanVerdict::goal_reached;
+  if (const auto verdict = arrived_or_stuck(request, goal, limit_)) {
+    out.verdict = *verdict;
     return out;
   }
-  if (request.attempt == 0) {
-    const double distance = std::hypot(goal.x_m - request.pose.x_m, goal.y_m - request.pose.y_m);
-    if (limit_.record(distance) == LimitCycleCheck::Status::no_progress) {
-      out.verdict = PlanVerdict::no_progress;
-      return out;
-    }
-  }
   std::vector<double> votes(static_cast<std::size_t>(candidate_count(params_)), 1.0);
-  for (const int b : blocked) {
-    if (b >= 0 && static_cast<std::size_t>(b) < votes.size()) votes[static_cast<std::size_t>(b)] = 0.0;
-  }
+  block_vetoed(votes, blocked);
   const auto choice = select_path(PathQuery{request.pose, goal, params_}, votes);
   if (!choice || choice->no_path) {
     out.verdict = PlanVerdict::no_path;
@@ -320,7 +333,7 @@ kernel::GoodnessMap WaypointNavigator::driven_over(kernel::GoodnessMap map) cons
   if (!vote_params_ || map.rows == 0 || map.cols == 0 || stops_S_.empty()) return map;
   const kernel::Limits& limits = vote_params_->limits;
   const auto g = static_cast<std::uint8_t>(limits.goodness_threshold);
-  const double reach = limits.map_path_radius_m + 0.70710678118654757 * map.cell_m;
+  const double reach = limits.map_path_radius_m + 0.5 * std::numbers::sqrt2 * map.cell_m;  // + half a cell diagonal
   // The rover's own footprint at its latest stop (wheelbase 1.25 m × track 1 m, paper §1): the
   // ground it stands on now.
   fill_footprint(map, stops_S_.back(), last_heading_rad_, g);
@@ -392,16 +405,10 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
   platform::PlanResult out;
   snapshot_ = kernel::GoodnessMap{};
   const Point2 goal{request.goal_x_m, request.goal_y_m};
-  if (!request.directed && goal_reached(request.pose, goal, request.tolerance_m)) {
-    out.verdict = PlanVerdict::goal_reached;
+  // A guarded (directed) step has no goal of its own to reach or to make progress to.
+  if (const auto verdict = request.directed ? std::optional<PlanVerdict>{} : arrived_or_stuck(request, goal, limit_)) {
+    out.verdict = *verdict;
     return out;
-  }
-  if (!request.directed && request.attempt == 0) {
-    const double distance = std::hypot(goal.x_m - request.pose.x_m, goal.y_m - request.pose.y_m);
-    if (limit_.record(distance) == LimitCycleCheck::Status::no_progress) {
-      out.verdict = PlanVerdict::no_progress;
-      return out;
-    }
   }
   if (!gestalt_ || !vote_params_) {
     ++stats_.no_path_steps;
@@ -439,9 +446,7 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
     stats_.path_selection_wall_s += seconds_since(t0);
     return out;
   }
-  for (const int b : blocked) {
-    if (b >= 0 && static_cast<std::size_t>(b) < votes->votes.size()) votes->votes[static_cast<std::size_t>(b)] = 0.0;
-  }
+  block_vetoed(votes->votes, blocked);
   const auto choice = select_path(PathQuery{request.pose, goal, terrain_params_}, votes->votes);
   drawing_ = drawing_of(request.pose, terrain_params_, votes->votes, choice ? &*choice : nullptr);
   if (!choice || choice->no_path) {

@@ -129,17 +129,24 @@ std::array<SignalCleanup, kCleanupSlots> g_cleanups;  // NOLINT(cppcoreguideline
 std::atomic<bool> g_handlers_installed{false};
 constexpr std::array<int, 4> kTerminatingSignals = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
 
+// Undoes what open created, for release() and the signal handler alike (async-signal-safe): the
+// lock file, then `dir` and its parents while they are empty, up to the created_len-long prefix
+// (the topmost directory open made). `dir` is cut in place.
+void undo_created(const char* lock, char* dir, std::size_t created_len) noexcept {
+  ::unlink(lock);
+  std::size_t len = std::strlen(dir);
+  while (len >= created_len && ::rmdir(dir) == 0 && len > created_len) {
+    while (len > 1 && dir[len - 1] != '/') --len;  // cut the last component
+    if (len <= 1) break;
+    dir[--len] = '\0';
+  }
+}
+
 extern "C" void undo_created_and_reraise(int sig) {
   const pid_t me = ::getpid();
   for (SignalCleanup& c : g_cleanups) {
     if (!c.armed.load(std::memory_order_acquire) || c.owner != me) continue;
-    ::unlink(c.lock.data());
-    std::size_t len = std::strlen(c.dir.data());
-    while (len >= c.created_len && ::rmdir(c.dir.data()) == 0 && len > c.created_len) {
-      while (len > 1 && c.dir[len - 1] != '/') --len;  // cut the last component
-      if (len <= 1) break;
-      c.dir[--len] = '\0';
-    }
+    undo_created(c.lock.data(), c.dir.data(), c.created_len);
   }
   struct sigaction dfl {};
   dfl.sa_handler = SIG_DFL;
@@ -345,10 +352,8 @@ void OutputDir::release() noexcept {
   if (!committed_ && !created_.empty()) {
     // Nothing was published in directories this open made: take them away again (rmdir only
     // removes empty ones, so anything put there meanwhile stays).
-    ::unlink((dir_ / kLockName).c_str());
-    for (fs::path p = dir_;; p = p.parent_path()) {
-      if (::rmdir(p.c_str()) != 0 || p == created_ || p == p.parent_path()) break;
-    }
+    std::string dir = dir_.string();
+    undo_created((dir_ / kLockName).c_str(), dir.data(), created_.string().size());
   }
   ::close(lock_fd_);  // releases the flock
   lock_fd_ = -1;
