@@ -108,7 +108,7 @@ mer_sim_library(mer_sim_truth
 # telemetry.csv, map.png (OpenCV), report.html and the stdout summary, from a RunRecord.
 mer_sim_library(mer_sim_outputs
   SOURCES src/outputs/text.cpp src/outputs/report_json.cpp src/outputs/telemetry_csv.cpp
-          src/outputs/map_png.cpp src/outputs/svg_plot.cpp src/outputs/report_html.cpp
+          src/outputs/map_png.cpp src/outputs/svg_plot.cpp src/outputs/step_figure.cpp src/outputs/report_html.cpp
           src/outputs/summary.cpp src/outputs/output_dir.cpp src/outputs/outputs.cpp
   HEADERS include/mer/sim/outputs.hpp include/mer/sim/outputs/text.hpp
           include/mer/sim/outputs/report_json.hpp include/mer/sim/outputs/telemetry_csv.hpp

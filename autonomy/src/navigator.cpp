@@ -217,17 +217,25 @@ void fill_footprint(kernel::GoodnessMap& map, const math::Vec2& p, double headin
 }
 
 
-// The Figure-3 record of one plan: every candidate's full primitive and merged vote.
-StepDrawing drawing_of(const kernel::Pose2& pose, const NavParams& nav, const std::vector<double>& obstacle,
-                       const PathChoice* choice) {
-  StepDrawing d;
+// The Figure-3 record of one plan: every candidate's full primitive, its obstacle vote as the map
+// gave it (`obstacle`, before the kernel's vetoes are blocked), its waypoint vote and the merged
+// vote select_path ranked (`ranked`: the obstacle votes after blocking).
+platform::PlanDrawing drawing_of(const kernel::Pose2& pose, const NavParams& nav, const std::vector<double>& obstacle,
+                                 const std::vector<double>& ranked, std::span<const int> blocked,
+                                 const PathChoice* choice) {
+  platform::PlanDrawing d;
   d.pose = pose;
   const int n = candidate_count(nav);
+  d.candidates.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    d.candidates.push_back(candidate(nav, i).primitive);
-    const double wp = choice != nullptr && ui < choice->waypoint_votes.size() ? choice->waypoint_votes[ui] : 0.0;
-    d.votes.push_back(ui < obstacle.size() ? obstacle[ui] * wp : 0.0);
+    platform::CandidateVote v;
+    v.primitive = candidate(nav, i).primitive;
+    v.obstacle = ui < obstacle.size() ? obstacle[ui] : 0.0;
+    v.waypoint = choice != nullptr && ui < choice->waypoint_votes.size() ? choice->waypoint_votes[ui] : 0.0;
+    v.merged = ui < ranked.size() ? ranked[ui] * v.waypoint : 0.0;
+    v.vetoed = std::find(blocked.begin(), blocked.end(), i) != blocked.end();
+    d.candidates.push_back(v);
   }
   d.chosen = choice != nullptr && !choice->no_path ? choice->candidate : -1;
   return d;
@@ -298,6 +306,7 @@ platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& reques
                                              std::span<const platform::StereoPairView> images,
                                              std::span<const int> blocked) {
   using platform::PlanVerdict;
+  drawing_ = platform::PlanDrawing{};
   if (kernel::traits(request.mode).terrain_assessment) return plan_terrain(request, images, blocked);
   snapshot_ = kernel::GoodnessMap{};
   platform::PlanResult out;
@@ -435,6 +444,10 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
     out.primitive = *request.directed;
     out.candidate = -1;
     out.map = snapshot_;
+    drawing_.pose = request.pose;
+    drawing_.candidates = {platform::CandidateVote{.primitive = *request.directed}};
+    drawing_.chosen = 0;
+    drawing_.directed = true;
     stats_.path_selection_wall_s += seconds_since(t0);
     return out;
   }
@@ -446,9 +459,10 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
     stats_.path_selection_wall_s += seconds_since(t0);
     return out;
   }
+  const std::vector<double> map_votes = votes->votes;
   block_vetoed(votes->votes, blocked);
   const auto choice = select_path(PathQuery{request.pose, goal, terrain_params_}, votes->votes);
-  drawing_ = drawing_of(request.pose, terrain_params_, votes->votes, choice ? &*choice : nullptr);
+  drawing_ = drawing_of(request.pose, terrain_params_, map_votes, votes->votes, blocked, choice ? &*choice : nullptr);
   if (!choice || choice->no_path) {
     ++stats_.no_path_steps;
     out.verdict = PlanVerdict::no_path;

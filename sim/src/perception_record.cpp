@@ -28,6 +28,9 @@ MapLayer map_layer(const kernel::GoodnessMap& map) {
 bool record_perception(const platform::LogEntry& entry, RunRecord& record) {
   if (const auto* g = std::get_if<platform::GoodnessMapLog>(&entry.body)) {
     if (g->map) record.map = map_layer(*g->map);
+    if (g->map && g->drawing) {
+      record.figures.push_back(StepFigure{.t_s = entry.t_s, .step = 0, .map = *record.map, .drawing = *g->drawing});
+    }
     return true;
   }
   if (const auto* v = std::get_if<platform::VisodomLog>(&entry.body)) {

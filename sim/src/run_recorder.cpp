@@ -34,6 +34,17 @@ std::string at_time(double t_s, std::string_view text) {
   return std::string(prefix.data()) + std::string(text);
 }
 
+// The plan a terrain-assessed proposal came from is the latest figure, not yet linked, that chose
+// that candidate (NAV logs the map and drawing just before MOBM proposes); a NO_PATH figure
+// chose none and stays unlinked.
+void link_figure(RunRecord& rec, int candidate, bool terrain_assessed) {
+  if (!terrain_assessed || rec.figures.empty()) return;
+  StepFigure& f = rec.figures.back();
+  if (f.step != 0 || f.drawing.chosen < 0) return;
+  const int drawn = f.drawing.directed ? -1 : f.drawing.chosen;
+  if (drawn == candidate) f.step = rec.steps.back().index;
+}
+
 }  // namespace
 
 Pose6 pose_of(const TrueRoverState& state) {
@@ -154,6 +165,7 @@ void RunRecorder::log(const platform::LogEntry& entry) {
     // Chosen by path selection on a goodness map (autonav); counted when the kernel admits it.
     s.autonav = p->candidate >= 0 && p->terrain_assessed;
     record_.steps.push_back(s);
+    link_figure(record_, p->candidate, p->terrain_assessed);
   } else if (const auto* cs = std::get_if<platform::CommandStarted>(&entry.body)) {
     on_started(ts, *cs);
   } else if (const auto* cd = std::get_if<platform::CommandDone>(&entry.body)) {

@@ -113,13 +113,72 @@ TEST(Navigator, GuardedStepIsProposedAsCommandedWithTheMap) {
   EXPECT_EQ(nav.stats().guarded_checks, 1U);
 }
 
+// The Figure-3 record (platform::PlanDrawing): the chosen candidate is the highest merged vote
+// among those the kernel has not vetoed, merged = obstacle × waypoint, and a candidate the kernel
+// vetoed is marked, has merged vote 0 and is not chosen again: the next best is.
+TEST(Navigator, DrawingMarksTheVetoedAndChoosesTheBestOfTheRest) {
+  WaypointNavigator nav(spirit());
+  auto req = request(kernel::DrivingMode::autonav, 0.0, 0.0, 2.0);  // goal behind-right: point turns
+  const auto first = nav.plan(req, {}, {});
+  ASSERT_EQ(first.verdict, platform::PlanVerdict::propose);
+  const platform::PlanDrawing d0 = nav.last_drawing();
+  ASSERT_EQ(d0.chosen, first.candidate);
+  ASSERT_EQ(static_cast<int>(d0.candidates.size()), candidate_count(NavParams::from(spirit())));
+  req.attempt = 1;
+  req.new_command = false;
+  const std::vector<int> blocked = {first.candidate};
+  const auto second = nav.plan(req, {}, blocked);
+  const platform::PlanDrawing& d = nav.last_drawing();
+  ASSERT_EQ(d.candidates.size(), d0.candidates.size());
+  const auto& vetoed = d.candidates[static_cast<std::size_t>(first.candidate)];
+  EXPECT_TRUE(vetoed.vetoed);
+  EXPECT_EQ(vetoed.merged, 0.0);
+  EXPECT_GT(vetoed.obstacle * vetoed.waypoint, 0.0);  // the map and the goal liked it: only the veto blocks it
+  int best = -1;
+  double best_vote = 0.0;
+  for (std::size_t i = 0; i < d.candidates.size(); ++i) {
+    const platform::CandidateVote& v = d.candidates[i];
+    if (!v.vetoed) {
+      EXPECT_EQ(v.merged, v.obstacle * v.waypoint) << i;
+    }
+    EXPECT_FALSE(v.vetoed && static_cast<int>(i) != first.candidate) << i;
+    if (!v.vetoed && v.merged > best_vote) {
+      best = static_cast<int>(i);
+      best_vote = v.merged;
+    }
+  }
+  ASSERT_EQ(second.verdict, platform::PlanVerdict::propose);
+  EXPECT_NE(second.candidate, first.candidate);
+  EXPECT_EQ(d.chosen, second.candidate);
+  EXPECT_EQ(d.chosen, best);
+  EXPECT_FALSE(d.directed);
+}
+
+// A guarded step draws the ground's own primitive, chosen, with no votes.
+TEST(Navigator, GuardedDrawingIsTheDirectedPrimitive) {
+  WaypointNavigator nav(spirit());
+  auto req = request(kernel::DrivingMode::guarded, 0.0, 0.0, 0.0);
+  req.new_command = false;
+  req.directed = kernel::Primitive::arc(0.25, 1.0);
+  (void)nav.plan(req, {}, {});
+  const platform::PlanDrawing& d = nav.last_drawing();
+  EXPECT_TRUE(d.directed);
+  ASSERT_EQ(d.candidates.size(), 1U);
+  EXPECT_EQ(d.chosen, 0);
+  EXPECT_EQ(d.candidates[0].primitive.curvature_per_m, 0.25);
+  // A blind plan afterwards draws nothing (no stale drawing reaches the log).
+  (void)nav.plan(request(kernel::DrivingMode::blind_goto, 0, 0, 0), {}, {});
+  EXPECT_TRUE(nav.last_drawing().candidates.empty());
+}
+
 // Terrain-assessment arcs are at most Table 3's max distance between image acquisitions.
 TEST(Navigator, AutonavArcsAreBoundedByTheImageStep) {
   platform::ParamSet p = spirit();
   ASSERT_FALSE(p.set("max_image_step_m", 0.5).has_value());
   WaypointNavigator nav(p);
   const auto out = nav.plan(request(kernel::DrivingMode::autonav, 0, 0, 0), {}, {});
-  for (const auto& prim : nav.last_drawing().candidates) {
+  for (const auto& vote : nav.last_drawing().candidates) {
+    const kernel::Primitive& prim = vote.primitive;
     if (prim.kind == kernel::PrimitiveKind::arc && prim.length_m > 0.0) {
       EXPECT_LE(prim.length_m, 0.5);
     }

@@ -3,7 +3,9 @@
 // script put in front of the page's own content records every error event (scripts, resources
 // that fail to load) and console.error call, then measures every <img> (decoded, non-zero size)
 // and every <svg> (laid out with a non-zero box, drawing marks: shapes other than its background) and writes the result into the DOM
-// that --dump-dom prints. A screenshot is taken and decoded: it must not be blank (one colour).
+// that --dump-dom prints; on report.html it also measures each per-step figure (Figure 3: its box,
+// candidate paths, the chosen one, its stereo pair, its embedded goodness map decoded). A
+// screenshot is taken and decoded: it must not be blank (one colour).
 // Skipped with one line where Chromium is not installed.
 #include <gtest/gtest.h>
 
@@ -52,10 +54,36 @@ window.addEventListener('load', function () {
     r.svgs.push({title: title ? title.textContent : '', w: b.width, h: b.height,
                  marks: svgs[k].querySelectorAll('path, polyline, polygon, line, circle, rect:not([width="100%"])').length});
   }
-  var pre = document.createElement('pre');
-  pre.id = 'mer-check';
-  pre.textContent = JSON.stringify(r);
-  document.body.appendChild(pre);
+  // report.html's per-step figures (Figure 3): each one's box, its candidate paths, the chosen
+  // one, and its embedded goodness map decoded as an image of its own.
+  r.figures = [];
+  var decodes = [];
+  var figs = document.querySelectorAll('figure.step');
+  for (var f = 0; f < figs.length; ++f) {
+    var svg = figs[f].querySelector('svg');
+    var box = svg ? svg.getBoundingClientRect() : {width: 0, height: 0};
+    var map = figs[f].querySelector('image.goodness');
+    var entry = {w: box.width, h: box.height,
+                 paths: figs[f].querySelectorAll('polyline').length,
+                 chosen: figs[f].querySelectorAll('polyline[stroke="#e000e0"]').length,
+                 pairs: figs[f].querySelectorAll('img.pair').length, map_w: 0, map_h: 0,
+                 map_box: map ? map.getBoundingClientRect().width : 0};
+    r.figures.push(entry);
+    if (map) {
+      decodes.push((function (e, href) {
+        var im = new Image();
+        im.src = href;
+        return im.decode().then(function () { e.map_w = im.naturalWidth; e.map_h = im.naturalHeight; },
+                                function () { window.__merErrors.push('a figure map does not decode'); });
+      })(entry, map.getAttribute('href')));
+    }
+  }
+  Promise.all(decodes).then(function () {
+    var pre = document.createElement('pre');
+    pre.id = 'mer-check';
+    pre.textContent = JSON.stringify(r);
+    document.body.appendChild(pre);
+  });
 });
 </script>
 )";
@@ -168,6 +196,38 @@ TEST(PagesInABrowser, ReportHtmlLoadsCompleteAndDrawn) {
   const json r = check_in_browser(*exe, fs::canonical(out / "report.html"));
   expect_page_complete(r, 1, 4);  // map.png; tilt, distance per step, path, currents
   expect_screenshot_not_blank(*exe, fs::canonical(out / "report.html"));
+}
+
+// An autonav drive's page carries the paper's Figure 3 for every step: the rock-ahead scene
+// (Opportunity, 9 steps) with --save-images, so each figure has its goodness map, every candidate
+// path (25 arcs, 16 point turns, 2 back-ups), the chosen one and the step's stereo pair, all
+// laid out, decoded and non-empty.
+TEST(PagesInABrowser, ReportHtmlDrawsEveryAutonavStepAsFigure3) {
+  const auto exe = chromium();
+  if (!exe) GTEST_SKIP() << "chromium is not installed (Debian: chromium; scripts/packages.txt lists it)";
+  const fs::path out = work_dir() / "autonav";
+  const auto [code, text] = capture("drive '" + std::string(MER_SCENARIO_DIR) +
+                                        "/autonav-rock-ahead.yaml' --save-images --quiet --out '" + out.string() + "'",
+                                    "2>&1");
+  ASSERT_EQ(code, 0) << text;
+  const json report = json::parse(slurp(out / "report.json"));
+  const auto steps = report["drive"]["autonav_steps"].get<std::size_t>();
+  ASSERT_GE(steps, 3U);
+  // Opened as a person opens it, DIR/report.html (a link into the committed set): the pairs'
+  // images/ links resolve beside it.
+  const json r = check_in_browser(*exe, fs::absolute(out / "report.html"));
+  expect_page_complete(r, 1 + 2 * steps, 4 + steps);  // map.png and the pairs; the plots and the figures
+  ASSERT_EQ(r["figures"].size(), steps) << r["figures"].dump();  // one plan per step, no NO_PATH
+  for (const json& f : r["figures"]) {
+    EXPECT_GT(f["w"].get<double>(), 100.0) << f.dump();
+    EXPECT_GT(f["h"].get<double>(), 100.0) << f.dump();
+    EXPECT_EQ(f["paths"].get<int>(), 25 + 16 + 2) << f.dump();
+    EXPECT_EQ(f["chosen"].get<int>(), 1) << f.dump();
+    EXPECT_EQ(f["pairs"].get<int>(), 2) << f.dump();
+    EXPECT_GT(f["map_box"].get<double>(), 100.0) << f.dump();
+    EXPECT_EQ(f["map_w"].get<int>(), 60) << f.dump();  // Opportunity's 12 m grid at 20 cm
+    EXPECT_EQ(f["map_h"].get<int>(), 60) << f.dump();
+  }
 }
 
 TEST(PagesInABrowser, CampaignHtmlLoadsCompleteAndDrawn) {

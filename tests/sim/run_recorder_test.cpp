@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -174,6 +175,44 @@ TEST(RunRecorder, PoseAndTiltOfATrueState) {
   EXPECT_NEAR(p.pitch_rad, math::deg_to_rad(10.0), 1e-15);
   EXPECT_NEAR(p.heading_rad, 0.0, 1e-15);
   EXPECT_NEAR(tilt_deg(at(0.0, 0.0, 10.0)), 10.0, 1e-12);
+}
+
+// Every plan NAV logs with a drawing becomes a figure (report.html's Figure 3); a figure is linked
+// to the proposal that follows it when that proposal is its chosen candidate; a NO_PATH plan's
+// figure stays unlinked, and so does a figure when a later proposal is not its own.
+TEST(RunRecorder, PlanDrawingsBecomeFiguresLinkedToTheirProposals) {
+  RunRecorder r(scenario(), 4, ProfileName::opportunity, flat());
+  kernel::GoodnessMap map;
+  map.rows = 2;
+  map.cols = 3;
+  map.set(1, 2, 40);
+  const auto drawing = [](int chosen) {
+    platform::PlanDrawing d;
+    d.pose = kernel::Pose2{1.0, 0.5, 0.25};
+    d.candidates.resize(4);
+    d.chosen = chosen;
+    return std::make_shared<const platform::PlanDrawing>(d);
+  };
+  const auto map_log = [&](int chosen) {
+    return platform::GoodnessMapLog{chosen, std::make_shared<const kernel::GoodnessMap>(map), drawing(chosen)};
+  };
+  r.log(entry(0.5, platform::CommandStarted{1, 2, false}));
+  r.log(entry(1.0, map_log(2)));
+  r.log(entry(1.0, platform::ProposalLog{kernel::Primitive::turn(0.5), 1, 2, true}));
+  r.log(entry(2.0, map_log(-1)));  // NO_PATH: nothing proposed
+  r.log(entry(3.0, map_log(1)));
+  r.log(entry(3.0, platform::ProposalLog{kernel::Primitive::arc(0.0, 1.0), 1, 3, true}));  // not its candidate
+  r.log(entry(4.0, platform::GoodnessMapLog{-1, std::make_shared<const kernel::GoodnessMap>(map), nullptr}));
+  const RunRecord& rec = r.record();
+  ASSERT_EQ(rec.steps.size(), 2U);
+  ASSERT_EQ(rec.figures.size(), 3U);  // the map without a drawing is no figure
+  EXPECT_EQ(rec.figures[0].step, rec.steps[0].index);
+  EXPECT_DOUBLE_EQ(rec.figures[0].t_s, 1.0);
+  EXPECT_EQ(rec.figures[0].map.goodness[1 * 3 + 2], 40);
+  EXPECT_DOUBLE_EQ(rec.figures[0].drawing.pose.y_m, 0.5);
+  EXPECT_EQ(rec.figures[1].step, 0);
+  EXPECT_EQ(rec.figures[2].step, 0);
+  ASSERT_TRUE(rec.map.has_value());
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <utility>
 
 #include "param_mirror.hpp"
 
@@ -49,7 +50,11 @@ void Nav::on_plan(const PlanRequest& request, Bus& bus) {
     bus.post(ObjectId::nav, ObjectId::img, ImageRelease{request.images[i].left, request.images[i].right});
   }
   if (result.map.rows > 0 && result.map.cols > 0) {
-    log_.add(bus.now_s(), GoodnessMapLog{result.candidate, std::make_shared<const kernel::GoodnessMap>(result.map)});
+    PlanDrawing drawing = navigator_.drawing();
+    log_.add(bus.now_s(), GoodnessMapLog{result.candidate, std::make_shared<const kernel::GoodnessMap>(result.map),
+                                         drawing.candidates.empty()
+                                             ? nullptr
+                                             : std::make_shared<const PlanDrawing>(std::move(drawing))});
   }
   bus.post(ObjectId::nav, ObjectId::mobm, result);
 }

@@ -1,7 +1,7 @@
 // NAV — the navigation object (paper §3: "GESTALT software is part of the NAV module"): runs the
 // autonomy layer's Navigator (navigator.hpp) on MOBM's plan requests, blocking the candidates the
 // kernel vetoed for the step; hands it the step's stereo pairs as views into IMG's pool and gives
-// the buffers back (ImageRelease) right after; logs the goodness map it planned on; keeps its own
+// the buffers back (ImageRelease) right after; logs the goodness map it planned on with what the plan weighed on it (Navigator::drawing); keeps its own
 // parameter copy and re-configures the Navigator on every ParamChanged.
 #pragma once
 

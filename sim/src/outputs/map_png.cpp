@@ -432,4 +432,29 @@ tl::expected<std::vector<std::uint8_t>, std::string> map_png(const RunRecord& ru
   return bytes;
 }
 
+tl::expected<std::vector<std::uint8_t>, std::string> goodness_png(const MapLayer& m) {
+  const auto cells = static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(std::max(m.cols, 0));
+  if (m.rows <= 0 || m.cols <= 0 || m.goodness.size() != cells || m.known.size() != cells) {
+    return tl::make_unexpected(std::string("goodness map: no cells, or its vectors do not match rows x cols"));
+  }
+  cv::Mat img(m.rows, m.cols, CV_8UC3);
+  for (int r = 0; r < m.rows; ++r) {
+    auto* row = img.ptr<cv::Vec3b>(m.rows - 1 - r);  // map row 0 is the southern edge
+    for (int c = 0; c < m.cols; ++c) {
+      const std::size_t idx = static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) + static_cast<std::size_t>(c);
+      const Bgr colour = m.known[idx] != 0 ? goodness_colour(m.goodness[idx]) : kUnknownGrey;
+      row[c] = cv::Vec3b(colour[0], colour[1], colour[2]);
+    }
+  }
+  std::vector<std::uint8_t> bytes;
+  try {
+    if (!cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
+      return tl::make_unexpected(std::string("goodness map: PNG encoding failed"));
+    }
+  } catch (const cv::Exception& e) {
+    return tl::make_unexpected(std::string("goodness map: PNG encoding failed: ") + e.what());
+  }
+  return bytes;
+}
+
 }  // namespace mer::sim

@@ -8,6 +8,7 @@
 
 #include "mer/platform/math.hpp"
 #include "mer/sim/outputs/text.hpp"
+#include "step_figure.hpp"
 #include "svg_plot.hpp"
 #include "vetoes.hpp"
 
@@ -97,7 +98,9 @@ void page_head(const RunRecord& run, std::string& h) {
        "nums}\n"
        "tr.veto td{color:#999}\nimg.map{max-width:100%;border:1px solid #888}\n"
        "svg{display:block;margin:0.5em 0 1em;max-width:100%;height:auto}\n"
-       ".bad{color:#b00;font-weight:bold}\n</style>\n</head>\n<body>\n";
+       ".bad{color:#b00;font-weight:bold}\n"
+       "figure.step{display:inline-block;vertical-align:top;margin:0.3em 0.6em 0.8em 0}\n"
+       "figure.step svg{margin:0.2em 0}\nimg.pair{width:160px;height:auto;border:1px solid #888}\n</style>\n</head>\n<body>\n";
   h += "<h1>" + html_escape(title) + "</h1>\n";
   if (!run.scenario_file.empty()) {
     h += "<p>Scenario file: <code>" + html_escape(run.scenario_file) + "</code></p>\n";
@@ -227,6 +230,53 @@ void images_section(const RunRecord& run, std::string& h) {
   h += "</table>\n";
 }
 
+// The paper's Figure 3, per terrain-assessment plan (step_figure.hpp): the map, the candidates and
+// their votes, and the step's stereo pair when `--save-images` kept it.
+void figures_section(const RunRecord& run, std::span<const std::vector<std::uint8_t>> figure_maps, std::string& h) {
+  if (run.figures.empty()) return;
+  const std::vector<std::size_t> kept = svg::figures_to_draw(run.figures.size(), svg::kMaxStepFigures);
+  h += "<h2>Terrain assessment and path selection, per step</h2>\n<p>As the paper's Figure 3, from NAV's "
+       "telemetry: the goodness map each plan was made on (green safe, yellow rough, red obstacle, grey "
+       "unknown; 20 cm cells), the rover's footprint, heading and 2.6 m disc at the planned-from pose, every "
+       "candidate arc and point turn coloured by its merged vote (obstacle &times; waypoint), the chosen one "
+       "in magenta, the ones the kernel vetoed black dashed with a cross, the ones the map blocked dotted "
+       "grey; under each map the three votes per candidate (arcs right to left, then point turns, then "
+       "back-ups). ";
+  if (kept.size() < run.figures.size()) {
+    h += std::to_string(kept.size()) + " of the " + std::to_string(run.figures.size()) +
+         " plans are drawn (evenly spaced, with the first and the last).";
+  } else {
+    h += "All " + std::to_string(run.figures.size()) + " plans are drawn.";
+  }
+  h += "</p>\n";
+  for (const std::size_t i : kept) {
+    const StepFigure& f = run.figures[i];
+    std::string caption;
+    const StepRecord* step = nullptr;
+    for (const StepRecord& st : run.steps) {
+      if (st.index == f.step) step = &st;
+    }
+    if (step == nullptr) {
+      caption = f.drawing.directed ? "guarded step, not proposed" : "NO_PATH: no candidate was good enough";
+    } else {
+      caption = "step " + std::to_string(step->index) + (f.drawing.directed ? " (guarded)" : "") + ": " +
+                (step->admitted ? std::string("admitted")
+                                : "vetoed: " + std::string(step->veto ? name(*step->veto) : ""));
+    }
+    h += "<figure class=\"step\" id=\"plan-" + std::to_string(i + 1) + "\">\n<figcaption>Plan " +
+         std::to_string(i + 1) + ", " + html_escape(caption) + "</figcaption>\n";
+    h += svg::step_figure(f, i < figure_maps.size() ? std::span<const std::uint8_t>(figure_maps[i])
+                                                     : std::span<const std::uint8_t>());
+    for (const ImageRecord& im : run.images) {
+      if (f.step == 0 || im.step != f.step) continue;
+      h += "<div class=\"pair\">" + html_escape(im.camera) + " pair: <img class=\"pair\" alt=\"left\" src=\"images/" +
+           html_escape(im.left_png) + "\"> <img class=\"pair\" alt=\"right\" src=\"images/" + html_escape(im.right_png) +
+           "\"></div>\n";
+    }
+    h += "</figure>\n";
+  }
+}
+
 void faults_section(const RunRecord& run, std::string& h) {
   h += "<h2>Faults and vetoes</h2>\n";
   if (run.kernel.faults.empty()) {
@@ -278,13 +328,15 @@ void messages_section(const RunRecord& run, std::string& h) {
 
 }  // namespace
 
-std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_png_bytes) {
+std::string report_html(const RunRecord& run, std::span<const std::uint8_t> map_png_bytes,
+                        std::span<const std::vector<std::uint8_t>> figure_maps) {
   std::string h;
   page_head(run, h);
   summary_section(run, h);
   map_section(map_png_bytes, h);
   plots_section(run, h);
   steps_section(run, h);
+  figures_section(run, figure_maps, h);
   images_section(run, h);
   faults_section(run, h);
   messages_section(run, h);

@@ -121,6 +121,28 @@ TEST_F(NavTest, LogsTheGoodnessMapItPlannedOnWhenThereIsOne) {
   EXPECT_EQ(maps[0].candidate, 5);
   EXPECT_EQ(maps[0].map->at(1, 2), 77);
   EXPECT_EQ(h.last<PlanResult>(ObjectId::mobm)->map.at(1, 2), 77);  // and it goes with the proposal
+  EXPECT_EQ(maps[0].drawing, nullptr);  // the navigator drew nothing
+}
+
+// What the plan weighed travels with its map, as the navigator gave it (the report's Figure 3).
+TEST_F(NavTest, LogsTheDrawingWithTheMap) {
+  navigator.map_.rows = 3;
+  navigator.map_.cols = 4;
+  navigator.answer.verdict = PlanVerdict::propose;
+  navigator.answer.candidate = 1;
+  navigator.drawing_.pose = kernel::Pose2{1.0, 2.0, 0.5};
+  navigator.drawing_.candidates = {CandidateVote{kernel::Primitive::arc(0.5, 1.0), 0.0, 0.9, 0.0, true},
+                                   CandidateVote{kernel::Primitive::arc(0.0, 1.0), 0.8, 0.5, 0.4, false}};
+  navigator.drawing_.chosen = 1;
+  h.post(ObjectId::mobm, request());
+  const auto maps = entries<GoodnessMapLog>(log.drain());
+  ASSERT_EQ(maps.size(), 1U);
+  ASSERT_NE(maps[0].drawing, nullptr);
+  EXPECT_EQ(maps[0].drawing->chosen, 1);
+  ASSERT_EQ(maps[0].drawing->candidates.size(), 2U);
+  EXPECT_TRUE(maps[0].drawing->candidates[0].vetoed);
+  EXPECT_DOUBLE_EQ(maps[0].drawing->candidates[1].merged, 0.4);
+  EXPECT_DOUBLE_EQ(maps[0].drawing->pose.y_m, 2.0);
 }
 
 }  // namespace

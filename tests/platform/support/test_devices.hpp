@@ -72,6 +72,7 @@ class RecordingNavigator final : public Navigator {
   int configure_calls = 0;
   PlanResult answer;             // what plan() returns (candidate: the call count if unset)
   kernel::GoodnessMap map_;      // what map() returns
+  PlanDrawing drawing_;          // what drawing() returns
 
   void configure(const ParamSet& params) override {
     configured = params;
@@ -91,6 +92,7 @@ class RecordingNavigator final : public Navigator {
     return r;
   }
   kernel::GoodnessMap map() const override { return map_; }
+  PlanDrawing drawing() const override { return drawing_; }
 };
 
 }  // namespace mer::platform::test

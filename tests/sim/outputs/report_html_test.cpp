@@ -6,6 +6,7 @@
 #include "fixture.hpp"
 #include "mer/sim/outputs/map_png.hpp"
 #include "mer/sim/outputs/text.hpp"
+#include "outputs/step_figure.hpp"
 #include "outputs/svg_plot.hpp"
 
 namespace mer::sim::test {
@@ -57,6 +58,61 @@ TEST_F(OutputsTest, ReportHtmlIsSelfContainedAndEscaped) {
 // function of the record: byte for byte its golden file.
 TEST_F(OutputsTest, ReportHtmlWithoutTheMapMatchesItsGoldenFile) {
   expect_golden("report_nomap.html", report_html(run, {}));
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+  return n;
+}
+
+// Figure 3 per plan: every candidate drawn, the chosen one magenta, a vetoed one dashed with a
+// cross, a blocked one dotted; the map embedded when given; beyond kMaxStepFigures plans, that
+// many (evenly spaced, the first and the last among them).
+TEST_F(OutputsTest, ReportHtmlDrawsThePlansAsFigure3AndCapsTheirNumber) {
+  StepFigure f;
+  f.t_s = 3.0;
+  f.step = 0;
+  f.map = *run.map;
+  f.drawing.pose = kernel::Pose2{2.0, 0.0, 0.3};
+  f.drawing.candidates = {
+      platform::CandidateVote{kernel::Primitive::arc(-0.5, 1.0), 0.9, 0.2, 0.18, false},
+      platform::CandidateVote{kernel::Primitive::arc(0.0, 1.0), 0.9, 0.9, 0.0, true},   // vetoed
+      platform::CandidateVote{kernel::Primitive::arc(0.5, 1.0), 0.0, 0.5, 0.0, false},  // blocked
+      platform::CandidateVote{kernel::Primitive::turn(1.0), 0.8, 0.6, 0.48, false}};
+  f.drawing.chosen = 3;
+  RunRecord one = run;
+  one.figures = {f};
+  const auto png = goodness_png(f.map);
+  ASSERT_TRUE(png.has_value());
+  const std::vector<std::vector<std::uint8_t>> maps = {*png};
+  const std::string html = report_html(one, {}, maps);
+  EXPECT_EQ(count_of(html, "<figure class=\"step\""), 1U);
+  EXPECT_EQ(count_of(html, "<polyline"), 4U);
+  EXPECT_EQ(count_of(html, "<polyline points=\""), 4U);
+  EXPECT_NE(html.find("stroke=\"#e000e0\" stroke-width=\"4\"><title>#3 point turn 57°"), std::string::npos);
+  EXPECT_NE(html.find("stroke-dasharray=\"5 3\"><title>#1 arc κ 0.000 /m, 1.00 m: obstacle 0.900, waypoint 0.900, "
+                      "merged 0.000, vetoed by the kernel"),
+            std::string::npos);
+  EXPECT_NE(html.find("l8,8m0,-8l-8,8"), std::string::npos);  // the vetoed path's cross
+  EXPECT_NE(html.find("stroke-dasharray=\"1 3\"><title>#2"), std::string::npos);
+  EXPECT_NE(html.find("NO_PATH"), std::string::npos);  // linked to no step
+  EXPECT_NE(html.find("data:image/png;base64," + base64_encode(*png)), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  // The cap.
+  RunRecord many = run;
+  many.figures.assign(150, f);
+  const std::string capped = report_html(many, {});
+  EXPECT_EQ(count_of(capped, "<figure class=\"step\""), svg::kMaxStepFigures);
+  EXPECT_NE(capped.find("id=\"plan-1\""), std::string::npos);
+  EXPECT_NE(capped.find("id=\"plan-150\""), std::string::npos);
+  const auto kept = svg::figures_to_draw(150, 60);
+  ASSERT_EQ(kept.size(), 60U);
+  EXPECT_EQ(kept.front(), 0U);
+  EXPECT_EQ(kept.back(), 149U);
+  EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+  EXPECT_EQ(std::adjacent_find(kept.begin(), kept.end()), kept.end());  // no repeats
+  EXPECT_EQ(svg::figures_to_draw(5, 60).size(), 5U);
 }
 
 TEST(OutputsSvgPlot, TicksAreOneTwoFiveSteps) {

@@ -68,15 +68,6 @@ struct NavStats {
   double path_selection_wall_s = 0.0;  // snapshot, obstacle votes, select_path, the skip test
 };
 
-// The last terrain-assessment plan, for the report's Figure-3 drawing: every candidate's
-// primitive and merged vote, the chosen one.
-struct StepDrawing {
-  kernel::Pose2 pose;
-  std::vector<kernel::Primitive> candidates;
-  std::vector<double> votes;  // merged (obstacle × waypoint share), same order; 0 = blocked
-  int chosen = -1;
-};
-
 class WaypointNavigator final : public platform::Navigator {
  public:
   explicit WaypointNavigator(const platform::ParamSet& params);
@@ -95,7 +86,11 @@ class WaypointNavigator final : public platform::Navigator {
   // The GESTALT map (absent until the first terrain assessment, or when its parameters are
   // inconsistent: then every terrain-assessment plan is NO_PATH).
   [[nodiscard]] const GestaltMap* gestalt() const noexcept { return gestalt_ ? &*gestalt_ : nullptr; }
-  [[nodiscard]] const StepDrawing& last_drawing() const noexcept { return drawing_; }
+  // What the last plan weighed (platform::PlanDrawing: every candidate's obstacle, waypoint and
+  // merged votes, the kernel's vetoes of this step, the chosen one); empty candidates when the
+  // plan voted on nothing (blind modes, goal reached, NO_PROGRESS). NAV logs it with the map.
+  [[nodiscard]] const platform::PlanDrawing& last_drawing() const noexcept { return drawing_; }
+  [[nodiscard]] platform::PlanDrawing drawing() const override { return drawing_; }
 
   struct Perception;  // stereo pipelines per camera (navigator.cpp)
 
@@ -120,7 +115,7 @@ class WaypointNavigator final : public platform::Navigator {
   double last_heading_rad_ = 0.0;    // the heading at the latest stop
   kernel::GoodnessMap snapshot_;
   NavStats stats_;
-  StepDrawing drawing_;
+  platform::PlanDrawing drawing_;
 };
 
 }  // namespace mer::autonomy

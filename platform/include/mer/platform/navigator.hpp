@@ -20,6 +20,7 @@
 #include "mer/platform/image.hpp"
 #include "mer/platform/messages.hpp"
 #include "mer/platform/registry.hpp"
+#include "mer/platform/telemetry.hpp"
 
 namespace mer::platform {
 
@@ -47,6 +48,9 @@ class Navigator {
                                         std::span<const int> blocked) = 0;
   // The goodness map that goes with a proposal (no cells when there is no terrain assessment).
   [[nodiscard]] virtual kernel::GoodnessMap map() const = 0;
+  // What the last plan() weighed, for telemetry (NAV logs it with the map): empty candidates
+  // when it weighed nothing (blind modes, a verdict before any vote).
+  [[nodiscard]] virtual PlanDrawing drawing() const = 0;
 };
 
 }  // namespace mer::platform

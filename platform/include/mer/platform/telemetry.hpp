@@ -68,11 +68,33 @@ struct ImgErrorLog {
   CameraId camera = CameraId::navcam;
 };
 
-// The goodness map NAV planned a step on (terrain assessment; none in blind modes). Shared, not
-// copied: a snapshot is ~4.6 kB.
+// One candidate of a terrain-assessment plan, as the report's Figure 3 draws it (paper §5:
+// "candidate motion paths are projected into this map").
+struct CandidateVote {
+  kernel::Primitive primitive;  // the full-length candidate, as evaluated (before any shortening)
+  double obstacle = 0.0;        // obstacle vote from the map, [0, 1]; 0 = blocked by the map
+  double waypoint = 0.0;        // waypoint vote, [0, 1]
+  double merged = 0.0;          // what select_path ranked: obstacle × waypoint, 0 when vetoed
+  bool vetoed = false;          // the kernel vetoed it earlier in this step: never chosen again
+};
+
+// What one terrain-assessment plan weighed: the pose it planned from, every candidate and the
+// one chosen. A guarded (directed) step has one candidate, the ground's own primitive, with no
+// votes (`directed`: the kernel alone judges it).
+struct PlanDrawing {
+  kernel::Pose2 pose;                     // the rover pose planned from (SAPP's estimate)
+  std::vector<CandidateVote> candidates;  // candidate order (path_selection.hpp)
+  int chosen = -1;                        // index into candidates; -1: no path
+  bool directed = false;
+};
+
+// The goodness map NAV planned a step on (terrain assessment; none in blind modes), and what the
+// plan weighed on it (absent when the navigator drew nothing). Shared, not copied: a snapshot is
+// ~4.6 kB.
 struct GoodnessMapLog {
   int candidate = -1;  // the candidate chosen on it (-1: no path)
   std::shared_ptr<const kernel::GoodnessMap> map;
+  std::shared_ptr<const PlanDrawing> drawing;
 };
 
 // One visual-odometry update (paper §5 "Visual Pose Update"): converged or failed, the motion it

@@ -1,5 +1,7 @@
 // perception_record.hpp — the run record's perception fields, filled from the flight software's
-// telemetry log: RunRecord::map from the last GoodnessMapLog (what NAV planned on) and
+// telemetry log: RunRecord::map from the last GoodnessMapLog (what NAV planned on), one
+// RunRecord::figures entry per GoodnessMapLog that carries a PlanDrawing (its step is linked by
+// the run recorder when the proposal follows), and
 // RunRecord::visodom from the VisodomLog entries (updates, failures, worst slip). Kept apart from
 // the runner's loop so the run recorder can move without touching it.
 //

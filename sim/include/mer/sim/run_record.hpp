@@ -19,6 +19,7 @@
 #include "mer/kernel/state.hpp"
 #include "mer/kernel/types.hpp"
 #include "mer/platform/registry.hpp"
+#include "mer/platform/telemetry.hpp"
 #include "mer/sim/types.hpp"
 
 namespace mer::sim {
@@ -172,6 +173,16 @@ struct MapLayer {
   std::vector<std::uint8_t> known;     // 1 known, 0 unknown
 };
 
+// One terrain-assessment plan as the paper's Figure 3 shows it (report.html): the goodness map
+// it planned on, the pose, every candidate with its votes, the chosen one. From NAV's telemetry
+// (GoodnessMapLog with a PlanDrawing): what the flight software weighed, not ground truth.
+struct StepFigure {
+  double t_s = 0.0;
+  int step = 0;  // the StepRecord::index of the proposal it led to; 0: none (NO_PATH)
+  MapLayer map;
+  platform::PlanDrawing drawing;
+};
+
 // A stereo pair kept by `rover drive --save-images`: its files under DIR/images/.
 struct ImageRecord {
   double t_s = 0.0;      // exposure
@@ -198,6 +209,7 @@ struct RunRecord {
   std::vector<TelemetryRow> telemetry;
   std::vector<kernel::Keepout> keepouts;  // every ground zone in force at some time of the sol
   std::optional<MapLayer> map;
+  std::vector<StepFigure> figures;        // every terrain-assessment plan, in time order (not in report.json)
   std::vector<std::string> messages;      // notable events in time order ("t=12.3 s: TILT ...")
   std::vector<ImageRecord> images;        // --save-images only (not in report.json)
 };

@@ -58,4 +58,10 @@ struct MapGeometry {
 [[nodiscard]] tl::expected<std::vector<std::uint8_t>, std::string> map_png(const RunRecord& run,
                                                                            const Terrain& terrain);
 
+// One goodness map alone, one pixel per cell, north (+y) up, encoded as an 8-bit BGR PNG: the same
+// colours as map.png's layer (green safe -> yellow -> red obstacle, grey unknown), opaque. What
+// report.html's per-step figures (Figure 3) draw under the candidate paths. Error if the map's
+// vectors do not match rows * cols, it has no cells, or encoding fails.
+[[nodiscard]] tl::expected<std::vector<std::uint8_t>, std::string> goodness_png(const MapLayer& map);
+
 }  // namespace mer::sim
