@@ -38,3 +38,14 @@ target_include_directories(gestalt_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/../autonomy/src)
 target_link_libraries(gestalt_bench PRIVATE mer_autonomy mer_sim_terrain benchmark::benchmark)
 mer_strict_flags(gestalt_bench)
+
+# autonav_step_bench: one recorded autonav step (Spirit's front HAZCAM pair rendered once on the
+# rendered-stereo field) replayed through WaypointNavigator::plan and its stages; GESTALT and the
+# votes beside the frozen pre-speed-up reference (tests/autonomy/reference), as ratios.
+if(TARGET mer_autonomy_reference_v1)
+  add_executable(autonav_step_bench autonav_step_bench.cpp)
+  target_include_directories(autonav_step_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tests/sim/support)
+  target_link_libraries(autonav_step_bench PRIVATE mer_autonomy mer_autonomy_reference_v1 mer_sim_render
+                        mer_platform benchmark::benchmark)
+  mer_strict_flags(autonav_step_bench)
+endif()

@@ -77,18 +77,17 @@ void reduce_rows(const std::vector<T>& in, std::size_t side, std::size_t reach, 
   }
 }
 
-// out[r·side + c] = op over the disc cells around (r, c) of in[·]; cells outside the grid read
-// `outside` (pass op's identity to ignore them). `scratch` is resized as needed (reuse it across
-// calls to avoid allocating).
+// disc_filter from row levels already reduced (reduce_rows of the same input, op and outside, to
+// a reach of at least disc.reach): several discs over one input share one reduction.
 template <class T, class Op>
-void disc_filter(const std::vector<T>& in, std::vector<T>& out, int side, const Disc& disc,
-                 T outside, Op op, std::vector<T>& scratch) {
+void disc_filter_levels(const std::vector<T>& levels, std::vector<T>& out, int side, const Disc& disc,
+                        T outside, Op op) {
   const auto s = static_cast<std::size_t>(side);
   const std::size_t n = s * s;
   out.assign(n, outside);
   if (disc.reach < 0) return;  // the empty disc: every cell reads `outside`
   const auto reach = static_cast<std::size_t>(disc.reach);
-  reduce_rows(in, s, reach, outside, op, scratch);
+  const std::vector<T>& scratch = levels;
   // Row offset 0 always lies inside the grid: it initialises the output row.
   for (int r = 0; r < side; ++r) {
     const std::size_t orow = static_cast<std::size_t>(r) * s;
@@ -106,6 +105,20 @@ void disc_filter(const std::vector<T>& in, std::vector<T>& out, int side, const 
       for (std::size_t c = 0; c < s; ++c) out[orow + c] = op(out[orow + c], scratch[src + c]);
     }
   }
+}
+
+// out[r·side + c] = op over the disc cells around (r, c) of in[·]; cells outside the grid read
+// `outside` (pass op's identity to ignore them). `scratch` is resized as needed (reuse it across
+// calls to avoid allocating).
+template <class T, class Op>
+void disc_filter(const std::vector<T>& in, std::vector<T>& out, int side, const Disc& disc,
+                 T outside, Op op, std::vector<T>& scratch) {
+  if (disc.reach < 0) {
+    out.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), outside);
+    return;
+  }
+  reduce_rows(in, static_cast<std::size_t>(side), static_cast<std::size_t>(disc.reach), outside, op, scratch);
+  disc_filter_levels(scratch, out, side, disc, outside, op);
 }
 
 // Row prefix sums of a side × side grid: prefix[r·(side + 1) + c] = Σ in[r·side + 0 … c − 1].

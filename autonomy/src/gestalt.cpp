@@ -54,7 +54,9 @@ Reason key_reason(std::int16_t key) noexcept {
 // coordinate). Precondition: |m| ≤ 1e9 (checked by the callers).
 std::int64_t quantise_mm(double m) noexcept {
   const double mm = m * kMmPerM;
-  return static_cast<std::int64_t>(mm >= 0.0 ? mm + 0.5 : mm - 0.5);
+  // mm ± 0.5 without a branch on the sign (a point's z sign is a coin toss): x + (−0.5) is x −
+  // 0.5 exactly, and −0.0 gives −0.5, which truncates to 0 as 0.5 does.
+  return static_cast<std::int64_t>(mm + std::copysign(0.5, mm));
 }
 
 // Linear goodness: 255 at or below lo, 0 at or above hi, rounded down in between (so rounding
@@ -169,35 +171,54 @@ Plane fit_plane(const Moments& m) noexcept {
   return p;
 }
 
-// Even-odd point-in-polygon test.
-bool inside_polygon(std::span<const math::Vec2> poly, double x, double y) noexcept {
-  bool in = false;
+// The even-odd point-in-polygon test along one horizontal line: the x of every edge crossing
+// the line y (the edges with one end strictly above it), so that (x, y) is inside the polygon
+// when an odd number of them are greater than x.
+void polygon_crossings(std::span<const math::Vec2> poly, double y, std::vector<double>& out) {
   const std::size_t n = poly.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const double xi = poly[i].x();
     const double yi = poly[i].y();
     const double xj = poly[j].x();
     const double yj = poly[j].y();
-    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+    if ((yi > y) != (yj > y)) out.push_back((xj - xi) * (y - yi) / (yj - yi) + xi);
   }
-  return in;
 }
 
+// out(r, c) = in(r + drow, c + dcol), `fill` where that lies outside: in place, row by row in
+// the order that reads every source row before it is overwritten (no allocation).
 template <class T>
 void shift_grid(std::vector<T>& grid, int side, std::int64_t drow, std::int64_t dcol, T fill) {
   if (grid.empty()) return;
-  std::vector<T> out(grid.size(), fill);
-  for (int r = 0; r < side; ++r) {
-    const std::int64_t sr = r + drow;
-    if (sr < 0 || sr >= side) continue;
-    for (int c = 0; c < side; ++c) {
-      const std::int64_t sc = c + dcol;
-      if (sc < 0 || sc >= side) continue;
-      out[static_cast<std::size_t>(r) * static_cast<std::size_t>(side) + static_cast<std::size_t>(c)] =
-          grid[static_cast<std::size_t>(sr * side + sc)];
+  const auto s = static_cast<std::ptrdiff_t>(side);
+  const auto dc = static_cast<std::ptrdiff_t>(std::clamp<std::int64_t>(dcol, -side, side));
+  const auto dr = static_cast<std::ptrdiff_t>(std::clamp<std::int64_t>(drow, -side, side));
+  const auto shift_row = [&](std::ptrdiff_t r) {
+    const auto dst = grid.begin() + r * s;
+    const std::ptrdiff_t sr = r + dr;
+    if (sr < 0 || sr >= s) {
+      std::fill(dst, dst + s, fill);
+      return;
     }
+    const auto src = grid.begin() + sr * s;
+    // Columns c with 0 ≤ c + dc < side take src[c + dc]; the rest the fill.
+    const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(0, -dc);
+    const std::ptrdiff_t hi = std::min<std::ptrdiff_t>(s, s - dc);
+    if (lo < hi) {
+      if (dc >= 0) {
+        std::copy(src + lo + dc, src + hi + dc, dst + lo);  // reads ahead of the writes (same row when dr = 0)
+      } else {
+        std::copy_backward(src + lo + dc, src + hi + dc, dst + hi);
+      }
+    }
+    std::fill(dst, dst + std::min(lo, s), fill);
+    std::fill(dst + std::max<std::ptrdiff_t>(hi, 0), dst + s, fill);
+  };
+  if (dr >= 0) {
+    for (std::ptrdiff_t r = 0; r < s; ++r) shift_row(r);
+  } else {
+    for (std::ptrdiff_t r = s - 1; r >= 0; --r) shift_row(r);
   }
-  grid.swap(out);
 }
 
 }  // namespace
@@ -343,6 +364,10 @@ struct GestaltMap::Impl {
   std::vector<std::int16_t> shrunk, published;
   std::vector<std::uint8_t> scratch8;
   std::vector<std::int16_t> scratch16;
+  std::vector<double> crossings;            // the field-of-view polygon's crossings of one row
+  std::vector<std::uint8_t> cell_of_mm;     // window-relative mm -> cell column (or row): side <= 64
+  std::int64_t cell_of_mm_for = 0;          // the cell size it was built for
+  std::vector<std::int16_t> shrink_levels;  // the fresh map's row reductions, shared by every layer's shrink
   std::vector<double> scratch_d;
   std::vector<std::int64_t> scratch64;
   std::vector<std::int32_t> fresh_count;
@@ -547,18 +572,58 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
   w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
   const std::int64_t span_mm = win.side * win.cell_mm;
   const auto max_dz_mm = static_cast<std::int64_t>(kMaxRelativeZ_m * kMmPerM);
+  // v / cell_mm for every window-relative millimetre (an integer divide per coordinate is on
+  // the critical path of the binning; the table is span_mm bytes, L1-resident).
+  if (w.cell_of_mm.size() != static_cast<std::size_t>(span_mm) || w.cell_of_mm_for != win.cell_mm) {
+    w.cell_of_mm_for = win.cell_mm;
+    w.cell_of_mm.resize(static_cast<std::size_t>(span_mm));
+    for (std::int64_t v = 0; v < span_mm; ++v) w.cell_of_mm[static_cast<std::size_t>(v)] = static_cast<std::uint8_t>(v / win.cell_mm);
+  }
+  // Consecutive points mostly fall in the same cell (stereo gives them image row by image row):
+  // they are summed in a local run and added to the cell when the run ends. Integer sums, so the
+  // cell's moments are the same whatever the grouping.
+  Moments* const cells = w.cell.data();
+  std::int32_t* const zmax = w.zmax.data();
+  std::int32_t* const zmin = w.zmin.data();
+  const std::uint8_t* const cell_of = w.cell_of_mm.data();
+  const auto side = static_cast<std::size_t>(win.side);
+  std::size_t binned = 0;
+  Moments run;
+  std::int32_t run_max = std::numeric_limits<std::int32_t>::min();
+  std::int32_t run_min = std::numeric_limits<std::int32_t>::max();
+  std::size_t run_cell = n;  // none
+  const auto flush = [&] {
+    if (run_cell == n) return;
+    cells[run_cell] += run;
+    zmax[run_cell] = std::max(zmax[run_cell], run_max);
+    zmin[run_cell] = std::min(zmin[run_cell], run_min);
+  };
   for (const math::Vec3& p : p_S) {
-    if (!p.allFinite() || far_out(p)) continue;
+    // Not finite or beyond ±1e9 m (far_out): NaN compares false.
+    const bool near = std::fabs(p.x()) <= 1e9 && std::fabs(p.y()) <= 1e9 && std::fabs(p.z()) <= 1e9;
+    if (!near) continue;
     const std::int64_t x = quantise_mm(p.x()) - win.x0_mm;
     const std::int64_t y = quantise_mm(p.y()) - win.y0_mm;
     const std::int64_t z = quantise_mm(p.z()) - win.z_ref_mm;
-    if (x < 0 || y < 0 || x >= span_mm || y >= span_mm || z > max_dz_mm || z < -max_dz_mm) continue;
-    const auto i = static_cast<std::size_t>((y / win.cell_mm) * win.side + x / win.cell_mm);
-    w.cell[i].add_point(x, y, z);
-    w.zmax[i] = std::max(w.zmax[i], static_cast<std::int32_t>(z));
-    w.zmin[i] = std::min(w.zmin[i], static_cast<std::int32_t>(z));
-    ++stats.points_binned;
+    if (static_cast<std::uint64_t>(x) >= static_cast<std::uint64_t>(span_mm) ||
+        static_cast<std::uint64_t>(y) >= static_cast<std::uint64_t>(span_mm) || z > max_dz_mm || z < -max_dz_mm) {
+      continue;  // outside the window (a negative x or y wraps to a huge unsigned), or too high or low
+    }
+    const std::size_t i = static_cast<std::size_t>(cell_of[y]) * side + cell_of[x];
+    if (i != run_cell) {
+      flush();
+      run = Moments{};
+      run_max = std::numeric_limits<std::int32_t>::min();
+      run_min = std::numeric_limits<std::int32_t>::max();
+      run_cell = i;
+    }
+    run.add_point(x, y, z);
+    run_max = std::max(run_max, static_cast<std::int32_t>(z));
+    run_min = std::min(run_min, static_cast<std::int32_t>(z));
+    ++binned;
   }
+  flush();
+  stats.points_binned += binned;
   w.data.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (w.cell[i].n >= min_points) {
@@ -576,8 +641,30 @@ void fit_planes(const Geometry& geo, int disc_min_cells, Impl& w) {
   detail::row_prefix_sums(w.cell, side, w.prefix);
   detail::row_prefix_sums(w.data, side, w.data_prefix);
   w.plane.assign(w.cell.size(), Plane{});
+  // Only rover discs that can hold a cell of data: the data's bounding box grown by the disc's
+  // reach (every other disc counts 0 cells of data, below disc_min_cells ≥ 3).
+  int r_lo = side;
+  int r_hi = -1;
+  int c_lo = side;
+  int c_hi = -1;
   for (int r = 0; r < side; ++r) {
+    const auto row = static_cast<std::size_t>(r) * static_cast<std::size_t>(side + 1);
+    if (w.data_prefix[row + static_cast<std::size_t>(side)] == 0) continue;  // the row's total
+    r_lo = std::min(r_lo, r);
+    r_hi = r;
     for (int c = 0; c < side; ++c) {
+      if (w.data[static_cast<std::size_t>(r) * static_cast<std::size_t>(side) + static_cast<std::size_t>(c)] == 0) continue;
+      c_lo = std::min(c_lo, c);
+      c_hi = std::max(c_hi, c);
+    }
+  }
+  const int reach = geo.rover.reach;
+  r_lo = std::max(r_lo - reach, 0);
+  r_hi = std::min(r_hi + reach, side - 1);
+  c_lo = std::max(c_lo - reach, 0);
+  c_hi = std::min(c_hi + reach, side - 1);
+  for (int r = r_lo; r <= r_hi; ++r) {
+    for (int c = c_lo; c <= c_hi; ++c) {
       // Cells of data first (one int per row): most cells of a sparse view stop here.
       if (detail::disc_sum(w.data_prefix, side, geo.rover, r, c) < disc_min_cells) continue;
       w.plane[static_cast<std::size_t>(r) * static_cast<std::size_t>(side) + static_cast<std::size_t>(c)] =
@@ -730,12 +817,17 @@ void GestaltMap::field_of_view(std::span<const math::Vec2> fov_S, UpdateStats& s
   Impl& w = *impl_;
   const Geometry& geo = w.geo;
   for (int r = 0; r < side_; ++r) {
+    // The polygon's crossings of this row's centre line, once per row: a cell centre is inside
+    // when an odd number of them lie to its right (inside_polygon's even-odd rule, the same
+    // arithmetic edge by edge, so the same answer bit for bit).
+    w.crossings.clear();
+    if (!fov_S.empty()) polygon_crossings(fov_S, cell_centre(r, 0).y(), w.crossings);
     for (int c = 0; c < side_; ++c) {
       const std::size_t i = index(r, c);
       bool in = w.data[i] != 0;
-      if (!in && !fov_S.empty()) {
-        const math::Vec2 q = cell_centre(r, c);
-        in = inside_polygon(fov_S, q.x(), q.y());
+      if (!in && !w.crossings.empty()) {
+        const double x = cell_centre(r, c).x();
+        for (const double xc : w.crossings) in = in != (x < xc);
       }
       seen_[i] = in ? 1 : 0;
     }
@@ -805,12 +897,20 @@ void GestaltMap::merge_layers() {
   const auto max_key = [](std::int16_t a, std::int16_t b) { return std::max(a, b); };
 
   w.published.assign(n, kUnknownKey);
-  for (int L = kLayerCount - params_.layers; L < kLayerCount; ++L) {
+  // Every layer shrinks the same fresh map: one row reduction serves all their discs (the widest
+  // is the first layer's).
+  const int first = kLayerCount - params_.layers;
+  const Disc& widest = geo.shrink[static_cast<std::size_t>(first)];
+  if (widest.reach > 0) {
+    detail::reduce_rows(w.fresh_key, static_cast<std::size_t>(n_side), static_cast<std::size_t>(widest.reach),
+                        kUnknownKey, max_key, w.shrink_levels);
+  }
+  for (int L = first; L < kLayerCount; ++L) {
     const auto l = static_cast<std::size_t>(L);
     const Disc& disc = geo.shrink[l];
     const std::vector<std::int16_t>* shrunk = &w.fresh_key;
     if (disc.reach > 0) {
-      disc_filter(w.fresh_key, w.shrunk, n_side, disc, kUnknownKey, max_key, w.scratch16);
+      detail::disc_filter_levels(w.shrink_levels, w.shrunk, n_side, disc, kUnknownKey, max_key);
       shrunk = &w.shrunk;
     }
     std::vector<std::int16_t>& layer = layer_key_[l];
@@ -838,9 +938,14 @@ void GestaltMap::merge_layers() {
 
 std::vector<math::Vec3> to_site_frame(const math::Pose3& X_SR, std::span<const math::Vec3> p_R) {
   std::vector<math::Vec3> out;
-  out.reserve(p_R.size());
-  for (const math::Vec3& p : p_R) out.emplace_back(X_SR * p);
+  to_site_frame(X_SR, p_R, out);
   return out;
+}
+
+void to_site_frame(const math::Pose3& X_SR, std::span<const math::Vec3> p_R, std::vector<math::Vec3>& p_S) {
+  p_S.clear();
+  p_S.reserve(p_R.size());
+  for (const math::Vec3& p : p_R) p_S.emplace_back(X_SR * p);
 }
 
 std::vector<math::Vec2> sector_polygon(const math::Vec2& apex_S, double heading_rad,

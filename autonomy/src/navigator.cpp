@@ -102,6 +102,10 @@ struct WaypointNavigator::Perception {
   std::vector<Pair> pairs;
   StereoResult result;
   std::vector<math::Vec3> points_R;
+  // The last GESTALT update's input (reused: no per-step allocation once warm).
+  math::Pose3 X_SR = math::Pose3::Identity();
+  std::vector<math::Vec3> points_S;
+  std::vector<math::Vec2> fov_S;
 };
 
 namespace {
@@ -302,6 +306,11 @@ void WaypointNavigator::configure(const platform::ParamSet& params) {
 
 void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) { limit_.reset(); }
 
+TerrainUpdate WaypointNavigator::last_update() const noexcept {
+  const Perception& per = *perception_;
+  return TerrainUpdate{per.X_SR, per.points_S, per.fov_S};
+}
+
 platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& request,
                                              std::span<const platform::StereoPairView> images,
                                              std::span<const int> blocked) {
@@ -389,15 +398,16 @@ bool WaypointNavigator::assess(std::span<const platform::StereoPairView> images)
     stats_.stereo_wall_s += seconds_since(t0);
 
     const Clock::time_point t1 = Clock::now();
-    const math::Pose3 X_SR = acquisition_pose(view.acquired);
-    const std::vector<math::Vec3> p_S = to_site_frame(X_SR, per.points_R);
-    std::vector<math::Vec2> fov_S;
+    per.X_SR = acquisition_pose(view.acquired);
+    const math::Pose3& X_SR = per.X_SR;
+    to_site_frame(X_SR, per.points_R, per.points_S);
+    per.fov_S.clear();
     if (it->sector) {
       const math::Vec3 apex_S = X_SR * math::Vec3(it->apex_R.x(), it->apex_R.y(), 0.0);
-      fov_S = sector_polygon(math::Vec2(apex_S.x(), apex_S.y()), view.acquired.pose.heading_rad + it->heading_R,
-                             it->half_angle, it->r_min, it->r_max);
+      per.fov_S = sector_polygon(math::Vec2(apex_S.x(), apex_S.y()), view.acquired.pose.heading_rad + it->heading_R,
+                                 it->half_angle, it->r_min, it->r_max);
     }
-    const auto updated = gestalt_->update(TerrainUpdate{X_SR, p_S, fov_S});
+    const auto updated = gestalt_->update(TerrainUpdate{X_SR, per.points_S, per.fov_S});
     stats_.gestalt_wall_s += seconds_since(t1);
     if (updated) {
       ++stats_.assessments;

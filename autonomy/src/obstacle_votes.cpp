@@ -3,7 +3,12 @@
 #include "mer/autonomy/obstacle_votes.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
 
 #include "mer/platform/math.hpp"
 
@@ -41,10 +46,123 @@ Box path_box(const kernel::SweptPath& path) {
   return Box{b.min_x - widen, b.min_y - widen, b.max_x + widen, b.max_y + widen};
 }
 
+// Cells that can be touched, row by row. Every shape's distance_lower_bound is at least the
+// distance to a simpler set: an arc's (its full circle: in span it is exactly |r − R|, out of span
+// the nearer end, and both ends lie on the circle), a segment's (its infinite line, less the
+// widening), a point's (the point). So a cell whose centre is farther than reach from that set,
+// by more than kBandSlack_m, is untouched, and the scan skips it without the exact test; every
+// other cell gets the exact test, as before. kBandSlack_m dwarfs the closed forms' rounding
+// (~1e-15 m), so the cells counted are exactly the ones the full scan counts.
+constexpr double kBandSlack_m = 1e-6;
+static_assert(kernel::kMapMaxSide <= 64, "a row's columns are one 64-bit mask");
+
+// The x intervals of row y where the band of half-width rho around the path's simple set lies
+// (at most two: an annulus cut by a line); the number written to `out`.
+int band_spans(const kernel::SweptPath& path, double y, double rho, std::array<std::array<double, 2>, 2>& out) {
+  constexpr double kAll = std::numeric_limits<double>::infinity();
+  const auto disc = [&](double cx, double cy, double radius) {
+    const double dy = y - cy;
+    if (dy * dy > radius * radius) return 0;
+    const double half = std::sqrt(radius * radius - dy * dy) + kBandSlack_m;
+    out[0] = {cx - half, cx + half};
+    return 1;
+  };
+  switch (path.shape) {
+    case kernel::SweptPath::Shape::point: return disc(path.x0_m, path.y0_m, rho);
+    case kernel::SweptPath::Shape::segment: {
+      const double dx = path.x1_m - path.x0_m;
+      const double dy = path.y1_m - path.y0_m;
+      const double length = std::sqrt(dx * dx + dy * dy);
+      const double r = rho + path.widen_m;
+      if (!(length > 1e-9)) return disc(path.x0_m, path.y0_m, r + length);
+      const double nx = -dy / length;  // unit normal: |n·(q − p0)| ≤ r on the strip
+      const double ny = dx / length;
+      const double off = ny * (y - path.y0_m);
+      if (std::fabs(nx) < 1e-12) {
+        if (std::fabs(off) > r) return 0;
+        out[0] = {-kAll, kAll};
+        return 1;
+      }
+      double lo = path.x0_m + (-r - off) / nx;
+      double hi = path.x0_m + (r - off) / nx;
+      if (lo > hi) std::swap(lo, hi);
+      out[0] = {lo - kBandSlack_m, hi + kBandSlack_m};
+      return 1;
+    }
+    case kernel::SweptPath::Shape::arc: {
+      const double dy = y - path.cy_m;
+      const double outer = path.radius_m + rho;
+      if (dy * dy > outer * outer) return 0;
+      const double xo = std::sqrt(outer * outer - dy * dy) + kBandSlack_m;
+      const double inner = path.radius_m - rho;
+      if (inner > 0.0 && dy * dy < inner * inner) {
+        const double xi = std::sqrt(inner * inner - dy * dy) - kBandSlack_m;
+        if (xi > 0.0) {
+          out[0] = {path.cx_m - xo, path.cx_m - xi};
+          out[1] = {path.cx_m + xi, path.cx_m + xo};
+          return 2;
+        }
+      }
+      out[0] = {path.cx_m - xo, path.cx_m + xo};
+      return 1;
+    }
+  }
+  out[0] = {-kAll, kAll};
+  return 1;
+}
+
+// Bit c of the result: column c (c0 ≤ c ≤ c1) holds a cell centre within the band of the path in
+// the row with centre y.
+std::uint64_t band_columns(const kernel::SweptPath& path, double y, double rho, double x0, double cell,
+                           std::size_t c0, std::size_t c1) {
+  std::array<std::array<double, 2>, 2> spans{};
+  const int n = band_spans(path, y, rho, spans);
+  std::uint64_t mask = 0;
+  const auto lo_c = static_cast<double>(c0);
+  const auto hi_c = static_cast<double>(c1);
+  for (int k = 0; k < n; ++k) {
+    // Centre of column c: x0 + (c + ½)·cell; conservatively one column wider either side.
+    const double a = std::floor((spans[static_cast<std::size_t>(k)][0] - x0) / cell - 0.5);
+    const double b = std::ceil((spans[static_cast<std::size_t>(k)][1] - x0) / cell - 0.5);
+    if (!(b >= lo_c) || !(a <= hi_c)) continue;
+    const auto from = static_cast<unsigned>(std::max(a, lo_c));
+    const auto to = static_cast<unsigned>(std::min(b, hi_c));
+    mask |= (~std::uint64_t{0} >> (63U - to)) & (~std::uint64_t{0} << from);  // bits from … to
+  }
+  return mask;
+}
+
+// The step's band lies inside the look-ahead's when both start at the same point and the step's
+// simple set is the look-ahead's (an arc continued on its own circle) or a point on it (a point
+// turn's own cell, the look-ahead starting there): then the look-ahead's columns are enough.
+bool band_within(const kernel::SweptPath& step, const kernel::SweptPath& ahead) {
+  if (step.x0_m != ahead.x0_m || step.y0_m != ahead.y0_m) return false;
+  if (step.shape == kernel::SweptPath::Shape::point) return true;  // the start lies on every shape's set
+  return step.shape == kernel::SweptPath::Shape::arc && ahead.shape == kernel::SweptPath::Shape::arc &&
+         step.cx_m == ahead.cx_m && step.cy_m == ahead.cy_m && step.radius_m == ahead.radius_m;
+}
+
 struct Scan {
   const kernel::GoodnessMap& map;
   const ObstacleVoteParams& p;
   double reach = 0.0;
+
+  // A touched cell into the step's or the look-ahead's minimum goodness or unknown count.
+  void count_cell(std::size_t r, std::size_t c, bool in_step, CandidateEvaluation& e) const {
+    const bool known = map.known(r, c);
+    const std::uint8_t g = map.at(r, c);
+    if (in_step) {
+      if (known) {
+        e.step_min_goodness = std::min(e.step_min_goodness, g);
+      } else {
+        ++e.step_unknown;
+      }
+    } else if (known) {
+      e.ahead_min_goodness = std::min(e.ahead_min_goodness, g);
+    } else {
+      ++e.ahead_unknown;
+    }
+  }
 
   // Evaluates one candidate: `step` is what the rover drives now, `ahead` the whole evaluated
   // path (it contains the step).
@@ -70,25 +188,20 @@ struct Scan {
     const auto c1 = static_cast<std::size_t>(std::clamp(c_hi, 0.0, cols - 1.0));
     const auto r0 = static_cast<std::size_t>(std::clamp(r_lo, 0.0, rows - 1.0));
     const auto r1 = static_cast<std::size_t>(std::clamp(r_hi, 0.0, rows - 1.0));
+    const double rho = reach + kBandSlack_m;
+    const bool step_in_ahead = band_within(near, ahead);
     for (std::size_t r = r0; r <= r1; ++r) {
       const double cy = y0 + (static_cast<double>(r) + 0.5) * cell;
-      for (std::size_t c = c0; c <= c1; ++c) {
+      // Only the columns near either path (band_columns); the rest cannot be touched.
+      std::uint64_t columns = band_columns(ahead, cy, rho, x0, cell, c0, c1);
+      if (!step_in_ahead) columns |= band_columns(near, cy, rho, x0, cell, c0, c1);
+      while (columns != 0) {
+        const auto c = static_cast<std::size_t>(std::countr_zero(columns));
+        columns &= columns - 1;
         const double cx = x0 + (static_cast<double>(c) + 0.5) * cell;
         const bool in_step = kernel::distance_lower_bound(near, cx, cy) <= reach;
         if (!in_step && kernel::distance_lower_bound(ahead, cx, cy) > reach) continue;
-        const bool known = map.known(r, c);
-        const std::uint8_t g = map.at(r, c);
-        if (in_step) {
-          if (known) {
-            e.step_min_goodness = std::min(e.step_min_goodness, g);
-          } else {
-            ++e.step_unknown;
-          }
-        } else if (known) {
-          e.ahead_min_goodness = std::min(e.ahead_min_goodness, g);
-        } else {
-          ++e.ahead_unknown;
-        }
+        count_cell(r, c, in_step, e);
       }
     }
     // The vote: the minimum over the step and the look-ahead.

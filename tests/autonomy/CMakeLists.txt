@@ -50,6 +50,21 @@ gtest_discover_tests(autonomy_stereo_law_test
   PROPERTIES LABELS property
              ENVIRONMENT "RC_PARAMS=seed=2005 max_success=100")
 
+# GESTALT and the obstacle votes as they were before issue 10's speed-up (a frozen copy, its own
+# namespace): the oracle of the bit-identity test below and the "before" of
+# bench/autonav_step_bench. Never edited.
+add_library(mer_autonomy_reference_v1 STATIC reference/gestalt.cpp reference/obstacle_votes.cpp)
+target_include_directories(mer_autonomy_reference_v1 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mer_autonomy_reference_v1 PUBLIC mer_autonomy)
+mer_strict_flags(mer_autonomy_reference_v1)
+
+# The optimised GESTALT and obstacle votes give bit-identical maps, cell by cell and layer by
+# layer, and identical votes, to the reference on fixed scenes and update sequences (unit).
+mer_add_gtest(autonomy_gestalt_identity_test LABELS unit
+  SOURCES gestalt_identity_test.cpp
+  LIBS mer_autonomy mer_autonomy_reference_v1 mer_sim_terrain)
+target_include_directories(autonomy_gestalt_identity_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
 # GESTALT (terrain assessment) and the obstacle votes: unit tests and the paper's scenes on
 # synthetic point clouds (support/point_cloud.hpp samples a scene or a sim::Terrain).
 mer_add_gtest(autonomy_gestalt_test LABELS unit

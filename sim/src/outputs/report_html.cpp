@@ -230,6 +230,27 @@ void images_section(const RunRecord& run, std::string& h) {
   h += "</table>\n";
 }
 
+// What became of a plan: the step it proposed and the kernel's answer, or NO_PATH.
+std::string figure_caption(const RunRecord& run, const StepFigure& f) {
+  const auto step = std::find_if(run.steps.begin(), run.steps.end(), [&](const StepRecord& st) { return st.index == f.step; });
+  if (f.step == 0 || step == run.steps.end()) {
+    return f.drawing.directed ? "guarded step, not proposed" : "NO_PATH: no candidate was good enough";
+  }
+  return "step " + std::to_string(step->index) + (f.drawing.directed ? " (guarded)" : "") + ": " +
+         (step->admitted ? std::string("admitted") : "vetoed: " + std::string(step->veto ? name(*step->veto) : ""));
+}
+
+// The plan's stereo pair when `--save-images` kept it (the images of its step).
+void figure_pairs(const RunRecord& run, const StepFigure& f, std::string& h) {
+  if (f.step == 0) return;
+  for (const ImageRecord& im : run.images) {
+    if (im.step != f.step) continue;
+    h += "<div class=\"pair\">" + html_escape(im.camera) + R"( pair: <img class="pair" alt="left" src="images/)" +
+         html_escape(im.left_png) + R"("> <img class="pair" alt="right" src="images/)" + html_escape(im.right_png) +
+         "\"></div>\n";
+  }
+}
+
 // The paper's Figure 3, per terrain-assessment plan (step_figure.hpp): the map, the candidates and
 // their votes, and the step's stereo pair when `--save-images` kept it.
 void figures_section(const RunRecord& run, std::span<const std::vector<std::uint8_t>> figure_maps, std::string& h) {
@@ -251,28 +272,11 @@ void figures_section(const RunRecord& run, std::span<const std::vector<std::uint
   h += "</p>\n";
   for (const std::size_t i : kept) {
     const StepFigure& f = run.figures[i];
-    std::string caption;
-    const StepRecord* step = nullptr;
-    for (const StepRecord& st : run.steps) {
-      if (st.index == f.step) step = &st;
-    }
-    if (step == nullptr) {
-      caption = f.drawing.directed ? "guarded step, not proposed" : "NO_PATH: no candidate was good enough";
-    } else {
-      caption = "step " + std::to_string(step->index) + (f.drawing.directed ? " (guarded)" : "") + ": " +
-                (step->admitted ? std::string("admitted")
-                                : "vetoed: " + std::string(step->veto ? name(*step->veto) : ""));
-    }
-    h += "<figure class=\"step\" id=\"plan-" + std::to_string(i + 1) + "\">\n<figcaption>Plan " +
-         std::to_string(i + 1) + ", " + html_escape(caption) + "</figcaption>\n";
+    h += R"(<figure class="step" id="plan-)" + std::to_string(i + 1) + "\">\n<figcaption>Plan " +
+         std::to_string(i + 1) + ", " + html_escape(figure_caption(run, f)) + "</figcaption>\n";
     h += svg::step_figure(f, i < figure_maps.size() ? std::span<const std::uint8_t>(figure_maps[i])
                                                      : std::span<const std::uint8_t>());
-    for (const ImageRecord& im : run.images) {
-      if (f.step == 0 || im.step != f.step) continue;
-      h += "<div class=\"pair\">" + html_escape(im.camera) + " pair: <img class=\"pair\" alt=\"left\" src=\"images/" +
-           html_escape(im.left_png) + "\"> <img class=\"pair\" alt=\"right\" src=\"images/" + html_escape(im.right_png) +
-           "\"></div>\n";
-    }
+    figure_pairs(run, f, h);
     h += "</figure>\n";
   }
 }

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "mer/platform/math.hpp"
 #include "mer/sim/outputs/text.hpp"
@@ -96,7 +97,7 @@ std::string tooltip(const StepFigure& f, std::size_t i) {
   if (f.drawing.directed) return t + " (guarded: the kernel judges it)";
   t += ": obstacle " + num(v.obstacle, 3) + ", waypoint " + num(v.waypoint, 3) + ", merged " + num(v.merged, 3);
   if (v.vetoed) t += ", vetoed by the kernel";
-  if (static_cast<int>(i) == f.drawing.chosen) t += ", chosen";
+  if (std::cmp_equal(i, f.drawing.chosen)) t += ", chosen";
   return t;
 }
 
@@ -134,29 +135,29 @@ std::string candidate_path(const Frame& fr, const StepFigure& f, std::size_t i) 
   const platform::CandidateVote& v = f.drawing.candidates[i];
   const auto pts = path_points(f.drawing.pose, v.primitive);
   if (pts.size() < 2) return {};
-  const bool chosen = static_cast<int>(i) == f.drawing.chosen;
+  const bool chosen = std::cmp_equal(i, f.drawing.chosen);
   std::string style;
   if (chosen) {
-    style = std::string("stroke=\"") + kChosen + "\" stroke-width=\"4\"";
+    style = std::string("stroke=\"") + kChosen + R"(" stroke-width="4")";
   } else if (v.vetoed) {
-    style = std::string("stroke=\"") + kVetoed + "\" stroke-width=\"2\" stroke-dasharray=\"5 3\"";
+    style = std::string("stroke=\"") + kVetoed + R"(" stroke-width="2" stroke-dasharray="5 3")";
   } else if (!(v.merged > 0.0) && !f.drawing.directed) {
-    style = std::string("stroke=\"") + kBlocked + "\" stroke-width=\"1\" stroke-dasharray=\"1 3\"";
+    style = std::string("stroke=\"") + kBlocked + R"(" stroke-width="1" stroke-dasharray="1 3")";
   } else {
-    style = "stroke=\"" + vote_colour(v.merged / best_merged(f)) + "\" stroke-width=\"2\"";
+    style = "stroke=\"" + vote_colour(v.merged / best_merged(f)) + R"(" stroke-width="2")";
   }
   std::string line;
   for (const auto& p : pts) {
     if (!line.empty()) line += ' ';
     line += fr.xy(p[0], p[1]);
   }
-  std::string out = "<polyline points=\"" + line + "\" fill=\"none\" " + style + "><title>" +
+  std::string out = "<polyline points=\"" + line + R"(" fill="none" )" + style + "><title>" +
                     html_escape(tooltip(f, i)) + "</title></polyline>";
   if (v.vetoed) {
     const double x = fr.px(pts.back()[0]);
     const double y = fr.py(pts.back()[1]);
     out += "<path d=\"M" + num(x - 4) + "," + num(y - 4) + "l8,8m0,-8l-8,8\" stroke=\"" + kVetoed +
-           "\" stroke-width=\"2\"/>";
+           R"(" stroke-width="2"/>)";
   }
   return out + "\n";
 }
@@ -171,7 +172,7 @@ std::string vote_strip(const StepFigure& f, int top) {
   const std::array<const char*, 3> labels = {"obstacle", "waypoint", "merged"};
   for (std::size_t row = 0; row < labels.size(); ++row) {
     const int y = top + static_cast<int>(row) * kStripRowH;
-    out += "<text x=\"0\" y=\"" + std::to_string(y + kStripRowH - 2) + R"(" font-size="10">)" + labels[row] + "</text>";
+    out += R"(<text x="0" y=")" + std::to_string(y + kStripRowH - 2) + R"(" font-size="10">)" + labels[row] + "</text>";
     for (std::size_t i = 0; i < cands.size(); ++i) {
       const platform::CandidateVote& v = cands[i];
       const double value = row == 0 ? v.obstacle : (row == 1 ? v.waypoint : v.merged / best_merged(f));
@@ -183,7 +184,7 @@ std::string vote_strip(const StepFigure& f, int top) {
   }
   if (f.drawing.chosen >= 0) {
     out += "<rect x=\"" + num(kStripLabelW + w * f.drawing.chosen) + "\" y=\"" + std::to_string(top) +
-           "\" width=\"" + num(w) + "\" height=\"" + std::to_string(3 * kStripRowH - 1) + "\" fill=\"none\" stroke=\"" +
+           "\" width=\"" + num(w) + "\" height=\"" + std::to_string(3 * kStripRowH - 1) + R"(" fill="none" stroke=")" +
            kChosen + "\" stroke-width=\"1.5\"/>\n";
   }
   return out;
@@ -244,15 +245,15 @@ std::string step_figure(const StepFigure& f, std::span<const std::uint8_t> map_p
   const int strip_top = kTitleH + kMapPx + 8;
   const int height = strip_top + (votes ? 3 * kStripRowH + 4 : 0);
   std::string s = svg_open(kWidth, height, "Terrain assessment and path selection at t = " + num(f.t_s, 2) + " s");
-  s += "<text x=\"0\" y=\"14\" font-size=\"12\">t = " + num(f.t_s, 2) + " s, pose (" + num(f.drawing.pose.x_m, 2) +
+  s += R"(<text x="0" y="14" font-size="12">t = )" + num(f.t_s, 2) + " s, pose (" + num(f.drawing.pose.x_m, 2) +
        ", " + num(f.drawing.pose.y_m, 2) + ") m, heading " + num(math::rad_to_deg(f.drawing.pose.heading_rad), 1) +
        "°</text>\n";
-  s += "<svg x=\"0\" y=\"" + std::to_string(kTitleH) + "\" width=\"" + std::to_string(kMapPx) + "\" height=\"" +
-       std::to_string(kMapPx) + "\" overflow=\"hidden\"><g transform=\"translate(0," + std::to_string(-kTitleH) + ")\">";
-  s += "<rect x=\"0\" y=\"" + std::to_string(kTitleH) + "\" width=\"" + num(w_m * fr.px_per_m) + "\" height=\"" +
+  s += R"(<svg x="0" y=")" + std::to_string(kTitleH) + "\" width=\"" + std::to_string(kMapPx) + "\" height=\"" +
+       std::to_string(kMapPx) + R"(" overflow="hidden"><g transform="translate(0,)" + std::to_string(-kTitleH) + ")\">";
+  s += R"(<rect x="0" y=")" + std::to_string(kTitleH) + "\" width=\"" + num(w_m * fr.px_per_m) + "\" height=\"" +
        num(h_m * fr.px_per_m) + "\" fill=\"#808080\"/>\n";
   if (!map_png.empty()) {
-    s += "<image class=\"goodness\" x=\"0\" y=\"" + std::to_string(kTitleH) + "\" width=\"" + num(w_m * fr.px_per_m) +
+    s += R"(<image class="goodness" x="0" y=")" + std::to_string(kTitleH) + "\" width=\"" + num(w_m * fr.px_per_m) +
          "\" height=\"" + num(h_m * fr.px_per_m) +
          R"(" preserveAspectRatio="none" style="image-rendering:pixelated" href="data:image/png;base64,)" +
          base64_encode(map_png) + "\"/>\n";
@@ -263,14 +264,14 @@ std::string step_figure(const StepFigure& f, std::span<const std::uint8_t> map_p
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   const auto rank = [&](std::size_t i) {
     const platform::CandidateVote& v = f.drawing.candidates[i];
-    if (static_cast<int>(i) == f.drawing.chosen) return 3.0;
+    if (std::cmp_equal(i, f.drawing.chosen)) return 3.0;
     if (v.vetoed) return 2.0;
     return v.merged > 0.0 ? 1.0 + std::min(v.merged, 0.999) : 0.0;
   };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   for (const std::size_t i : order) s += candidate_path(fr, f, i);
   s += "</g></svg>\n";
-  s += "<rect x=\"0\" y=\"" + std::to_string(kTitleH) + "\" width=\"" + std::to_string(kMapPx) + "\" height=\"" +
+  s += R"(<rect x="0" y=")" + std::to_string(kTitleH) + "\" width=\"" + std::to_string(kMapPx) + "\" height=\"" +
        std::to_string(kMapPx) + R"(" fill="none" stroke="#888"/>)" + "\n";
   s += legend(f.drawing.directed);
   if (votes) s += vote_strip(f, strip_top);

@@ -237,6 +237,8 @@ class GestaltMap {
 // points; GESTALT wants site-frame ones).
 [[nodiscard]] std::vector<math::Vec3> to_site_frame(const math::Pose3& X_SR,
                                                     std::span<const math::Vec3> p_R);
+// The same into `p_S` (cleared first; its capacity is reused).
+void to_site_frame(const math::Pose3& X_SR, std::span<const math::Vec3> p_R, std::vector<math::Vec3>& p_S);
 
 // A ring sector on the ground as a polygon (site frame): apex, centre heading, half angle, from
 // r_min to r_max, each arc drawn with `segments` chords (inscribed chords: the polygon lies

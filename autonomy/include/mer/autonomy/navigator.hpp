@@ -90,6 +90,9 @@ class WaypointNavigator final : public platform::Navigator {
   // merged votes, the kernel's vetoes of this step, the chosen one); empty candidates when the
   // plan voted on nothing (blind modes, goal reached, NO_PROGRESS). NAV logs it with the map.
   [[nodiscard]] const platform::PlanDrawing& last_drawing() const noexcept { return drawing_; }
+  // The last GESTALT update's input (the last pair's site-frame points, field of view and pose;
+  // views valid until the next plan): what bench/autonav_step_bench replays.
+  [[nodiscard]] TerrainUpdate last_update() const noexcept;
   [[nodiscard]] platform::PlanDrawing drawing() const override { return drawing_; }
 
   struct Perception;  // stereo pipelines per camera (navigator.cpp)
