@@ -27,7 +27,7 @@ TEST(PerceptionRecord, TheLastGoodnessMapBecomesTheRecordsMap) {
   m.set(0, 0, 255);
   m.set(1, 2, 10);  // (1, 1) and the rest stay unknown
   RunRecord r;
-  EXPECT_TRUE(record_perception(entry(platform::GoodnessMapLog{4, std::make_shared<const kernel::GoodnessMap>(m)}), r));
+  EXPECT_TRUE(record_perception(entry(platform::GoodnessMapLog{4, std::make_shared<const kernel::GoodnessMap>(m), nullptr}), r));
   ASSERT_TRUE(r.map);
   EXPECT_EQ(r.map->rows, 2);
   EXPECT_EQ(r.map->cols, 3);
@@ -38,7 +38,7 @@ TEST(PerceptionRecord, TheLastGoodnessMapBecomesTheRecordsMap) {
   EXPECT_EQ(r.map->goodness[5], 10);  // row 1, col 2, row-major
   EXPECT_EQ(r.map->known, (std::vector<std::uint8_t>{1, 0, 0, 0, 0, 1}));
   m.rows = 1;
-  EXPECT_TRUE(record_perception(entry(platform::GoodnessMapLog{5, std::make_shared<const kernel::GoodnessMap>(m)}), r));
+  EXPECT_TRUE(record_perception(entry(platform::GoodnessMapLog{5, std::make_shared<const kernel::GoodnessMap>(m), nullptr}), r));
   EXPECT_EQ(r.map->rows, 1);  // the newest wins
 }
 
