@@ -432,7 +432,8 @@ tl::expected<std::vector<std::uint8_t>, std::string> map_png(const RunRecord& ru
   return bytes;
 }
 
-tl::expected<std::vector<std::uint8_t>, std::string> goodness_png(const MapLayer& m) {
+tl::expected<std::vector<std::uint8_t>, std::string> goodness_png(const MapLayer& map) {
+  const MapLayer& m = map;
   const auto cells = static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(std::max(m.cols, 0));
   if (m.rows <= 0 || m.cols <= 0 || m.goodness.size() != cells || m.known.size() != cells) {
     return tl::make_unexpected(std::string("goodness map: no cells, or its vectors do not match rows x cols"));
