@@ -161,10 +161,10 @@ GrayImage fixed_vehicle_mask(CameraId camera, int width, int height) {
   int x0 = 0;
   int x1 = 256;
   int y0 = 0;
-  const int y1 = 256;
+  int y1 = 256;
   switch (camera) {
     case CameraId::navcam: return mask;
-    case CameraId::front_hazcam: x0 = 36; x1 = 220; break;           // 184 × 256
+    case CameraId::front_hazcam: y1 = 184; break;                    // 256 × 184: the stowed IDD below
     case CameraId::rear_hazcam: x0 = 74; x1 = 182; y0 = 40; break;   // 108 × 216
   }
   const auto scale = [](int v, int size) { return static_cast<int>((static_cast<long>(v) * size) / 256); };

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mer/platform/camera_rig.hpp"
 #include "mer/platform/math.hpp"
@@ -179,7 +181,8 @@ TEST(Renderer, DeterministicAndNoiseIsPerFrame) {
   EXPECT_LT(rms, 2.3);
 }
 
-// The front HAZCAM sees the front wheels at its sides and the stowed arm across its top; steering
+// The front HAZCAM sees the front wheels at its sides and the stowed arm across the bottom of its
+// image (below the rays that meet the ground 0.3 m ahead, Spirit's nearest stereo range); steering
 // the wheels moves them in the image.
 TEST(Renderer, HazcamSeesTheWheelsAndTheArm) {
   const Terrain terrain = flat_terrain();
@@ -201,21 +204,26 @@ TEST(Renderer, HazcamSeesTheWheelsAndTheArm) {
   std::array<int, kSurfaceCount> count{};
   int wheel_left_half = 0;
   int wheel_right_half = 0;
-  int arm_top_half = 0;
+  int arm_bottom_half = 0;
+  int arm_top_row = model->height_px;
   int moved = 0;
   for (int y = 0; y < model->height_px; ++y) {
     for (int x = 0; x < model->width_px; ++x) {
       const std::size_t i = straight.pixel(x, y);
       ++count[static_cast<std::size_t>(straight.surface[i])];
       if (straight.surface[i] == Surface::wheel) (x < model->width_px / 2 ? wheel_left_half : wheel_right_half)++;
-      if (straight.surface[i] == Surface::arm && y < model->height_px / 2) ++arm_top_half;
+      if (straight.surface[i] == Surface::arm) {
+        if (y >= model->height_px / 2) ++arm_bottom_half;
+        arm_top_row = std::min(arm_top_row, y);
+      }
       if ((straight.surface[i] == Surface::wheel) != (steered.surface[i] == Surface::wheel)) ++moved;
     }
   }
   EXPECT_GT(wheel_left_half, 200);   // the right front wheel (image left: y < 0 is to the right)
   EXPECT_GT(wheel_right_half, 200);
-  EXPECT_GT(arm_top_half, 500);
-  EXPECT_EQ(count[static_cast<std::size_t>(Surface::arm)], arm_top_half);
+  EXPECT_GT(arm_bottom_half, 500);
+  EXPECT_EQ(count[static_cast<std::size_t>(Surface::arm)], arm_bottom_half);
+  std::printf("front HAZCAM: the arm's top row %d of %d\n", arm_top_row, model->height_px);
   EXPECT_GT(moved, 50);
   EXPECT_EQ(count[static_cast<std::size_t>(Surface::panel)], 0);  // the panel is behind the camera
   // The rear HAZCAM sees the solar panel's edge at the top of its image.

@@ -86,10 +86,12 @@ struct StereoRig {
 [[nodiscard]] CameraId autonav_camera(const ParamSet& params, bool driving_backward) noexcept;
 
 // Table 3's "useful (unmasked) stereo image size" as a fixed mask (255 = vehicle, 0 = usable),
-// scaled to width × height: NAVCAM 256 × 256 (nothing masked); front HAZCAM 184 × 256 (a band of
-// 36 columns at each side, where the front wheels and their cabling stand); rear HAZCAM 108 × 216
-// (74 columns at each side and the top 40 rows, under the solar panel). Widths × heights at 256²;
-// the true per-pixel masks come from renders of the rover body (not built yet).
+// scaled to width × height: NAVCAM 256 × 256 (nothing masked); front HAZCAM 184 rows × 256
+// columns (the bottom 72 rows, where the stowed IDD lies under the cameras — sim's stowed_arm();
+// the front wheels at the sides are the moving mask's, as the paper says); rear HAZCAM 108
+// columns × 216 rows (74 columns at each side and the top 40 rows, under the solar panel). Table 3
+// does not say which number is the width; the front reading follows the IDD's place, the rear
+// the panel's. The true per-pixel masks come from renders of the rover body (not built yet).
 [[nodiscard]] GrayImage fixed_vehicle_mask(CameraId camera, int width, int height);
 
 // The wheels' swept volumes (geometry.hpp, swept_wheel_volumes) of the paper's rover, grown by

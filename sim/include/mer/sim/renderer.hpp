@@ -80,11 +80,16 @@ struct RoverScene {
                                              const std::array<double, 4>& steer_rad = {});
 
 // The rover's fixed parts in the rover frame (boxes: centre, half extents), as rendered.
+// The stowed IDD lies folded under the front of the deck, below and just ahead of the front
+// HAZCAMs (x 0.5 m, 0.52 m up, looking 45° down): seen from them it fills the bottom of the
+// image (rays more than ~70° below the horizon, which meet the ground nearer than 0.2 m), so
+// Spirit's 0.3–5.0 m stereo range (Table 3) stays in view while the fixed vehicle mask has the
+// lower band of the image to remove (Table 3: 184 of 256 rows useful, front).
 struct RoverBox {
   math::Vec3 centre_R = math::Vec3::Zero();
   math::Vec3 half_R = math::Vec3::Zero();
 };
-[[nodiscard]] inline RoverBox stowed_arm() { return {{0.70, 0.0, 0.50}, {0.025, 0.30, 0.025}}; }
+[[nodiscard]] inline RoverBox stowed_arm() { return {{0.47, 0.0, 0.31}, {0.04, 0.20, 0.025}}; }
 [[nodiscard]] inline RoverBox solar_panel() { return {{-0.30, 0.0, 0.615}, {0.62, 0.70, 0.015}}; }
 
 // What a pixel's ray met first.
