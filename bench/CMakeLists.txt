@@ -38,3 +38,9 @@ target_include_directories(gestalt_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/../autonomy/src)
 target_link_libraries(gestalt_bench PRIVATE mer_autonomy mer_sim_terrain benchmark::benchmark)
 mer_strict_flags(gestalt_bench)
+
+# autonav_probe: one front-HAZCAM assessment taken apart (stereo vs the renderer's truth, the two
+# GESTALT maps side by side). A tuning tool: prints, never fails.
+add_executable(autonav_probe autonav_probe.cpp)
+target_link_libraries(autonav_probe PRIVATE mer_autonomy mer_sim_render mer_sim_scenario mer_platform)
+mer_strict_flags(autonav_probe)

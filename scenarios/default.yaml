@@ -5,10 +5,10 @@
 #
 # SPEC.md: an autonomous 100 m drive across Viking-Lander-1-like terrain. Autonav (Table 2 row 7)
 # with Spirit's front HAZCAMs: every step imaged, stereo, GESTALT, obstacle and waypoint votes,
-# the kernel's predictive gate. What it measured (README "The default drive"): with the simulated
-# 256x256 HAZCAM pair reliable only to about 1.3 m, the rover sees too little around it on this
-# seed and ends with an honest NO_PATH near the start, with no hazard contact; the blind drive of
-# the same terrain (mode: blind_goto) went 48 m with 5 hazard contacts. With no `expect:` block it
+# the kernel's predictive gate. What it measured (README; autonomy/README "Measured"): with the
+# simulated 256x256 HAZCAM pair reliable only to about 2 m, the rover boxes itself in and ends
+# with an honest NO_PROGRESS or NO_PATH after a few metres (seed 7: 1.6 m), with no hazard
+# contact; the blind drive of the same terrain (mode: blind_goto) hits rocks. With no `expect:` block it
 # is not one of the scenario tests (tests/drive).
 name: vl1-autonav-100m
 seed: 7                       # terrain and noise; --seed overrides

@@ -67,6 +67,9 @@ std::uint8_t linear_goodness(double value, double lo, double hi) noexcept {
 }
 
 // The ten point moments, window-relative millimetres, summed exactly.
+constexpr std::size_t kMaxSupport = 3;  // nav.step_support_points' upper bound
+using Extremes = std::array<std::int32_t, kMaxSupport>;
+
 struct Moments {
   std::int64_t n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, yy = 0, xz = 0, yz = 0, zz = 0;
 
@@ -213,6 +216,7 @@ tl::expected<GestaltParams, std::string> GestaltParams::from(const platform::Par
   g.step_min_m = p.get("nav.step_min_m");
   g.step_max_m = p.get("nav.step_max_m");
   g.step_sigma_k = p.get("nav.step_sigma_k");
+  g.step_support_points = static_cast<int>(p.get("nav.step_support_points"));
   g.tilt_min_deg = p.get("nav.tilt_min_deg");
   g.tilt_max_deg = p.get("nav.tilt_max_deg");
   g.rough_min_m = p.get("nav.rough_min_m");
@@ -329,6 +333,8 @@ struct GestaltMap::Impl {
   std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
   std::vector<std::int32_t> zmax;   // per cell, mm
   std::vector<std::int32_t> zmin;
+  std::vector<Extremes> zhi;        // per cell: its kMaxSupport highest points, mm, highest first
+  std::vector<Extremes> zlo;        // per cell: its kMaxSupport lowest points (negated), mm
   std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
   std::vector<std::int32_t> data_prefix;
   std::vector<Plane> plane;         // per cell: its rover disc's fit
@@ -533,6 +539,14 @@ struct Window {
   std::int64_t z_ref_mm = 0;
 };
 
+// The kMaxSupport largest values seen, largest first (a multiset statistic: independent of the
+// order the values arrive in).
+void keep_largest(Extremes& e, std::int32_t v) noexcept {
+  for (std::int32_t& slot : e) {
+    if (v > slot) std::swap(v, slot);
+  }
+}
+
 bool far_out(const math::Vec3& p) noexcept {
   return std::fabs(p.x()) > 1e9 || std::fabs(p.y()) > 1e9 || std::fabs(p.z()) > 1e9;
 }
@@ -545,6 +559,10 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
   w.cell.assign(n, Moments{});
   w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
   w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
+  Extremes none{};
+  none.fill(std::numeric_limits<std::int32_t>::min());
+  w.zhi.assign(n, none);
+  w.zlo.assign(n, none);
   const std::int64_t span_mm = win.side * win.cell_mm;
   const auto max_dz_mm = static_cast<std::int64_t>(kMaxRelativeZ_m * kMmPerM);
   for (const math::Vec3& p : p_S) {
@@ -557,6 +575,8 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
     w.cell[i].add_point(x, y, z);
     w.zmax[i] = std::max(w.zmax[i], static_cast<std::int32_t>(z));
     w.zmin[i] = std::min(w.zmin[i], static_cast<std::int32_t>(z));
+    keep_largest(w.zhi[i], static_cast<std::int32_t>(z));
+    keep_largest(w.zlo[i], static_cast<std::int32_t>(-z));
     ++stats.points_binned;
   }
   w.data.assign(n, 0);
@@ -591,7 +611,7 @@ void fit_planes(const Geometry& geo, int disc_min_cells, Impl& w) {
 //     for the low side (a narrow ditch hides the same way). σ is taken about the slope of the
 //     cell's own rover-disc plane (when it has one), so a sloping cell's spread is not mistaken
 //     for either.
-void local_elevations(double k, std::int64_t z_ref_mm, Impl& w, std::vector<CellStats>& out) {
+void local_elevations(double k, int support, std::int64_t z_ref_mm, Impl& w, std::vector<CellStats>& out) {
   const std::size_t n = w.cell.size();
   w.elev_hi.assign(n, 0.0);
   w.elev_lo.assign(n, 0.0);
@@ -609,8 +629,12 @@ void local_elevations(double k, std::int64_t z_ref_mm, Impl& w, std::vector<Cell
     const double sigma = std::sqrt(std::max(0.0, var));
     const auto zmax = static_cast<double>(w.zmax[i]);
     const auto zmin = static_cast<double>(w.zmin[i]);
-    w.elev_hi[i] = std::min(m.mz + k * sigma, zmax);
-    w.elev_lo[i] = std::max(m.mz - k * sigma, zmin);
+    // Capped by the cell's support-th highest (lowest) point rather than its extreme, so one
+    // stray stereo point cannot raise (lower) the cell by itself; support 1 = the extremes.
+    const std::int64_t most = std::min(static_cast<std::int64_t>(kMaxSupport), w.cell[i].n);
+    const auto s = static_cast<std::size_t>(std::clamp<std::int64_t>(support, 1, most) - 1);
+    w.elev_hi[i] = std::min(m.mz + k * sigma, static_cast<double>(w.zhi[i][s]));
+    w.elev_lo[i] = std::max(m.mz - k * sigma, -static_cast<double>(w.zlo[i][s]));
     st.points = static_cast<int>(w.cell[i].n);
     st.mean_z_m = (m.mz + z_ref) / kMmPerM;
     st.sigma_m = sigma / kMmPerM;
@@ -776,7 +800,7 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
                    .y0_mm = row0_ * geo.cell_mm, .z_ref_mm = quantise_mm(p_SR.z())};
   bin_points(u.p_S, win, params_.cell_min_points, w, stats);
   fit_planes(geo, params_.disc_min_cells, w);
-  local_elevations(params_.step_sigma_k, win.z_ref_mm, w, last_stats_);
+  local_elevations(params_.step_sigma_k, params_.step_support_points, win.z_ref_mm, w, last_stats_);
   steps(geo, w);
   assess_cells(params_, w, last_assessment_, stats);
   field_of_view(u.fov_S, stats);

@@ -292,7 +292,21 @@ void WaypointNavigator::configure(const platform::ParamSet& params) {
   perception_->pairs.clear();  // stereo parameters or camera geometry may have changed
 }
 
-void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) { limit_.reset(); }
+void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) {
+  limit_.reset();
+  limit_turns_done_ = 0;
+}
+
+std::optional<kernel::Primitive> WaypointNavigator::limit_cycle_turn() {
+  if (limit_turns_done_ >= static_cast<int>(params_set_.get("nav.limit_cycle_turns"))) return std::nullopt;
+  ++limit_turns_done_;
+  ++stats_.limit_cycle_turns;
+  limit_.reset();
+  const double sign = limit_turns_done_ % 2 == 1 ? 1.0 : -1.0;  // left, then right, ...
+  const double turn_rad =
+      math::wrap_pi(sign * limit_turns_done_ * math::deg_to_rad(params_set_.get("nav.limit_cycle_turn_deg")));
+  return kernel::Primitive::turn(turn_rad);
+}
 
 platform::PlanResult WaypointNavigator::plan(const platform::PlanRequest& request,
                                              std::span<const platform::StereoPairView> images,
@@ -406,9 +420,15 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
   snapshot_ = kernel::GoodnessMap{};
   const Point2 goal{request.goal_x_m, request.goal_y_m};
   // A guarded (directed) step has no goal of its own to reach or to make progress to.
+  std::optional<kernel::Primitive> forced_turn;
   if (const auto verdict = request.directed ? std::optional<PlanVerdict>{} : arrived_or_stuck(request, goal, limit_)) {
-    out.verdict = *verdict;
-    return out;
+    // The limit-cycle check (paper §5) either ends the command or forces a turn in place to a
+    // new heading, from which a better path may be found: nav.limit_cycle_turns per command.
+    if (*verdict == PlanVerdict::no_progress) forced_turn = limit_cycle_turn();
+    if (!forced_turn) {
+      out.verdict = *verdict;
+      return out;
+    }
   }
   if (!gestalt_ || !vote_params_) {
     ++stats_.no_path_steps;
@@ -439,6 +459,15 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
     return out;
   }
   ++stats_.terrain_steps;
+  if (forced_turn) {
+    // Imaged and assessed like any step; the kernel's gate checks the turn against this map.
+    out.verdict = PlanVerdict::propose;
+    out.primitive = *forced_turn;
+    out.candidate = -1;
+    out.map = snapshot_;
+    stats_.path_selection_wall_s += seconds_since(t0);
+    return out;
+  }
   auto votes = obstacle_votes(snapshot_, request.pose, terrain_params_, *vote_params_);
   if (!votes) {
     ++stats_.no_path_steps;

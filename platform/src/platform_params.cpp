@@ -51,6 +51,10 @@ constexpr std::array kNavParams = {
       "steps over which the limit-cycle check measures progress toward the goal"),
   row(ParamGroup::nav, "nav.limit_cycle_min_progress_m", ParamType::real, "m", {0.0, 50.0}, 0.5, 0.5, 0.5,
       "less progress than this over the window ends the command with NO_PROGRESS"),
+  row(ParamGroup::nav, "nav.limit_cycle_turns", ParamType::count, "-", {0.0, 16.0}, 3.0, 3.0, 3.0,
+      "limit-cycle turns per command (paper: the check may force a turn in place to get a new heading); once used up, NO_PROGRESS ends the command"),
+  row(ParamGroup::nav, "nav.limit_cycle_turn_deg", ParamType::real, "deg", {5.0, 180.0}, 45.0, 45.0, 45.0,
+      "the n-th limit-cycle turn of a command turns n times this, alternately left and right"),
   row(ParamGroup::nav, "nav.backup_m", ParamType::real, "m", {0.1, 5.0}, 1.0, 1.0, 1.0,
       "length of the K-turn back-up arc offered for goals inside the tightest turning circle"),
   row(ParamGroup::nav, "nav.grid_size_m", ParamType::real, "m", {4.0, 20.0}, 10.0, 10.0, 12.0,
@@ -71,10 +75,12 @@ constexpr std::array kNavParams = {
       "radius of the WEB-sized disc the Step filter takes max - min local elevation over"),
   row(ParamGroup::nav, "nav.step_min_m", ParamType::real, "m", {0.0, 1.0}, 0.10, 0.10, 0.10,
       "Step filter: steps up to this are perfect (goodness 255), linear to nav.step_max_m"),
-  row(ParamGroup::nav, "nav.step_max_m", ParamType::real, "m", {0.02, 1.0}, 0.20, 0.20, 0.20,
-      "Step filter: steps from this are obstacles, goodness 0 (paper: 20 cm for nominal driving)"),
+  row(ParamGroup::nav, "nav.step_max_m", ParamType::real, "m", {0.02, 1.0}, 0.30, 0.30, 0.30,
+      "Step filter: goodness 0 from this step, linear from nav.step_min_m: the gate's threshold (128) falls at 0.20 m, the paper's largest still-traversable step"),
   row(ParamGroup::nav, "nav.step_sigma_k", ParamType::real, "-", {0.0, 5.0}, 2.0, 2.0, 2.0,
       "Step filter: a cell's elevation is its mean + k sigma (max), mean - k sigma (min) (tall thin rocks)"),
+  row(ParamGroup::nav, "nav.step_support_points", ParamType::count, "-", {1.0, 3.0}, 2.0, 2.0, 2.0,
+      "Step filter: the cell's elevation is capped by its n-th highest (lowest) point, not its extreme, so one stray stereo point is no step (1 = the extremes)"),
   row(ParamGroup::nav, "nav.tilt_min_deg", ParamType::real, "deg", {0.0, 45.0}, 15.0, 15.0, 15.0,
       "Tilt filter: rover-disc plane tilts up to this are perfect (paper: design tilt < 15 deg)"),
   row(ParamGroup::nav, "nav.tilt_max_deg", ParamType::real, "deg", {1.0, 60.0}, 30.0, 30.0, 30.0,
@@ -99,9 +105,9 @@ constexpr std::array kNavParams = {
       "obstacle votes: an unknown cell beyond the step counts as this vote (under the step it blocks)"),
   row(ParamGroup::nav, "nav.obstacle_vote_min", ParamType::real, "-", {0.0, 1.0}, 0.25, 0.25, 0.25,
       "obstacle votes below this block the candidate; all blocked is NO_PATH"),
-  row(ParamGroup::nav, "nav.assess_max_range_m", ParamType::real, "m", {0.3, 50.0}, 1.3, 1.3, 10.0,
+  row(ParamGroup::nav, "nav.assess_max_range_m", ParamType::real, "m", {0.3, 50.0}, 2.0, 2.0, 10.0,
       "stereo points farther than this from the left camera are not given to GESTALT (measured: the "
-      "simulated 256x256 HAZCAM pair is reliable to about 1.3 m; autonomy/README.md)"),
+      "simulated 256x256 HAZCAM pair is reliable to about 2 m; autonomy/README.md)"),
 };
 
 // IMG — image acquisition: the processing resolution (Table 3: 256×256 on both rovers) and the

@@ -320,6 +320,7 @@ void record_nav(const Scenario& scenario, const autonomy::NavStats& n, RunRecord
   rec.nav.skipped_assessments = n.skipped_assessments;
   rec.nav.terrain_steps = n.terrain_steps;
   rec.nav.no_path_steps = n.no_path_steps;
+  rec.nav.limit_cycle_turns = n.limit_cycle_turns;
   rec.nav.guarded_checks = n.guarded_checks;
   rec.nav.stereo_failures = n.stereo_failures;
   rec.timing.stereo_wall_s = n.stereo_wall_s;

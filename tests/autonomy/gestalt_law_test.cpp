@@ -26,6 +26,7 @@ namespace mer::autonomy::testing {
 namespace {
 
 constexpr double kRoverRadius = 1.3;
+constexpr int kGateThreshold = 128;  // the kernel's goodness_threshold default
 const Sampling kCoarse{.spacing_m = 0.04, .noise_m = 0.0, .seed = 1};
 
 // A double in [lo, hi] on a 1e-6 grid.
@@ -72,7 +73,7 @@ RC_GTEST_PROP(GestaltLaw, StepAboveTheLimitInsideARoverDiscIsAnObstacle, ()) {
   s.uphill_rad = *in(-math::kPi, math::kPi);
   const double d = *in(1.0, 3.0);
   const double b = *in(-math::kPi, math::kPi);
-  const double h = *in(0.25, 0.6);  // > step_max_m / cos(12°)
+  const double h = *in(0.25, 0.6);  // > 0.20 m (the gate's threshold on the Step ramp) / cos(12°)
   const Feature rock{.x_m = x + d * std::cos(b), .y_m = y + d * std::sin(b),
                      .radius_m = *in(0.12, 0.3), .height_m = h, .shape = Shape::block};
   s.rocks.push_back(rock);
@@ -84,7 +85,7 @@ RC_GTEST_PROP(GestaltLaw, StepAboveTheLimitInsideARoverDiscIsAnObstacle, ()) {
       const math::Vec2 q = map.cell_centre(r, c);
       if (std::hypot(q.x() - rock.x_m, q.y() - rock.y_m) > kRoverRadius - 0.2) continue;
       RC_ASSERT(map.known(r, c));
-      RC_ASSERT(map.goodness(r, c) == 0);
+      RC_ASSERT(map.goodness(r, c) < kGateThreshold);
       ++checked;
     }
   }

@@ -6,6 +6,7 @@
 // with the rule switched off, so it can fail.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -96,8 +97,8 @@ TEST(GestaltScene, TallThinRockFoundByMeanPlusKSigma) {
   const Scene scene = rock_at(3.0, 0.0, 0.06, 0.45, Shape::block);
   GestaltMap map = GestaltMap::create(spirit_gestalt()).value();
   assess(map, scene, hazcam(0.0, 0.0, 0.0), 0.0, 0.0, 0.0);
-  EXPECT_EQ(goodness_at(map, 3.0, 0.0), 0);
-  EXPECT_EQ(goodness_at(map, 2.0, 0.0), 0);  // a metre off: still under the rover disc
+  EXPECT_LT(goodness_at(map, 3.0, 0.0), 16);  // an obstacle to the gate (threshold 128)
+  EXPECT_LT(goodness_at(map, 2.0, 0.0), 16);  // a metre off: still under the rover disc
   int r = 0;
   int c = 0;
   ASSERT_TRUE(map.cell_of(2.95, 0.05, r, c));
@@ -152,8 +153,12 @@ TEST(GestaltScene, PitchersMoundIsClimbable) {
 
   // The primary-mission software looked for steps anywhere in the rover disc (WEB disc = rover
   // disc): the flat/hill transition then reads as a step, and the kernel would veto the mound.
+  // (With the ramp ending at the 20 cm limit, goodness 0 there, as a cautious primary-mission
+  // setting would have it: the ramp that puts the gate's threshold at 20 cm lets the 18 cm
+  // reading pass, so the contrast is shown in steps below as well.)
   GestaltParams primary = spirit_gestalt();
   primary.web_disc_radius_m = primary.rover_disc_radius_m;
+  primary.step_max_m = 0.20;
   const GestaltMap old = update(primary);
   int vetoed = 0;
   for (int r = 0; r < old.side(); ++r) {
@@ -162,6 +167,19 @@ TEST(GestaltScene, PitchersMoundIsClimbable) {
     }
   }
   EXPECT_GT(vetoed, 10);
+  // The same reading in numbers: the primary rule's largest step (18 cm) sits at the paper's
+  // 20 cm limit, the Extended Mission rule's below nav.step_min_m (perfect ground).
+  const auto worst_step = [](const GestaltMap& m) {
+    double worst = 0.0;
+    for (int r = 0; r < m.side(); ++r) {
+      for (int c = 0; c < m.side(); ++c) {
+        if (m.assessment(r, c).assessed) worst = std::max(worst, m.assessment(r, c).step_m);
+      }
+    }
+    return worst;
+  };
+  EXPECT_GT(worst_step(old), 0.15);
+  EXPECT_LT(worst_step(map), spirit_gestalt().step_min_m);
 }
 
 // ---- a 10 cm rock 0.8 m from a 10 cm ditch: a "dispersed" obstacle (layered maps) ------------

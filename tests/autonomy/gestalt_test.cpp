@@ -67,7 +67,8 @@ TEST(GestaltParams, FromTheRegistryPerProfile) {
   const GestaltParams spirit = spirit_gestalt();
   EXPECT_EQ(spirit.side_cells(), 50);  // Table 3: 10 × 10 m at 0.2 m
   EXPECT_DOUBLE_EQ(spirit.rover_disc_radius_m, 1.3);
-  EXPECT_DOUBLE_EQ(spirit.step_max_m, 0.20);
+  EXPECT_DOUBLE_EQ(spirit.step_max_m, 0.30);
+  EXPECT_EQ(spirit.step_support_points, 2);
   EXPECT_EQ(spirit.layers, kLayerCount);
   EXPECT_DOUBLE_EQ(spirit.map_radius_m, 5.0);
   const auto opportunity =
@@ -285,6 +286,33 @@ TEST(GestaltFilters, TiltIsLinearBetweenItsLimits) {
     const double expected = std::clamp(std::floor(255.0 * (30.0 - tilt) / 15.0), 0.0, 255.0);
     EXPECT_NEAR(map.goodness(r, c), tilt <= 15.0 ? 255.0 : expected, 1.0) << tilt;
     EXPECT_EQ(map.reason(r, c), tilt <= 15.0 ? Reason::none : Reason::tilt);
+  }
+}
+
+// One stray stereo point 1 m above flat ground is no step when the cell's elevation is capped
+// by its second-highest point (nav.step_support_points 2), and is one with the extremes (1);
+// two points up there are a step either way (a real rock tip).
+TEST(GestaltFilters, OneStrayPointIsNoStepButTwoAre) {
+  const HeightFn flat = [](double, double) { return 0.0; };
+  const auto ground = sample(flat, panorama(0.0, 0.0), {.spacing_m = 0.04});
+  for (const int support : {1, 2}) {
+    for (const int stray : {1, 2}) {
+      GestaltParams p = spirit_gestalt();
+      p.step_support_points = support;
+      GestaltMap map = GestaltMap::create(p).value();
+      std::vector<math::Vec3> pts = ground;
+      for (int k = 0; k < stray; ++k) pts.emplace_back(1.51 + 0.02 * k, 0.51, 1.0);
+      ASSERT_TRUE(map.update({.X_SR = rover_pose(0, 0, 0, 0), .p_S = pts, .fov_S = {}}).has_value());
+      int r = 0;
+      int c = 0;
+      ASSERT_TRUE(map.cell_of(1.5, 0.5, r, c));
+      ASSERT_TRUE(map.known(r, c));
+      const bool step = support == 1 || stray == 2;
+      EXPECT_EQ(map.goodness(r, c) < 128, step) << "support " << support << ", stray " << stray;
+      if (!step) {
+        EXPECT_EQ(map.goodness(r, c), 255) << "support " << support << ", stray " << stray;
+      }
+    }
   }
 }
 

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "mer/autonomy/navigator.hpp"
 #include "mer/kernel/params.hpp"
+#include "mer/platform/math.hpp"
 #include "mer/platform/registry.hpp"
 
 namespace mer::autonomy {
@@ -125,6 +127,35 @@ TEST(Navigator, AutonavArcsAreBoundedByTheImageStep) {
     }
   }
   (void)out;
+}
+
+// The limit-cycle check (paper §5): standing still for nav.limit_cycle_steps steps forces a turn in
+// place (45° left, then 90° right, ...) and restarts the window; once nav.limit_cycle_turns are
+// used up, NO_PROGRESS ends the command. Zero turns: NO_PROGRESS at once, as before.
+TEST(Navigator, LimitCycleForcesTurnsThenEndsWithNoProgress) {
+  for (const int turns : {0, 2}) {
+    platform::ParamSet p = spirit();
+    ASSERT_FALSE(p.set("nav.limit_cycle_turns", turns).has_value());
+    WaypointNavigator nav(p);
+    nav.begin(kernel::GoToWaypointCmd{10.0, 0.0, 0.5, kernel::DrivingMode::blind_goto});
+    std::vector<double> turned_deg;
+    platform::PlanVerdict last = platform::PlanVerdict::propose;
+    for (int step = 0; step < 40 && last != platform::PlanVerdict::no_progress; ++step) {
+      const auto out = nav.plan(request(kernel::DrivingMode::autonav, 0, 0, 0), {}, {});
+      last = out.verdict;
+      if (out.verdict == platform::PlanVerdict::propose && out.candidate == -1) {
+        ASSERT_EQ(out.primitive.kind, kernel::PrimitiveKind::turn_in_place);
+        turned_deg.push_back(math::rad_to_deg(out.primitive.turn_rad));
+      }
+    }
+    EXPECT_EQ(last, platform::PlanVerdict::no_progress) << turns;
+    ASSERT_EQ(turned_deg.size(), static_cast<std::size_t>(turns));
+    if (turns == 2) {
+      EXPECT_NEAR(turned_deg[0], 45.0, 1e-9);
+      EXPECT_NEAR(turned_deg[1], -90.0, 1e-9);
+    }
+    EXPECT_EQ(nav.stats().limit_cycle_turns, static_cast<std::uint64_t>(turns));
+  }
 }
 
 }  // namespace

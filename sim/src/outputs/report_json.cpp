@@ -111,6 +111,7 @@ Json document(const RunRecord& run, bool with_timing) {
                   {"skipped_assessments", run.nav.skipped_assessments},
                   {"terrain_steps", run.nav.terrain_steps},
                   {"no_path_steps", run.nav.no_path_steps},
+                  {"limit_cycle_turns", run.nav.limit_cycle_turns},
                   {"guarded_checks", run.nav.guarded_checks},
                   {"stereo_failures", run.nav.stereo_failures}};
 

@@ -12,8 +12,10 @@
 //  3. three filters, each linear between two limits (≤ min → 255, ≥ max → 0):
 //     - Tilt: the plane normal's angle from vertical;
 //     - Roughness: the RMS residual of the fit along the normal;
-//     - Step: a cell's local elevation is min(mean + k·σ, max) minus the plane (k·σ so that a tall
-//       thin rock counts; max(mean − k·σ, min) on the low side, so a narrow ditch counts too);
+//     - Step: a cell's local elevation is min(mean + k·σ, z_n) minus the plane, z_n the cell's
+//       n-th highest point (n = step_support_points: one stray stereo point cannot make a step;
+//       k·σ so that a tall thin rock counts; max(mean − k·σ, n-th lowest) on the low side, so a
+//       narrow ditch counts too);
 //       the step of a WEB-sized disc is the max − min local elevation in it; the
 //       cell's step is the largest over the WEB discs that fit inside its rover disc (the
 //       pitcher's-mound fix: differences across the whole rover disc are not steps);
@@ -57,6 +59,7 @@ struct GestaltParams {
   double step_min_m = 0.10;          // nav.step_min_m: steps up to this are perfect
   double step_max_m = 0.20;          // nav.step_max_m: steps from this are obstacles (paper: 20 cm)
   double step_sigma_k = 2.0;         // nav.step_sigma_k: local elevation = mean ± k·σ
+  int step_support_points = 2;       // nav.step_support_points: … capped by the cell's n-th highest/lowest point
   double tilt_min_deg = 15.0;        // nav.tilt_min_deg
   double tilt_max_deg = 30.0;        // nav.tilt_max_deg
   double rough_min_m = 0.05;         // nav.rough_min_m

@@ -63,6 +63,7 @@ struct NavStats {
   std::uint64_t terrain_steps = 0;     // steps planned on a goodness map
   std::uint64_t no_path_steps = 0;     // terrain-assessment plans that ended in NO_PATH
   std::uint64_t guarded_checks = 0;    // directed arcs imaged and assessed (guarded modes)
+  std::uint64_t limit_cycle_turns = 0; // turns in place the limit-cycle check forced (paper §5)
   double stereo_wall_s = 0.0;
   double gestalt_wall_s = 0.0;
   double path_selection_wall_s = 0.0;  // snapshot, obstacle votes, select_path, the skip test
@@ -106,6 +107,8 @@ class WaypointNavigator final : public platform::Navigator {
   // Stereo + GESTALT on the step's pairs; false when nothing could be assessed.
   bool assess(std::span<const platform::StereoPairView> images);
   void note_stop(const kernel::Pose2& pose);
+  // The next limit-cycle turn of this command, or nullopt when they are used up.
+  [[nodiscard]] std::optional<kernel::Primitive> limit_cycle_turn();
   [[nodiscard]] kernel::GoodnessMap driven_over(kernel::GoodnessMap map) const;
 
   platform::ParamSet params_set_;
@@ -118,6 +121,7 @@ class WaypointNavigator final : public platform::Navigator {
   std::unique_ptr<Perception> perception_;
   std::vector<math::Vec2> stops_S_;  // where the rover centre stood at each planned step
   double last_heading_rad_ = 0.0;    // the heading at the latest stop
+  int limit_turns_done_ = 0;         // limit-cycle turns of the current command
   kernel::GoodnessMap snapshot_;
   NavStats stats_;
   StepDrawing drawing_;

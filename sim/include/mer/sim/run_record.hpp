@@ -137,6 +137,7 @@ struct NavRecord {
   std::uint64_t skipped_assessments = 0;   // steps planned on the existing map (Extended Mission)
   std::uint64_t terrain_steps = 0;         // plans made on a goodness map
   std::uint64_t no_path_steps = 0;         // terrain-assessment plans that found no path
+  std::uint64_t limit_cycle_turns = 0;     // turns in place the limit-cycle check forced
   std::uint64_t guarded_checks = 0;        // guarded directed steps imaged and assessed
   std::uint64_t stereo_failures = 0;
 };
