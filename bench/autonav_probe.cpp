@@ -83,8 +83,9 @@ int main(int argc, char** argv) {
   if (argc > 3) gp->step_sigma_k = std::atof(argv[3]);
   if (argc > 4) gp->step_max_m = std::atof(argv[4]);
   const auto rig = platform::rover_stereo_rig(platform::CameraId::front_hazcam, params);
-  const auto left = platform::downsample(rig->left, 4);
-  const auto right = platform::downsample(rig->right, 4);
+  const int ss = std::getenv("PROBE_SS") ? std::atoi(std::getenv("PROBE_SS")) : 1;  // render ss× finer, box down
+  const auto left = platform::downsample(rig->left, 4 / ss);
+  const auto right = platform::downsample(rig->right, 4 / ss);
   math::Pose3 X_WR = math::Pose3::Identity();
   X_WR.translation() = Vec3(0.0, 0.0, terrain->height_at(0.0, 0.0));
   const auto scene = sim::rover_scene_at_rest(X_WR);
@@ -93,11 +94,12 @@ int main(int argc, char** argv) {
   (void)renderer.render(*left, scene, sun, 1, il);
   (void)renderer.render(*right, scene, sun, 2, ir);
   autonomy::StereoParams sp = autonomy::StereoParams::from(params);
-  sp.downsample = 1;
+  sp.downsample = ss;
   autonomy::StereoSetup setup;
   setup.cameras = autonomy::StereoCameras{*left, *right};
-  setup.fixed_mask = platform::fixed_vehicle_mask(platform::CameraId::front_hazcam, left->width_px, left->height_px);
+  setup.fixed_mask = platform::fixed_vehicle_mask(platform::CameraId::front_hazcam, left->width_px / ss, left->height_px / ss);
   auto pipe = autonomy::StereoPipeline::create(sp, std::move(setup));
+  if (!pipe) { std::printf("pipeline: %s\n", pipe.error().message.c_str()); return 1; }
   if (m == "shift") {
     // The rectified eyes against renders straight through the linearized models: the best
     // vertical and horizontal sub-pixel shift per 32x32 block (SAD over shifts of 0.25 px).
@@ -163,6 +165,7 @@ int main(int argc, char** argv) {
     pipe = std::move(pipe2);
   }
   auto res = pipe->run(il.image.view(), ir.image.view());
+  if (!res) { std::printf("stereo: %s\n", res.error().message.c_str()); return 1; }
   const auto& pair = *pipe->linear_pair();
   const auto rect = platform::as_model(pair.left, pair.width_px, pair.height_px);
   sim::RenderSettings clean = renderer.settings();

@@ -139,7 +139,9 @@ void ground_sector(const platform::CameraModel& left, const platform::GrayImage&
 }
 
 // The pipeline for one pair as IMG reads it out (the rig's models downsampled to the image
-// size, Table 3's fixed mask); without a valid rig or model the pair has no pipeline.
+// size; the pipeline box-downsamples the images to the processed size, 1024 /
+// nav.stereo_downsample = 256 (Table 3), and applies Table 3's fixed mask there); without a valid
+// rig or model the pair has no pipeline.
 CameraPair make_camera_pair(const platform::StereoPairView& view, const platform::ParamSet& params,
                             double map_radius_m) {
   CameraPair pair;
@@ -156,11 +158,15 @@ CameraPair make_camera_pair(const platform::StereoPairView& view, const platform
   const auto right = platform::downsample(rig->right, factor);
   if (!left || !right) return pair;
   StereoParams sp = StereoParams::from(params);
-  sp.downsample = 1;  // IMG reads the detector out binned to the processed size
+  // IMG reads the detector out binned by `factor`; the pipeline downsamples the rest of the way
+  // to the processed size (at least 1: a readout at or below it is processed as it is).
+  sp.downsample = std::max(1, sp.downsample / factor);
+  const auto processed = platform::downsample(rig->left, factor * sp.downsample);
+  if (!processed) return pair;
   StereoSetup setup;
   setup.cameras = StereoCameras{*left, *right};
-  setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, left->width_px, left->height_px);
-  ground_sector(*left, setup.fixed_mask, sp.min_range_m, std::min(sp.max_range_m, map_radius_m), pair);
+  setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, processed->width_px, processed->height_px);
+  ground_sector(*processed, setup.fixed_mask, sp.min_range_m, std::min(sp.max_range_m, map_radius_m), pair);
   auto stereo = StereoPipeline::create(sp, std::move(setup));
   if (stereo) pair.stereo = std::move(*stereo);
   return pair;

@@ -114,10 +114,10 @@ constexpr std::array kNavParams = {
 // buffer pool the images live in (paper §2: buffers are reserved and released, not copied).
 // IMG sizes its pool once at start-up, so these are fixed for the sol.
 constexpr std::array kImgParams = {
-  fixed_for_sol(row(ParamGroup::img, "img.width_px", ParamType::count, "px", {16.0, 1024.0}, 256.0, 256.0, 256.0,
-      "width of each acquired image (Table 3: stereo processed at 256x256)")),
-  fixed_for_sol(row(ParamGroup::img, "img.height_px", ParamType::count, "px", {16.0, 1024.0}, 256.0, 256.0, 256.0,
-      "height of each acquired image (Table 3: stereo processed at 256x256)")),
+  fixed_for_sol(row(ParamGroup::img, "img.width_px", ParamType::count, "px", {16.0, 1024.0}, 256.0, 512.0, 256.0,
+      "width of each acquired image, the detector read out binned; stereo box-downsamples it to 1024 / nav.stereo_downsample (Table 3: 256). Spirit 512: its fish-eye HAZCAM pairs, binned straight to 256, mismatch three times as often beyond 2 m (autonomy/README)")),
+  fixed_for_sol(row(ParamGroup::img, "img.height_px", ParamType::count, "px", {16.0, 1024.0}, 256.0, 512.0, 256.0,
+      "height of each acquired image (as img.width_px)")),
   fixed_for_sol(row(ParamGroup::img, "img.pool_buffers", ParamType::count, "-", {2.0, 32.0}, 8.0, 8.0, 8.0,
       "image buffers IMG reserves at start-up (two per stereo pair)")),
 };

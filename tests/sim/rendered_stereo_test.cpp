@@ -10,8 +10,8 @@
 //     the rover's fixed parts (arm, panel); the wheels are the moving mask's job.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -60,9 +60,16 @@ PairFigures run_pair(platform::CameraId camera, platform::Profile profile) {
   const auto params = platform::ParamSet::for_profile(profile);
   const auto rig = platform::rover_stereo_rig(camera, params);
   EXPECT_TRUE(rig.has_value());
-  const auto left = platform::downsample(rig->left, 4);
-  const auto right = platform::downsample(rig->right, 4);
+  // Rendered at the profile's readout size (img.width_px: Spirit 512², Opportunity 256²), binned
+  // by the pipeline to 1024 / nav.stereo_downsample = 256², as in a drive (navigator.cpp).
+  const int factor = rig->left.width_px / static_cast<int>(params.get("img.width_px"));
+  const auto left = platform::downsample(rig->left, factor);
+  const auto right = platform::downsample(rig->right, factor);
   EXPECT_TRUE(left && right);
+  autonomy::StereoParams sp = autonomy::StereoParams::from(params);
+  sp.downsample = std::max(1, sp.downsample / factor);
+  const auto processed = platform::downsample(rig->left, factor * sp.downsample);
+  EXPECT_TRUE(processed.has_value());
   // The rover at the origin, on the ground, heading +x (north).
   math::Pose3 X_WR = math::Pose3::Identity();
   X_WR.translation() = Vec3(0.0, 0.0, terrain.height_at(0.0, 0.0));
@@ -73,13 +80,14 @@ PairFigures run_pair(platform::CameraId camera, platform::Profile profile) {
   EXPECT_TRUE(renderer.render(*left, scene, sun, 1, img_left).has_value());
   EXPECT_TRUE(renderer.render(*right, scene, sun, 2, img_right).has_value());
 
-  // The fixed mask: Table 3's rectangle and what the renderer shows of the arm and the panel.
-  platform::GrayImage mask = platform::fixed_vehicle_mask(camera, left->width_px, left->height_px);
+  // The fixed mask: Table 3's rectangle and what the renderer shows of the arm and the panel, at
+  // the processed size.
+  RenderedImage parts;
+  EXPECT_TRUE(renderer.render(*processed, scene, sun, 3, parts).has_value());
+  platform::GrayImage mask = platform::fixed_vehicle_mask(camera, processed->width_px, processed->height_px);
   for (std::size_t i = 0; i < mask.size(); ++i) {
-    if (img_left.surface[i] == Surface::arm || img_left.surface[i] == Surface::panel) mask.data()[i] = 255;
+    if (parts.surface[i] == Surface::arm || parts.surface[i] == Surface::panel) mask.data()[i] = 255;
   }
-  autonomy::StereoParams sp = autonomy::StereoParams::from(params);
-  sp.downsample = 1;  // rendered at the processed 256²
   autonomy::StereoSetup setup;
   setup.cameras = autonomy::StereoCameras{*left, *right};
   setup.fixed_mask = std::move(mask);
