@@ -49,3 +49,9 @@ if(TARGET mer_autonomy_reference_v1)
                         mer_platform benchmark::benchmark)
   mer_strict_flags(autonav_step_bench)
 endif()
+
+# autonav_probe: one front-HAZCAM assessment taken apart (stereo vs the renderer's truth, the two
+# GESTALT maps side by side). A tuning tool: prints, never fails.
+add_executable(autonav_probe autonav_probe.cpp)
+target_link_libraries(autonav_probe PRIVATE mer_autonomy mer_sim_render mer_sim_scenario mer_platform)
+mer_strict_flags(autonav_probe)

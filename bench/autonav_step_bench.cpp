@@ -1,8 +1,8 @@
 // autonav_step_bench — one recorded autonav step replayed through the navigator's stages, on one
 // core, without rendering (issue 10: stereo + GESTALT + path selection ≤ 5 ms per step).
 //
-// The recorded step: Spirit's front HAZCAM pair (the default drive's camera, 256², the rig
-// downsampled as IMG reads it out) rendered once, before any timing, by the simulator's renderer
+// The recorded step: Spirit's front HAZCAM pair (the default drive's camera, at IMG's readout
+// size img.width_px, 512² for Spirit; the pipeline bins it to Table 3's 256²) rendered once, before any timing, by the simulator's renderer
 // on the rendered-stereo field (a 40 × 30 m VL-I field, Golombek–Rapp k = 0.07, seed 7), the
 // rover at the origin heading +x at 11:00. Then:
 //
@@ -74,7 +74,7 @@ const RecordedStep& recorded() {
     static const sim::WorldIndex world(sim::test::vl1_render_field());  // the renderer keeps a reference
     const auto rig = platform::rover_stereo_rig(platform::CameraId::front_hazcam, s.params);
     if (!rig) return s;
-    const int factor = rig->left.width_px / 256;
+    const int factor = rig->left.width_px / static_cast<int>(s.params.get("img.width_px"));  // IMG's readout
     const auto ml = platform::downsample(rig->left, factor);
     const auto mr = platform::downsample(rig->right, factor);
     if (!ml || !mr) return s;
@@ -144,13 +144,17 @@ BENCHMARK(BM_Step_Navigator)->Unit(benchmark::kMillisecond);
 void BM_Stage_Stereo(benchmark::State& state) {
   const RecordedStep& s = recorded();
   autonomy::StereoParams sp = autonomy::StereoParams::from(s.params);
-  sp.downsample = 1;
   const auto rig = platform::rover_stereo_rig(platform::CameraId::front_hazcam, s.params);
-  const auto ml = platform::downsample(rig->left, rig->left.width_px / 256);
-  const auto mr = platform::downsample(rig->right, rig->right.width_px / 256);
+  // As the navigator builds it (navigator.cpp make_camera_pair): the readout's models, the
+  // pipeline's own downsampling to the processed size, the mask at that size.
+  const int factor = rig->left.width_px / s.left.width();
+  sp.downsample = std::max(1, sp.downsample / factor);
+  const auto ml = platform::downsample(rig->left, factor);
+  const auto mr = platform::downsample(rig->right, factor);
+  const auto processed = platform::downsample(rig->left, factor * sp.downsample);
   autonomy::StereoSetup setup;
   setup.cameras = autonomy::StereoCameras{*ml, *mr};
-  setup.fixed_mask = platform::fixed_vehicle_mask(platform::CameraId::front_hazcam, ml->width_px, ml->height_px);
+  setup.fixed_mask = platform::fixed_vehicle_mask(platform::CameraId::front_hazcam, processed->width_px, processed->height_px);
   auto pipeline = autonomy::StereoPipeline::create(sp, std::move(setup));
   if (!s.ok || !pipeline) {
     state.SkipWithError("no recorded step or no pipeline");

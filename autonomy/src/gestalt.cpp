@@ -69,6 +69,9 @@ std::uint8_t linear_goodness(double value, double lo, double hi) noexcept {
 }
 
 // The ten point moments, window-relative millimetres, summed exactly.
+constexpr std::size_t kMaxSupport = 3;  // nav.step_support_points' upper bound
+using Extremes = std::array<std::int32_t, kMaxSupport>;
+
 struct Moments {
   std::int64_t n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, yy = 0, xz = 0, yz = 0, zz = 0;
 
@@ -234,6 +237,7 @@ tl::expected<GestaltParams, std::string> GestaltParams::from(const platform::Par
   g.step_min_m = p.get("nav.step_min_m");
   g.step_max_m = p.get("nav.step_max_m");
   g.step_sigma_k = p.get("nav.step_sigma_k");
+  g.step_support_points = static_cast<int>(p.get("nav.step_support_points"));
   g.tilt_min_deg = p.get("nav.tilt_min_deg");
   g.tilt_max_deg = p.get("nav.tilt_max_deg");
   g.rough_min_m = p.get("nav.rough_min_m");
@@ -350,6 +354,8 @@ struct GestaltMap::Impl {
   std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
   std::vector<std::int32_t> zmax;   // per cell, mm
   std::vector<std::int32_t> zmin;
+  std::vector<Extremes> zhi;        // per cell: its kMaxSupport highest points, mm, highest first
+  std::vector<Extremes> zlo;        // per cell: its kMaxSupport lowest points (negated), mm
   std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
   std::vector<std::int32_t> data_prefix;
   std::vector<Plane> plane;         // per cell: its rover disc's fit
@@ -558,6 +564,14 @@ struct Window {
   std::int64_t z_ref_mm = 0;
 };
 
+// The kMaxSupport largest values seen, largest first (a multiset statistic: independent of the
+// order the values arrive in).
+void keep_largest(Extremes& e, std::int32_t v) noexcept {
+  for (std::int32_t& slot : e) {
+    if (v > slot) std::swap(v, slot);
+  }
+}
+
 bool far_out(const math::Vec3& p) noexcept {
   return std::fabs(p.x()) > 1e9 || std::fabs(p.y()) > 1e9 || std::fabs(p.z()) > 1e9;
 }
@@ -570,6 +584,10 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
   w.cell.assign(n, Moments{});
   w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
   w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
+  Extremes none{};
+  none.fill(std::numeric_limits<std::int32_t>::min());
+  w.zhi.assign(n, none);
+  w.zlo.assign(n, none);
   const std::int64_t span_mm = win.side * win.cell_mm;
   const auto max_dz_mm = static_cast<std::int64_t>(kMaxRelativeZ_m * kMmPerM);
   // v / cell_mm for every window-relative millimetre (an integer divide per coordinate is on
@@ -592,11 +610,17 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
   std::int32_t run_max = std::numeric_limits<std::int32_t>::min();
   std::int32_t run_min = std::numeric_limits<std::int32_t>::max();
   std::size_t run_cell = n;  // none
+  // The run's kMaxSupport highest and lowest too: the cell's are the largest of its old ones and
+  // the run's (the top k of a union is the top k of the two top-k sets: still exact).
+  Extremes run_hi = none;
+  Extremes run_lo = none;
   const auto flush = [&] {
     if (run_cell == n) return;
     cells[run_cell] += run;
     zmax[run_cell] = std::max(zmax[run_cell], run_max);
     zmin[run_cell] = std::min(zmin[run_cell], run_min);
+    for (const std::int32_t v : run_hi) keep_largest(w.zhi[run_cell], v);
+    for (const std::int32_t v : run_lo) keep_largest(w.zlo[run_cell], v);
   };
   for (const math::Vec3& p : p_S) {
     // Not finite or beyond ±1e9 m (far_out): NaN compares false.
@@ -615,11 +639,15 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
       run = Moments{};
       run_max = std::numeric_limits<std::int32_t>::min();
       run_min = std::numeric_limits<std::int32_t>::max();
+      run_hi = none;
+      run_lo = none;
       run_cell = i;
     }
     run.add_point(x, y, z);
     run_max = std::max(run_max, static_cast<std::int32_t>(z));
     run_min = std::min(run_min, static_cast<std::int32_t>(z));
+    keep_largest(run_hi, static_cast<std::int32_t>(z));
+    keep_largest(run_lo, static_cast<std::int32_t>(-z));
     ++binned;
   }
   flush();
@@ -678,7 +706,7 @@ void fit_planes(const Geometry& geo, int disc_min_cells, Impl& w) {
 //     for the low side (a narrow ditch hides the same way). σ is taken about the slope of the
 //     cell's own rover-disc plane (when it has one), so a sloping cell's spread is not mistaken
 //     for either.
-void local_elevations(double k, std::int64_t z_ref_mm, Impl& w, std::vector<CellStats>& out) {
+void local_elevations(double k, int support, std::int64_t z_ref_mm, Impl& w, std::vector<CellStats>& out) {
   const std::size_t n = w.cell.size();
   w.elev_hi.assign(n, 0.0);
   w.elev_lo.assign(n, 0.0);
@@ -696,8 +724,12 @@ void local_elevations(double k, std::int64_t z_ref_mm, Impl& w, std::vector<Cell
     const double sigma = std::sqrt(std::max(0.0, var));
     const auto zmax = static_cast<double>(w.zmax[i]);
     const auto zmin = static_cast<double>(w.zmin[i]);
-    w.elev_hi[i] = std::min(m.mz + k * sigma, zmax);
-    w.elev_lo[i] = std::max(m.mz - k * sigma, zmin);
+    // Capped by the cell's support-th highest (lowest) point rather than its extreme, so one
+    // stray stereo point cannot raise (lower) the cell by itself; support 1 = the extremes.
+    const std::int64_t most = std::min(static_cast<std::int64_t>(kMaxSupport), w.cell[i].n);
+    const auto s = static_cast<std::size_t>(std::clamp<std::int64_t>(support, 1, most) - 1);
+    w.elev_hi[i] = std::min(m.mz + k * sigma, static_cast<double>(w.zhi[i][s]));
+    w.elev_lo[i] = std::max(m.mz - k * sigma, -static_cast<double>(w.zlo[i][s]));
     st.points = static_cast<int>(w.cell[i].n);
     st.mean_z_m = (m.mz + z_ref) / kMmPerM;
     st.sigma_m = sigma / kMmPerM;
@@ -868,7 +900,7 @@ tl::expected<UpdateStats, GestaltError> GestaltMap::update(const TerrainUpdate& 
                    .y0_mm = row0_ * geo.cell_mm, .z_ref_mm = quantise_mm(p_SR.z())};
   bin_points(u.p_S, win, params_.cell_min_points, w, stats);
   fit_planes(geo, params_.disc_min_cells, w);
-  local_elevations(params_.step_sigma_k, win.z_ref_mm, w, last_stats_);
+  local_elevations(params_.step_sigma_k, params_.step_support_points, win.z_ref_mm, w, last_stats_);
   steps(geo, w);
   assess_cells(params_, w, last_assessment_, stats);
   field_of_view(u.fov_S, stats);

@@ -143,7 +143,9 @@ void ground_sector(const platform::CameraModel& left, const platform::GrayImage&
 }
 
 // The pipeline for one pair as IMG reads it out (the rig's models downsampled to the image
-// size, Table 3's fixed mask); without a valid rig or model the pair has no pipeline.
+// size; the pipeline box-downsamples the images to the processed size, 1024 /
+// nav.stereo_downsample = 256 (Table 3), and applies Table 3's fixed mask there); without a valid
+// rig or model the pair has no pipeline.
 CameraPair make_camera_pair(const platform::StereoPairView& view, const platform::ParamSet& params,
                             double map_radius_m) {
   CameraPair pair;
@@ -160,11 +162,15 @@ CameraPair make_camera_pair(const platform::StereoPairView& view, const platform
   const auto right = platform::downsample(rig->right, factor);
   if (!left || !right) return pair;
   StereoParams sp = StereoParams::from(params);
-  sp.downsample = 1;  // IMG reads the detector out binned to the processed size
+  // IMG reads the detector out binned by `factor`; the pipeline downsamples the rest of the way
+  // to the processed size (at least 1: a readout at or below it is processed as it is).
+  sp.downsample = std::max(1, sp.downsample / factor);
+  const auto processed = platform::downsample(rig->left, factor * sp.downsample);
+  if (!processed) return pair;
   StereoSetup setup;
   setup.cameras = StereoCameras{*left, *right};
-  setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, left->width_px, left->height_px);
-  ground_sector(*left, setup.fixed_mask, sp.min_range_m, std::min(sp.max_range_m, map_radius_m), pair);
+  setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, processed->width_px, processed->height_px);
+  ground_sector(*processed, setup.fixed_mask, sp.min_range_m, std::min(sp.max_range_m, map_radius_m), pair);
   auto stereo = StereoPipeline::create(sp, std::move(setup));
   if (stereo) pair.stereo = std::move(*stereo);
   return pair;
@@ -304,7 +310,21 @@ void WaypointNavigator::configure(const platform::ParamSet& params) {
   perception_->pairs.clear();  // stereo parameters or camera geometry may have changed
 }
 
-void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) { limit_.reset(); }
+void WaypointNavigator::begin(const kernel::GoToWaypointCmd& /*goal*/) {
+  limit_.reset();
+  limit_turns_done_ = 0;
+}
+
+std::optional<kernel::Primitive> WaypointNavigator::limit_cycle_turn() {
+  if (limit_turns_done_ >= static_cast<int>(params_set_.get("nav.limit_cycle_turns"))) return std::nullopt;
+  ++limit_turns_done_;
+  ++stats_.limit_cycle_turns;
+  limit_.reset();
+  const double sign = limit_turns_done_ % 2 == 1 ? 1.0 : -1.0;  // left, then right, ...
+  const double turn_rad =
+      math::wrap_pi(sign * limit_turns_done_ * math::deg_to_rad(params_set_.get("nav.limit_cycle_turn_deg")));
+  return kernel::Primitive::turn(turn_rad);
+}
 
 TerrainUpdate WaypointNavigator::last_update() const noexcept {
   const Perception& per = *perception_;
@@ -425,9 +445,15 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
   snapshot_ = kernel::GoodnessMap{};
   const Point2 goal{request.goal_x_m, request.goal_y_m};
   // A guarded (directed) step has no goal of its own to reach or to make progress to.
+  std::optional<kernel::Primitive> forced_turn;
   if (const auto verdict = request.directed ? std::optional<PlanVerdict>{} : arrived_or_stuck(request, goal, limit_)) {
-    out.verdict = *verdict;
-    return out;
+    // The limit-cycle check (paper §5) either ends the command or forces a turn in place to a
+    // new heading, from which a better path may be found: nav.limit_cycle_turns per command.
+    if (*verdict == PlanVerdict::no_progress) forced_turn = limit_cycle_turn();
+    if (!forced_turn) {
+      out.verdict = *verdict;
+      return out;
+    }
   }
   if (!gestalt_ || !vote_params_) {
     ++stats_.no_path_steps;
@@ -462,6 +488,15 @@ platform::PlanResult WaypointNavigator::plan_terrain(const platform::PlanRequest
     return out;
   }
   ++stats_.terrain_steps;
+  if (forced_turn) {
+    // Imaged and assessed like any step; the kernel's gate checks the turn against this map.
+    out.verdict = PlanVerdict::propose;
+    out.primitive = *forced_turn;
+    out.candidate = -1;
+    out.map = snapshot_;
+    stats_.path_selection_wall_s += seconds_since(t0);
+    return out;
+  }
   auto votes = obstacle_votes(snapshot_, request.pose, terrain_params_, *vote_params_);
   if (!votes) {
     ++stats_.no_path_steps;

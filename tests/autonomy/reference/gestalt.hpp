@@ -1,8 +1,10 @@
 // FROZEN REFERENCE (bench/README "autonav_step_bench", autonomy/README "Speed"): GESTALT and the
-// obstacle votes exactly as they were before the speed-up of issue 10 (main at 10f2090), in
+// obstacle votes exactly as they were before the speed-up of issue 10 (gestalt.* from main at
+// 1c2ce45, obstacle_votes.* and disc_filter.hpp from 10f2090, unchanged between the two), in
 // namespace mer::autonomy::reference_v1. Not product code and never to be edited: it is the
 // oracle of autonomy_gestalt_identity_test (the optimised code must give bit-identical maps and
-// votes) and the "before" of the benchmark's before/after ratios.
+// votes) and the "before" of the benchmark's before/after ratios. When GESTALT's behaviour changes
+// on purpose, re-freeze it from the commit before the change.
 // mer/autonomy/gestalt.hpp — GESTALT terrain assessment (paper §5 "Terrain Assessment" and
 // "Robust Terrain Assessment"): XYZ points in, a configuration-space goodness map out.
 //
@@ -17,8 +19,10 @@
 //  3. three filters, each linear between two limits (≤ min → 255, ≥ max → 0):
 //     - Tilt: the plane normal's angle from vertical;
 //     - Roughness: the RMS residual of the fit along the normal;
-//     - Step: a cell's local elevation is min(mean + k·σ, max) minus the plane (k·σ so that a tall
-//       thin rock counts; max(mean − k·σ, min) on the low side, so a narrow ditch counts too);
+//     - Step: a cell's local elevation is min(mean + k·σ, z_n) minus the plane, z_n the cell's
+//       n-th highest point (n = step_support_points: one stray stereo point cannot make a step;
+//       k·σ so that a tall thin rock counts; max(mean − k·σ, n-th lowest) on the low side, so a
+//       narrow ditch counts too);
 //       the step of a WEB-sized disc is the max − min local elevation in it; the
 //       cell's step is the largest over the WEB discs that fit inside its rover disc (the
 //       pitcher's-mound fix: differences across the whole rover disc are not steps);
@@ -62,6 +66,7 @@ struct GestaltParams {
   double step_min_m = 0.10;          // nav.step_min_m: steps up to this are perfect
   double step_max_m = 0.20;          // nav.step_max_m: steps from this are obstacles (paper: 20 cm)
   double step_sigma_k = 2.0;         // nav.step_sigma_k: local elevation = mean ± k·σ
+  int step_support_points = 2;       // nav.step_support_points: … capped by the cell's n-th highest/lowest point
   double tilt_min_deg = 15.0;        // nav.tilt_min_deg
   double tilt_max_deg = 30.0;        // nav.tilt_max_deg
   double rough_min_m = 0.05;         // nav.rough_min_m

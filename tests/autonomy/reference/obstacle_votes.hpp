@@ -1,8 +1,10 @@
 // FROZEN REFERENCE (bench/README "autonav_step_bench", autonomy/README "Speed"): GESTALT and the
-// obstacle votes exactly as they were before the speed-up of issue 10 (main at 10f2090), in
+// obstacle votes exactly as they were before the speed-up of issue 10 (gestalt.* from main at
+// 1c2ce45, obstacle_votes.* and disc_filter.hpp from 10f2090, unchanged between the two), in
 // namespace mer::autonomy::reference_v1. Not product code and never to be edited: it is the
 // oracle of autonomy_gestalt_identity_test (the optimised code must give bit-identical maps and
-// votes) and the "before" of the benchmark's before/after ratios.
+// votes) and the "before" of the benchmark's before/after ratios. When GESTALT's behaviour changes
+// on purpose, re-freeze it from the commit before the change.
 // mer/autonomy/obstacle_votes.hpp — path selection's Obstacle votes (paper §5: "candidate motion
 // paths are projected into this map, and a weighted evaluation of the constituent cells is
 // assigned to each path"), read from the very goodness-map snapshot the kernel's predictive
