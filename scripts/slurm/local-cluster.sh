@@ -4,7 +4,8 @@
 #
 #   scripts/slurm/local-cluster.sh start DIR   # munged + slurmctld + slurmd; prints SLURM_CONF=...
 #   export SLURM_CONF=DIR/slurm.conf; sbatch ...; squeue
-#   scripts/slurm/local-cluster.sh stop DIR    # stops the three daemons it started (by pid)
+#   scripts/slurm/local-cluster.sh stop DIR    # cancels its jobs, stops the three daemons (by pid)
+#   scripts/slurm/local-cluster.sh pids DIR    # the processes of this cluster still alive
 #
 # Everything lives in DIR: a munge key and socket, slurm.conf (generated: this host as the one
 # node, every CPU it has, ports 16817/16818 unless SLURM_PORT_BASE says otherwise), state, spool,
@@ -16,17 +17,44 @@ set -euo pipefail
 cmd=${1:-}
 dir=${2:-}
 if [ -z "$cmd" ] || [ -z "$dir" ]; then
-  echo "usage: $0 start|stop DIR" >&2
+  echo "usage: $0 start|stop|pids DIR" >&2
   exit 2
 fi
-mkdir -p "$dir"
-dir=$(cd "$dir" && pwd)
+[ "$cmd" = start ] && mkdir -p "$dir"
+dir=$(realpath -m "$dir")  # stop and pids create nothing (the directory may be gone)
 skip() {
   echo "local-cluster: SKIP: $*" >&2
   exit 77
 }
 
+# The processes of this cluster: everything whose environment names its slurm.conf (the daemons
+# after munged, slurmstepd and every job process, which inherit it), except the caller's own
+# ancestry (a test that exported SLURM_CONF and calls stop). By that marker, never by name.
+cluster_pids() {
+  local keep=" $$ " p=$$
+  while [ "$p" -gt 1 ]; do
+    p=$(awk '{print $4}' "/proc/$p/stat" 2>/dev/null || echo 1)
+    keep="$keep$p "
+  done
+  local f pid
+  # (grep without SLURM_CONF in its own environment, or it would list itself)
+  for f in $(env -u SLURM_CONF grep -lzxF "SLURM_CONF=$dir/slurm.conf" /proc/[0-9]*/environ 2>/dev/null); do
+    pid=${f#/proc/}
+    pid=${pid%/environ}
+    case "$keep" in *" $pid "*) continue ;; esac
+    echo "$pid"
+  done
+}
+
 stop() {
+  # The jobs first, through the controller (slurmd then stops their steps), while it is up.
+  if [ -f "$dir/slurmctld.pid" ] && kill -0 "$(cat "$dir/slurmctld.pid")" 2>/dev/null; then
+    SLURM_CONF="$dir/slurm.conf" scancel --quiet --user="$(id -un)" 2>/dev/null || true
+    for _ in $(seq 1 50); do
+      [ -z "$(SLURM_CONF="$dir/slurm.conf" squeue -h 2>/dev/null)" ] && break
+      sleep 0.2
+    done
+  fi
   for name in slurmd slurmctld munged; do
     local pidfile="$dir/$name.pid"
     [ -f "$pidfile" ] || continue
@@ -39,13 +67,24 @@ stop() {
     fi
     rm -f "$pidfile"
   done
+  # Whatever of this cluster outlived its daemons (a step or job process orphaned by a kill).
+  local left
+  left=$(cluster_pids)
+  if [ -n "$left" ]; then
+    # shellcheck disable=SC2086
+    kill -9 $left 2>/dev/null || true
+  fi
 }
 
 if [ "$cmd" = stop ]; then
   stop
   exit 0
 fi
-[ "$cmd" = start ] || { echo "usage: $0 start|stop DIR" >&2; exit 2; }
+if [ "$cmd" = pids ]; then
+  cluster_pids
+  exit 0
+fi
+[ "$cmd" = start ] || { echo "usage: $0 start|stop|pids DIR" >&2; exit 2; }
 
 [ "$(id -u)" -eq 0 ] || skip "not root (slurmd must run as root)"
 for tool in munged slurmctld slurmd sbatch sinfo; do

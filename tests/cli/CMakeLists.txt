@@ -27,6 +27,14 @@ add_test(NAME rover_campaign_slurm_test
           "${PROJECT_SOURCE_DIR}/scenarios/campaign-faults.yaml" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(rover_campaign_slurm_test PROPERTIES LABELS campaign SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# The Slurm test killed as a ctest timeout kills it (SIGKILL to it and its descendants): its
+# watchdog stops the cluster; no daemon, step or job survives (local-cluster.sh pids). Skipped
+# (77) where the cluster cannot start.
+add_test(NAME rover_campaign_slurm_kill_test
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm_kill_test.sh" "$<TARGET_FILE:rover>"
+          "${PROJECT_SOURCE_DIR}/scenarios/campaign-faults.yaml" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(rover_campaign_slurm_kill_test PROPERTIES LABELS campaign SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # The GNU parallel recipe (scripts/slurm/campaign-parallel.sh, 3 shards, merge == one process,
 # a rerun redoes nothing). Skipped (exit 77, one line) where GNU parallel is not installed.
 add_test(NAME rover_campaign_parallel_test

@@ -5,6 +5,14 @@
 # waits, merges the shards and checks that the merged summary.json equals the one-process run's
 # apart from `timing`, and that the shards split the runs. Exit 77 (ctest: skipped) with one line
 # only where the daemons cannot start.
+#
+# The daemons daemonize: they are no descendants of this script, so a ctest timeout (SIGKILL to
+# the script and its descendants; no trap runs) would leave them running. A watchdog outside this
+# process tree (setsid -f: its own session, reparented away from us) stops the cluster — its jobs,
+# its daemons, whatever else carries its slurm.conf — as soon as this script's pid is gone, however
+# it ended; the normal exit's trap does the same at once. tests/cli/slurm_kill_test.sh kills this
+# script as ctest would and checks nothing survives. MER_SLURM_TEST_MARK=FILE: write the cluster's
+# directory there once the daemons are up (for that test).
 set -euo pipefail
 rover=$1
 scenario=$2
@@ -17,6 +25,10 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
+mkdir -p "$cluster"
+setsid -f bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 0.5; done
+  "$2/scripts/slurm/local-cluster.sh" stop "$3" >/dev/null 2>&1 || true
+  rm -rf "$4"' slurm-test-watchdog "$$" "$repo" "$cluster" "$work" </dev/null >/dev/null 2>&1
 
 # Ports of our own (two test runs on one machine must not meet on 16817).
 export SLURM_PORT_BASE=$((20000 + ($$ % 10000) * 2))
@@ -26,6 +38,7 @@ if [ "$status" -ne 0 ]; then
   exit "$status"  # 77: skipped, with local-cluster's one line
 fi
 export SLURM_CONF="$cluster/slurm.conf"
+if [ -n "${MER_SLURM_TEST_MARK:-}" ]; then echo "$cluster" > "$MER_SLURM_TEST_MARK"; fi
 
 "$rover" campaign "$scenario" --runs "$runs" --quiet --out "$work/single" >/dev/null
 (cd "$work" && ROVER="$rover" timeout 240 sbatch --wait --array=0-3 --export=ALL \
