@@ -12,7 +12,7 @@
 # its daemons, whatever else carries its slurm.conf — as soon as this script's pid is gone, however
 # it ended; the normal exit's trap does the same at once. tests/cli/slurm_kill_test.sh kills this
 # script as ctest would and checks nothing survives. MER_SLURM_TEST_MARK=FILE: write the cluster's
-# directory there once the daemons are up (for that test).
+# directory there once the daemons are up, and skip the one-process reference run (for that test).
 set -euo pipefail
 rover=$1
 scenario=$2
@@ -40,7 +40,8 @@ fi
 export SLURM_CONF="$cluster/slurm.conf"
 if [ -n "${MER_SLURM_TEST_MARK:-}" ]; then echo "$cluster" > "$MER_SLURM_TEST_MARK"; fi
 
-"$rover" campaign "$scenario" --runs "$runs" --quiet --out "$work/single" >/dev/null
+# (Under MER_SLURM_TEST_MARK the test is to be killed mid-array: no reference run needed.)
+[ -n "${MER_SLURM_TEST_MARK:-}" ] || "$rover" campaign "$scenario" --runs "$runs" --quiet --out "$work/single" >/dev/null
 (cd "$work" && ROVER="$rover" timeout 240 sbatch --wait --array=0-3 --export=ALL \
   "$repo/scripts/slurm/campaign.sbatch" "$work/array" "$runs" "$scenario" >/dev/null)
 "$rover" campaign merge "$work"/array/shard-* --out "$work/merged" >/dev/null
