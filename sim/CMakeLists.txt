@@ -28,7 +28,8 @@ target_sources(mer_sim_types INTERFACE FILE_SET HEADERS BASE_DIRS include FILES
   include/mer/sim/types.hpp
   include/mer/sim/utf8.hpp
   include/mer/sim/input_error.hpp
-  include/mer/sim/run_record.hpp)
+  include/mer/sim/run_record.hpp
+  include/mer/sim/footprint.hpp)
 target_include_directories(mer_sim_types INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(mer_sim_types INTERFACE mer_kernel mer_platform)
 

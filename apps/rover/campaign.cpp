@@ -31,6 +31,7 @@
 #include "mer/sim/campaign/plan.hpp"
 #include "mer/sim/campaign/results.hpp"
 #include "mer/sim/campaign/run_log.hpp"
+#include "mer/sim/motor_controller.hpp"
 #include "mer/sim/outputs.hpp"
 #include "mer/sim/runner.hpp"
 #include "mer/sim/scenario.hpp"
@@ -144,6 +145,15 @@ cmp::MonitorLimits limits_of(const platform::ParamSet& p) {
   l.tilt_limit_deg = p.get("tilt_limit_deg");
   l.rocker_limit_deg = p.get("rocker_limit_deg");
   l.bogie_limit_deg = p.get("bogie_limit_deg");
+  l.north_check = p.get("north_check_enabled") != 0.0;
+  l.north_tilt_min_deg = p.get("north_tilt_min_deg");
+  l.imu_timeout_s = p.get("sapp.imu_timeout_s");
+  l.step_timeout_factor = p.get("step_timeout_factor");
+  l.step_timeout_margin_s = p.get("step_timeout_margin_s");
+  l.steer_time_s = p.get("steer_time_s");
+  l.nominal_speed_mps = p.get("nominal_speed_mps");
+  l.nominal_turn_rate_dps = p.get("nominal_turn_rate_dps");
+  l.stall_time_s = std::max(sim::wheel_motor_params().stall_time_s, sim::steer_motor_params().stall_time_s);
   return l;
 }
 

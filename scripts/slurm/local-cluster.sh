@@ -28,8 +28,9 @@ skip() {
 }
 
 # The processes of this cluster: everything whose environment names its slurm.conf (the daemons
-# after munged, slurmstepd and every job process, which inherit it), except the caller's own
-# ancestry (a test that exported SLURM_CONF and calls stop). By that marker, never by name.
+# after munged, slurmstepd and every job process, which inherit it — and any client a shell that
+# exported it still runs), except the caller's own ancestry (a test that exported SLURM_CONF and
+# calls stop). By that marker, never by name.
 cluster_pids() {
   local keep=" $$ " p=$$
   while [ "$p" -gt 1 ]; do

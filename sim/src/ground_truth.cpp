@@ -17,6 +17,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include "mer/platform/math.hpp"
+#include "mer/sim/footprint.hpp"
 #include "mer/sim/rock_shape.hpp"
 
 namespace mer::sim {
@@ -94,50 +95,6 @@ Pose interpolate(const Pose& a, const Pose& b, double s) {
 double rotation_angle(const Quat& a, const Quat& b) {
   const double c = std::min(1.0, std::abs(a.dot(b)));
   return 2.0 * std::acos(c);
-}
-
-// Convex polygon (counter-clockwise) vs disc: overlap when the centre is inside or an edge is
-// nearer than the radius.
-bool polygon_overlaps_disc(const std::vector<std::array<double, 2>>& poly, double cx, double cy, double r) {
-  const std::size_t n = poly.size();
-  bool inside = n >= 3;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& a = poly[i];
-    const auto& b = poly[(i + 1) % n];
-    const double ex = b[0] - a[0];
-    const double ey = b[1] - a[1];
-    const double wx = cx - a[0];
-    const double wy = cy - a[1];
-    if (ex * wy - ey * wx < 0.0) inside = false;
-    const double len2 = ex * ex + ey * ey;
-    const double u = len2 > 0.0 ? std::clamp((wx * ex + wy * ey) / len2, 0.0, 1.0) : 0.0;
-    const double dx = wx - u * ex;
-    const double dy = wy - u * ey;
-    if (dx * dx + dy * dy < r * r) return true;
-  }
-  return inside;
-}
-
-// Andrew's monotone chain; counter-clockwise, collinear points dropped.
-std::vector<std::array<double, 2>> convex_hull_2d(std::vector<std::array<double, 2>> pts) {
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<std::array<double, 2>> hull(2 * pts.size());
-  std::size_t k = 0;
-  auto cross = [](const auto& o, const auto& a, const auto& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
-  for (const auto& p : pts) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 }  // namespace
@@ -439,20 +396,7 @@ struct GroundTruth::Impl {
 
   void update_keepouts(const Pose& pose) {
     if (zones.empty()) return;
-    const Matrix3d r_WR = pose.q_WR.toRotationMatrix();
-    const Vector3d c_W = pose.p_WR + r_WR * to_eigen(model.panel.centre_m);
-    std::vector<std::array<double, 2>> corners;
-    corners.reserve(8);
-    for (int sx = -1; sx <= 1; sx += 2) {
-      for (int sy = -1; sy <= 1; sy += 2) {
-        for (int sz = -1; sz <= 1; sz += 2) {
-          const Vector3d local(sx * panel_half.x(), sy * panel_half.y(), sz * panel_half.z());
-          const Vector3d w = c_W + r_WR * local;
-          corners.push_back({w.x(), w.y()});
-        }
-      }
-    }
-    const auto footprint = convex_hull_2d(std::move(corners));
+    const auto footprint = rover_footprint_W(model, pose.p_WR, pose.q_WR);
     for (Zone& z : zones) {
       const kernel::Keepout& k = z.zone.zone;
       const bool inside = z.zone.in_force_at(pose.t_s) &&

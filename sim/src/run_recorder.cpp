@@ -44,6 +44,10 @@ Pose6 pose_of(const TrueRoverState& state) {
 
 double tilt_deg(const TrueRoverState& state) { return math::rad_to_deg(math::tilt_rad(attitude(state))); }
 
+double northerly_tilt_deg(const TrueRoverState& state) {
+  return math::rad_to_deg(math::northerly_tilt_rad(attitude(state)));
+}
+
 RunRecorder::RunRecorder(const Scenario& scenario, std::uint64_t seed, ProfileName profile,
                          const Terrain& terrain) {
   RunRecord& r = record_;

@@ -78,6 +78,8 @@ TelemetryRow telemetry_row(double t_s, const TrueRoverState& now, const platform
   row.true_pose = pose_of(now);
   row.est_pose = fsw.pose().pose;
   row.tilt_deg = tilt_deg(now);
+  row.north_tilt_deg = northerly_tilt_deg(now);
+  for (std::size_t c = 0; c < row.steer_deg.size(); ++c) row.steer_deg[c] = math::rad_to_deg(now.steer_rad[c]);
   row.rocker_deg = math::rad_to_deg(now.rocker_left_rad);
   row.bogie_left_deg = math::rad_to_deg(now.bogie_left_rad);
   row.bogie_right_deg = math::rad_to_deg(now.bogie_right_rad);
@@ -444,6 +446,7 @@ tl::expected<RunResult, RunError> run_scenario(const Scenario& scenario, const R
   rec.timing.wall_time_s = seconds_since(wall0);
   rec.timing.real_time_factor = rec.timing.wall_time_s > 0.0 ? t / rec.timing.wall_time_s : 0.0;
   if (options.save_images) record_images(camera.saved(), rec);
+  for (const SimCameraDevice::Request& q : camera.requests()) rec.image_requests.push_back({q.t_s, q.camera});
   result.record = std::move(rec);
   result.images = camera.saved();
   if (!scenario.expect.empty()) {

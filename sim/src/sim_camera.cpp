@@ -94,6 +94,7 @@ tl::expected<std::unique_ptr<SimCameraDevice>, std::string> SimCameraDevice::cre
 tl::expected<platform::StereoFrame, platform::CameraDeviceError> SimCameraDevice::acquire(
     const platform::StereoRequest& request, platform::ImageBuffer& left, platform::ImageBuffer& right) {
   const std::size_t cam = platform::index(request.camera);
+  requests_.push_back(Request{request.t_s, request.camera});
   if (cam >= platform::kCameraCount || faults_.no_response[cam]) {
     return tl::unexpected(platform::CameraDeviceError::no_response);
   }

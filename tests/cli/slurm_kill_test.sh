@@ -33,15 +33,16 @@ for _ in $(seq 1 300); do
   sleep 0.1
 done
 cluster=$(cat "$mark")
-export SLURM_CONF="$cluster/slurm.conf"
+conf="$cluster/slurm.conf"  # passed per command, not exported: the cluster's stop kills what carries it
 daemons=""
 for name in munged slurmctld slurmd; do daemons="$daemons $(cat "$cluster/$name.pid")"; done
 # Kill while the array runs (its tasks are the cluster's processes too).
+running=0
 for _ in $(seq 1 300); do
-  squeue -h -t R 2>/dev/null | grep -q . && break
+  running=$(SLURM_CONF=$conf squeue -h -t R 2>/dev/null | wc -l || true)
+  [ "$running" -gt 0 ] && break
   sleep 0.1
 done
-running=$(squeue -h -t R 2>/dev/null | wc -l)
 kill -9 -- "-$test_pid"
 wait "$test_pid" 2>/dev/null || true
 

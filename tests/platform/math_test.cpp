@@ -48,6 +48,21 @@ TEST(Math, TiltIsTheAngleOfTheBodyZAxis) {
   EXPECT_NEAR(tilt_rad(from_heading_pitch_roll(0.0, 0.0, kPi)), kPi, 1e-15);
 }
 
+// NORTH's angle: the elevation of body z towards site +x. Facing north, a nose-down pitch (+ about
+// y) tips body z north; facing west (+y) the same pitch tips it west, not north; a roll facing
+// north tips it sideways. Any attitude: asin of body z's x component; scale-free.
+TEST(Math, NortherlyTiltIsTheNorthComponentOfTheBodyZAxis) {
+  EXPECT_DOUBLE_EQ(northerly_tilt_rad(Quat::Identity()), 0.0);
+  EXPECT_NEAR(northerly_tilt_rad(from_heading_pitch_roll(0.0, deg_to_rad(10.0), 0.0)), deg_to_rad(10.0), 1e-14);
+  EXPECT_NEAR(northerly_tilt_rad(from_heading_pitch_roll(0.0, deg_to_rad(-7.0), 0.0)), deg_to_rad(-7.0), 1e-14);
+  EXPECT_NEAR(northerly_tilt_rad(from_heading_pitch_roll(kHalfPi, deg_to_rad(10.0), 0.0)), 0.0, 1e-15);
+  EXPECT_NEAR(northerly_tilt_rad(from_heading_pitch_roll(0.0, 0.0, deg_to_rad(15.0))), 0.0, 1e-15);
+  const Quat q = from_heading_pitch_roll(-1.0, deg_to_rad(12.0), deg_to_rad(-9.0));
+  EXPECT_NEAR(northerly_tilt_rad(q), std::asin((q * Vec3::UnitZ()).x()), 1e-14);
+  const Quat scaled(2.0 * q.w(), 2.0 * q.x(), 2.0 * q.y(), 2.0 * q.z());
+  EXPECT_NEAR(northerly_tilt_rad(scaled), northerly_tilt_rad(q), 1e-15);
+}
+
 TEST(Math, KernelBoundary) {
   const Quat q = from_heading_pitch_roll(0.3, -0.2, 0.1);
   const kernel::Quaternion k = to_kernel(q);

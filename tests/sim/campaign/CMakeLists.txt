@@ -5,3 +5,7 @@ mer_add_gtest(sim_campaign_monitors_test LABELS campaign unit SOURCES monitors_t
 mer_add_gtest(sim_campaign_plan_test LABELS campaign unit SOURCES plan_test.cpp LIBS mer_sim_campaign)
 mer_add_gtest(sim_campaign_results_test LABELS campaign unit SOURCES results_test.cpp
   LIBS mer_sim_campaign nlohmann_json::nlohmann_json)
+# The monitors' world-facing rules on real runs (keep-out footprint vs FCL, NORTH; ~2 s).
+mer_add_gtest(sim_campaign_monitors_sim_test LABELS campaign sim SOURCES monitors_sim_test.cpp
+  LIBS mer_sim_monitors mer_sim_runner)
+target_compile_definitions(sim_campaign_monitors_sim_test PRIVATE MER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

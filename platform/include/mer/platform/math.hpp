@@ -92,6 +92,14 @@ struct HeadingPitchRoll {
   return std::atan2(std::hypot(zx, zy), zz);
 }
 
+// The northerly tilt of a body (Table 1 NORTH): the elevation of its z axis towards the site
+// frame's +x (north), asin of that axis' north component R(0, 2), in [−π/2, π/2]. The kernel's
+// check (kernel/guards.hpp north_ok) compares the same component with sin(north_tilt_min).
+[[nodiscard]] inline double northerly_tilt_rad(const Quat& q_WB) noexcept {
+  const double zx = 2.0 * (q_WB.x() * q_WB.z() + q_WB.w() * q_WB.y()) / q_WB.squaredNorm();  // R(0, 2)
+  return std::asin(std::clamp(zx, -1.0, 1.0));
+}
+
 // ---- the kernel boundary --------------------------------------------------------------------
 
 [[nodiscard]] inline kernel::Quaternion to_kernel(const Quat& q) noexcept {

@@ -18,6 +18,7 @@
 #include "mer/kernel/faults.hpp"
 #include "mer/kernel/state.hpp"
 #include "mer/kernel/types.hpp"
+#include "mer/platform/hardware.hpp"
 #include "mer/platform/registry.hpp"
 #include "mer/sim/types.hpp"
 
@@ -78,15 +79,24 @@ struct TelemetryRow {
   Pose6 true_pose;
   kernel::Pose2 est_pose;
   double tilt_deg = 0.0;
+  double north_tilt_deg = 0.0;  // true northerly tilt (math::northerly_tilt_rad; run monitors only)
   double rocker_deg = 0.0;
   double bogie_left_deg = 0.0;
   double bogie_right_deg = 0.0;
+  std::array<double, 4> steer_deg{};  // true corner steering angles, lf lr rf rr (run monitors only)
   std::array<double, kernel::kMotorCount> current_a{};
   kernel::ModeId kernel_mode = kernel::ModeId::idle;
   std::optional<kernel::PrimitiveKind> primitive;  // the primitive in motion, if any
   std::uint16_t motors_powered = 0;  // bit i: motor i (kernel::Motor order) enabled in the actuator
                                      // frame the flight software emitted this cycle (the run
                                      // monitors read it; not in telemetry.csv)
+};
+
+// A stereo pair the flight software asked the camera hardware for, as the device saw the request
+// (IMG's acquisitions; the run monitors read them; not in report.json).
+struct ImageRequestRecord {
+  double t_s = 0.0;
+  platform::CameraId camera = platform::CameraId::navcam;
 };
 
 // A ground-truth contact event (FCL): which part, against what, where.
@@ -200,6 +210,7 @@ struct RunRecord {
   std::optional<MapLayer> map;
   std::vector<std::string> messages;      // notable events in time order ("t=12.3 s: TILT ...")
   std::vector<ImageRecord> images;        // --save-images only (not in report.json)
+  std::vector<ImageRequestRecord> image_requests;  // every pair requested of the cameras (monitors)
 };
 
 }  // namespace mer::sim

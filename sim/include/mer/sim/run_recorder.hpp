@@ -33,6 +33,7 @@ namespace mer::sim {
 // The site-frame pose and tilt of a true state (math.hpp's z-y-x convention).
 [[nodiscard]] Pose6 pose_of(const TrueRoverState& state);
 [[nodiscard]] double tilt_deg(const TrueRoverState& state);
+[[nodiscard]] double northerly_tilt_deg(const TrueRoverState& state);  // math::northerly_tilt_rad
 
 class RunRecorder {
  public:

@@ -79,6 +79,12 @@ class SimCameraDevice final : public platform::CameraDevice {
 
   [[nodiscard]] CameraFaults& faults() noexcept { return faults_; }
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }  // pairs delivered
+  // Every request that reached the device (delivered or not): when and which pair.
+  struct Request {
+    double t_s = 0.0;
+    platform::CameraId camera = platform::CameraId::navcam;
+  };
+  [[nodiscard]] const std::vector<Request>& requests() const noexcept { return requests_; }
 
   // Keeps a copy of every delivered pair (before any corruption) with its models.
   void record(bool on) noexcept { recording_ = on; }
@@ -91,6 +97,7 @@ class SimCameraDevice final : public platform::CameraDevice {
   std::unique_ptr<World> world_;
   CameraFaults faults_{};
   std::uint64_t frames_ = 0;
+  std::vector<Request> requests_;
   bool recording_ = false;
   std::vector<SavedPair> saved_;
   double render_wall_s_ = 0.0;
