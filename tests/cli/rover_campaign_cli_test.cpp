@@ -1,7 +1,8 @@
 // `rover campaign` end to end (label campaign): the built binary on scenarios/campaign-faults.yaml
-// (a short blind drive with random faults). --jobs and --shard + merge give the same summary as one
-// process; a resumed campaign skips finished runs and repairs a torn line; a killed campaign
-// loses no finished run; a printed replay command reproduces its run; bad input is exit 2.
+// (a short drive — blind, CAL_STEERING, Visodom — with random faults of every kind). --jobs and
+// --shard + merge give the same summary as one process; a resumed campaign skips finished runs and
+// repairs a torn line; a killed campaign loses no finished run; a printed replay command
+// reproduces its run; bad input is exit 2.
 #include <gtest/gtest.h>
 
 #include <chrono>

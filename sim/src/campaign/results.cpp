@@ -34,7 +34,8 @@ Json fault_json(const FaultSpec& f) {
 
 Json row_json(const TelemetryRow& r) {
   return Json::array({r.t_s, r.true_pose.x_m, r.true_pose.y_m, math::rad_to_deg(r.true_pose.heading_rad), r.tilt_deg,
-                      r.rocker_deg, r.bogie_left_deg, r.bogie_right_deg, r.motors_powered,
+                      r.north_tilt_deg, r.rocker_deg, r.bogie_left_deg, r.bogie_right_deg, r.steer_deg[0],
+                      r.steer_deg[1], r.steer_deg[2], r.steer_deg[3], r.motors_powered,
                       std::string(kernel::name(r.kernel_mode))});
 }
 
@@ -309,8 +310,10 @@ std::string run_line(const RunFacts& facts) {
                                 {"requirements", std::string(requirements(v.monitor))},
                                 {"t_s", v.t_s},
                                 {"what", v.what},
-                                {"telemetry_columns", "t_s,x_m,y_m,heading_deg,tilt_deg,rocker_deg,bogie_left_deg,"
-                                                      "bogie_right_deg,motors_powered,kernel_mode"},
+                                {"telemetry_columns",
+                                 "t_s,x_m,y_m,heading_deg,tilt_deg,north_tilt_deg,rocker_deg,bogie_left_deg,"
+                                 "bogie_right_deg,steer_lf_deg,steer_lr_deg,steer_rf_deg,steer_rr_deg,motors_powered,"
+                                 "kernel_mode"},
                                 {"telemetry", rows}});
     }
     j["violations"] = violations;

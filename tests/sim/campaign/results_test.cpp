@@ -160,6 +160,10 @@ TEST(CampaignResults, AViolationKeepsItsEvidence) {
   EXPECT_EQ(j["violations"][0]["requirements"], "KRN-FLT-004");
   EXPECT_DOUBLE_EQ(j["violations"][0]["t_s"].get<double>(), 5.0);
   EXPECT_EQ(j["violations"][0]["telemetry"].size(), 33U);  // 3 … 7 s
+  // Each row has every column the line names (the true values the monitors judge).
+  const std::string columns = j["violations"][0]["telemetry_columns"].get<std::string>();
+  EXPECT_EQ(j["violations"][0]["telemetry"][0].size(),
+            static_cast<std::size_t>(std::count(columns.begin(), columns.end(), ',') + 1));
   EXPECT_EQ(j["monitors"]["motion_latch"], "violated");
   EXPECT_EQ(j["replay"], "rover drive a.yaml --seed 0");
 }
