@@ -56,6 +56,13 @@ int main(int argc, char** argv) {
   spec.resolution_m = 0.1;
   spec.rocks = sim::GolombekRapp::from_k(0.07);
   spec.clear_zones.push_back(sim::ClearZone{0.0, 0.0, 1.3});
+  if (std::getenv("PROBE_FIELD") != nullptr) {  // the default drive's field for SEED
+    auto sc = sim::default_scenario();
+    if (!sc) return 1;
+    spec = sc->terrain;
+    spec.resolution_m = 0.1;
+    spec.clear_zones.push_back(sim::ClearZone{sc->rover.x_m, sc->rover.y_m, 1.5});
+  }
   auto terrain = sim::generate_terrain(spec, seed);
   if (!terrain) return 1;
   const sim::WorldIndex world(*terrain);
@@ -87,7 +94,9 @@ int main(int argc, char** argv) {
   const auto left = platform::downsample(rig->left, 4 / ss);
   const auto right = platform::downsample(rig->right, 4 / ss);
   math::Pose3 X_WR = math::Pose3::Identity();
-  X_WR.translation() = Vec3(0.0, 0.0, terrain->height_at(0.0, 0.0));
+  const double px = std::getenv("PROBE_X") ? std::atof(std::getenv("PROBE_X")) : 0.0;  // the rover's place
+  const double py = std::getenv("PROBE_Y") ? std::atof(std::getenv("PROBE_Y")) : 0.0;
+  X_WR.translation() = Vec3(px, py, terrain->height_at(px, py));
   const auto scene = sim::rover_scene_at_rest(X_WR);
   const Vec3 sun = sim::sun_direction_W(11.0);
   sim::RenderedImage il, ir;
@@ -200,7 +209,7 @@ int main(int argc, char** argv) {
     }
   }
   for (const auto& rk : terrain->rocks()) {
-    if (rk.x_m > -1.0 && rk.x_m < 6.0 && std::fabs(rk.y_m) < 5.0 && rk.height_m > 0.08)
+    if (rk.x_m - px > -1.0 && rk.x_m - px < 6.0 && std::fabs(rk.y_m - py) < 5.0 && rk.height_m > 0.08)
       std::printf("  rock at (%.2f, %.2f) d %.2f h %.2f\n", rk.x_m, rk.y_m, rk.diameter_m, rk.height_m);
   }
   std::printf("seed %u: %zu points within %.1f m (%d on the rover)\n", seed, pts.size(), max_range, on_rover);

@@ -97,6 +97,7 @@ struct WaypointNavigator::Perception {
     double half_angle = 0.0;
     double r_min = 0.0;
     double r_max = 0.0;
+    double gate_m = 0.0;  // nav.assess_max_range_m: points farther from the left camera are dropped
     bool sector = false;
   };
   std::vector<Pair> pairs;
@@ -166,7 +167,12 @@ CameraPair make_camera_pair(const platform::StereoPairView& view, const platform
   StereoSetup setup;
   setup.cameras = StereoCameras{*left, *right};
   setup.fixed_mask = platform::fixed_vehicle_mask(view.camera, processed->width_px, processed->height_px);
-  ground_sector(*processed, setup.fixed_mask, sp.min_range_m, std::min(sp.max_range_m, map_radius_m), pair);
+  // The field of view reaches no farther than the points GESTALT is given: a cell beyond the gate
+  // counted as seen would be assessed on the near part of its rover disc alone and could override
+  // what is known (a rock 2.65 m ahead, unseen, was driven into that way with skipped images).
+  pair.gate_m = params.get("nav.assess_max_range_m");
+  ground_sector(*processed, setup.fixed_mask, sp.min_range_m, std::min({sp.max_range_m, map_radius_m, pair.gate_m}),
+                pair);
   auto stereo = StereoPipeline::create(sp, std::move(setup));
   if (stereo) pair.stereo = std::move(*stereo);
   return pair;
@@ -393,8 +399,7 @@ bool WaypointNavigator::assess(std::span<const platform::StereoPairView> images)
     // Only points within nav.assess_max_range_m of the left camera reach GESTALT: farther, the
     // correlation of the simulated HAZCAM pair is not reliable (autonomy/README.md, measured).
     const auto& linear = it->stereo->linear_pair();
-    gated_points(per.result, linear ? linear->left.c : math::Vec3::Zero(),
-                 params_set_.get("nav.assess_max_range_m"), per.points_R);
+    gated_points(per.result, linear ? linear->left.c : math::Vec3::Zero(), it->gate_m, per.points_R);
     ++stats_.pairs_processed;
     stats_.points += static_cast<std::uint64_t>(per.result.valid_count);  // all valid stereo points
     stats_.stereo_wall_s += seconds_since(t0);
