@@ -76,6 +76,11 @@ std::optional<std::string> unsupported(const FaultSpec& fault) {
   return std::nullopt;
 }
 
+namespace {
+// Kinds whose "on" is an event, not a state: setting them again would inject them again.
+bool one_shot(FaultKind k) noexcept { return k == FaultKind::tables_corrupt || k == FaultKind::imu_spike; }
+}  // namespace
+
 FaultInjector::FaultInjector(const std::vector<FaultSpec>& faults) {
   for (const FaultSpec& f : faults) faults_.push_back(Scheduled{f});
 }
@@ -92,6 +97,14 @@ void FaultInjector::apply(double t_s, std::uint32_t steps, FaultSink& sink, std:
     } else if (!a.ended && a.spec.duration_s && t_s + 1e-9 >= a.start_s + *a.spec.duration_s) {
       a.ended = true;
       set(a.spec, false, sink);
+      // Overlapping faults of the same kind share the sink's state (a motor's stall bit, a
+      // route's fault): the ones still in effect are set again, so the first to clear does not
+      // clear them all. One-shot kinds (tables_corrupt, imu_spike) are not repeated.
+      for (const Scheduled& b : faults_) {
+        if (&b != &a && b.started && !b.ended && b.spec.kind == a.spec.kind && !one_shot(b.spec.kind)) {
+          set(b.spec, true, sink);
+        }
+      }
       FaultSpec untargeted = a.spec;
       untargeted.target.clear();
       messages.push_back(line("cleared", t_s, untargeted));

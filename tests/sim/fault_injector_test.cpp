@@ -143,6 +143,34 @@ TEST(FaultInjector, TargetsReachTheNamedMotorCameraAndRoute) {
   EXPECT_EQ(sink.cameras.no_response, (std::array<bool, 3>{false, false, false}));
 }
 
+// Two faults of one kind on one target, overlapping: the first to clear leaves the other in
+// effect until its own end (the sink's bit and route are shared state).
+TEST(FaultInjector, OverlappingFaultsOfOneKindEachLastTheirOwnWindow) {
+  RecordingSink sink;
+  std::vector<std::string> messages;
+  FaultSpec later_stall = fault(FaultKind::motor_stall, "wheel_lf");
+  later_stall.at_s = 2.0;  // 2..4 s, the other 1..3 s
+  FaultSpec later_loss = fault(FaultKind::message_loss, "DRIVE->KRN");
+  later_loss.at_s = 2.0;
+  FaultInjector injector({fault(FaultKind::motor_stall, "wheel_lf"), later_stall,
+                          fault(FaultKind::message_loss, "DRIVE->KRN"), later_loss});
+  const auto stalled = [&] { return sink.device.stall[static_cast<std::size_t>(kernel::Motor::wheel_lf)]; };
+  const auto lost = [&] {
+    const auto it = sink.routes.find({ObjectId::drive, ObjectId::krn});
+    return it != sink.routes.end() && it->second.has_value();
+  };
+  for (const double t : {1.0, 2.0}) {
+    injector.apply(t, 0, sink, messages);
+    EXPECT_TRUE(stalled() && lost()) << t;
+  }
+  injector.apply(3.0, 0, sink, messages);  // the first pair clears, the second is still on
+  EXPECT_TRUE(stalled());
+  EXPECT_TRUE(lost());
+  injector.apply(4.0, 0, sink, messages);
+  EXPECT_FALSE(stalled());
+  EXPECT_FALSE(lost());
+}
+
 TEST(FaultInjector, MagnitudesAndDefaults) {
   RecordingSink sink;
   std::vector<std::string> messages;
