@@ -335,78 +335,6 @@ void window_ok(const std::vector<std::uint8_t>& mask, int w, int h, int r, std::
   }
 }
 
-struct ClassifyInputs {
-  std::size_t x_from, x_to;
-  int d_min, last, min_curv, tol;
-  unsigned enabled_bits;
-  bool border_on, subpixel;
-};
-
-// The lowest set bit's filter index + 1 (0: valid) of a per-pixel verdict: selects from the last
-// per-pixel filter to the first (written out: a loop here would stop the vectoriser).
-[[gnu::always_inline]] inline std::uint8_t first_filter_code(unsigned bits) {
-  static_assert(index(StereoFilter::lrlos) == 6, "the per-pixel filters are the first seven");
-  unsigned code = 0;
-  code = (bits & (1U << 6U)) != 0 ? 7U : code;
-  code = (bits & (1U << 5U)) != 0 ? 6U : code;
-  code = (bits & (1U << 4U)) != 0 ? 5U : code;
-  code = (bits & (1U << 3U)) != 0 ? 4U : code;
-  code = (bits & (1U << 2U)) != 0 ? 3U : code;
-  code = (bits & (1U << 1U)) != 0 ? 2U : code;
-  code = (bits & 1U) != 0 ? 1U : code;
-  return static_cast<std::uint8_t>(code);
-}
-
-// The per-pixel filters of one correlated row (border, fixed mask, flat, range edge, ambiguity,
-// curvature, LRLOS): each verdict a bit in filter order, the reason the first set bit. Pointers are
-// __restrict parameters and the body is bitwise & and | on 0/1 integers (no && or ||): no
-// branches and no aliasing checks, so GCC vectorises it. `why` is the row's reasons (0 = valid);
-// ref/num/den/id carry the sub-pixel step to the float loop that follows.
-void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, const std::uint8_t* __restrict fm,
-                  const std::uint16_t* __restrict bi, const std::uint16_t* __restrict bc,
-                  const std::uint16_t* __restrict cmv, const std::uint16_t* __restrict cpv,
-                  const std::uint16_t* __restrict amb, const std::uint16_t* __restrict rj,
-                  const std::uint8_t* __restrict rok, std::uint8_t* __restrict why, std::int32_t* __restrict ref,
-                  std::int32_t* __restrict num, std::int32_t* __restrict den, std::int32_t* __restrict id) {
-  const unsigned border_static = in.border_on ? 1U : 0U;
-  const unsigned refine_on = in.subpixel ? 1U : 0U;
-  const unsigned border_bit = 1U << index(StereoFilter::border);
-  const int last = in.last;
-  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
-    const int j = bi[x];
-    const auto none = static_cast<unsigned>(j == 0xFFFF);
-    const int c0 = bc[x];
-    const int cm = cmv[x];
-    const int cp = cpv[x];
-    const unsigned has_m = static_cast<unsigned>(j > 0) & static_cast<unsigned>(cm != int{kNoCost});
-    const unsigned has_p = static_cast<unsigned>(j < last) & static_cast<unsigned>(cp != int{kNoCost});
-    const int side = has_m != 0 ? cm : (has_p != 0 ? cp : c0);
-    const int curvature = (has_m & has_p) != 0 ? cm + cp - 2 * c0 : 2 * (side - c0);
-    const int lr = rj[x] - j;
-    const unsigned b_border = (border_static & static_cast<unsigned>(sb[x] != 0)) | none |
-                              static_cast<unsigned>(rok[x] == 0);
-    const auto b_mask = static_cast<unsigned>(fm[x] != 0);
-    const unsigned b_flat = (has_m & static_cast<unsigned>(cm == c0)) | (has_p & static_cast<unsigned>(cp == c0));
-    const unsigned b_edge = static_cast<unsigned>(j == 0) | static_cast<unsigned>(j == last);
-    const auto b_amb = static_cast<unsigned>(amb[x] != 0);
-    const auto b_curv = static_cast<unsigned>(curvature < in.min_curv);
-    const unsigned b_lr = static_cast<unsigned>(lr > in.tol) | static_cast<unsigned>(lr < -in.tol);
-    unsigned bits = (b_border << index(StereoFilter::border)) | (b_mask << index(StereoFilter::fixed_mask)) |
-                    (b_flat << index(StereoFilter::flat)) | (b_edge << index(StereoFilter::range_edge)) |
-                    (b_amb << index(StereoFilter::ambiguity)) | (b_curv << index(StereoFilter::curvature)) |
-                    (b_lr << index(StereoFilter::lrlos));
-    // Disabled filters pass; a pixel with no candidate at all is border even with the filter
-    // off, and nothing else.
-    bits &= in.enabled_bits | border_bit;
-    bits = none != 0 ? border_bit : bits;
-    why[x] = first_filter_code(bits);
-    ref[x] = static_cast<std::int32_t>(refine_on & has_m & has_p & static_cast<unsigned>(curvature > 0));
-    num[x] = cm - cp;
-    den[x] = 2 * std::max(curvature, 1);
-    id[x] = in.d_min + j * static_cast<int>(1U - none);
-  }
-}
-
 }  // namespace
 
 // ---- names -----------------------------------------------------------------------------------
@@ -538,6 +466,7 @@ StereoParams StereoParams::from(const platform::ParamSet& params) {
 struct StereoPipeline::State {
   StereoParams params;
   SimdPath simd = SimdPath::baseline;
+  const detail::RowLoops* loops = &detail::row_loops(false);  // the loops of `simd`
   std::optional<StereoCameras> cameras;         // as given (input resolution)
   std::optional<platform::LinearPair> pair;     // what is correlated in (with cameras)
   std::optional<platform::RemapTable> remap_left, remap_right;
@@ -585,7 +514,7 @@ struct StereoPipeline::State {
   void prefilter(const GrayImage& rl, const GrayImage& rr);
   tl::expected<void, StereoFailure> run(GrayView left, GrayView right, StereoResult& out, StageTimes* times);
   detail::CorrelatorRow correlator_setup(int d_count, int lanes);
-  void finish_row(StereoResult& out, const ClassifyInputs& in, int y);
+  void finish_row(StereoResult& out, detail::ClassifyRow& in, int y);
   void correlate(StereoResult& out);
   void overhang(StereoResult& out);
   void label_row(const float* d, std::size_t base);
@@ -714,6 +643,7 @@ tl::expected<StereoPipeline, StereoFailure> StereoPipeline::create(const StereoP
   const auto simd = resolve_simd(params.simd);
   if (!simd) return tl::unexpected(simd.error());
   st->simd = *simd;
+  st->loops = &detail::row_loops(*simd == SimdPath::avx2);
   st->range_request = setup.disparities;
   st->wheels = platform::moving_vehicle_volumes(params.moving_mask_margin_m);
   if (setup.disparities) {
@@ -1032,7 +962,7 @@ detail::CorrelatorRow StereoPipeline::State::correlator_setup(int d_count, int l
 }
 
 // One correlated row y (pixels [in.x_from, in.x_to)) into reasons and disparities.
-void StereoPipeline::State::finish_row(StereoResult& out, const ClassifyInputs& in, int y) {
+void StereoPipeline::State::finish_row(StereoResult& out, detail::ClassifyRow& in, int y) {
   const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
   const bool check_right_window = in.border_on && remap_right.has_value();
   // 1. The right eye's verdicts at x − d (gathers: the one scalar loop).
@@ -1043,21 +973,12 @@ void StereoPipeline::State::finish_row(StereoResult& out, const ClassifyInputs& 
     right_ok[x] = check_right_window ? right_window_ok[base + x - d] : std::uint8_t{1};
   }
   // 2. Every filter's verdict as a bit, in filter order; the first set bit names the reason.
-  std::uint8_t* why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-  classify_row(in, static_border.data() + base, fixed_mask.data() + base, best_index.data(), best_cost.data(),
-               cost_minus.data(), cost_plus.data(), ambiguous.data(), right_j.data(), right_ok.data(), why,
-               refine.data(), numerator.data(), denominator.data(), integer_d.data());
-  const std::int32_t* ref = refine.data();
-  const std::int32_t* num = numerator.data();
-  const std::int32_t* den = denominator.data();
-  const std::int32_t* id = integer_d.data();
-  // 3. Disparities of the row, vectorised: d + clamp(δ, ±½) where refinable, NaN where rejected.
-  float* __restrict disp = out.disparity.data() + base;
-  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
-    const float delta = std::clamp(static_cast<float>(num[x]) / static_cast<float>(den[x]), -0.5F, 0.5F);
-    const float value = static_cast<float>(id[x]) + (ref[x] != 0 ? delta : 0.0F);
-    disp[x] = why[x] == 0 ? value : kNaN;
-  }
+  //    3. The disparities: d + clamp(δ, ±½) where refinable, NaN where rejected.
+  in.static_border = static_border.data() + base;
+  in.fixed_mask = fixed_mask.data() + base;
+  in.why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  in.disparity = out.disparity.data() + base;
+  loops->classify(in);
 }
 
 void StereoPipeline::State::correlate(StereoResult& out) {
@@ -1073,75 +994,46 @@ void StereoPipeline::State::correlate(StereoResult& out) {
   constexpr int kMultiple = detail::kCorrelatorLaneMultiple;
   const int lanes = (d_count + kMultiple - 1) / kMultiple * kMultiple;
   detail::CorrelatorRow row = correlator_setup(d_count, lanes);
-  const auto kernel = simd == SimdPath::avx2 ? &detail::correlate_row_avx2 : &detail::correlate_row_baseline;
   // Each filter's verdict is a bit, in filter order; the lowest set bit names the reason. Bits
   // of disabled filters are masked off, so the per-pixel work has no data-dependent branch.
+  static_assert(index(StereoFilter::border) == 0 && index(StereoFilter::lrlos) == 6,
+                "the per-pixel filters are the first seven, border first (stereo_rows.inc)");
   unsigned enabled_bits = 0;
   for (const StereoFilter f : {StereoFilter::border, StereoFilter::fixed_mask, StereoFilter::range_edge,
                                StereoFilter::flat, StereoFilter::ambiguity, StereoFilter::curvature,
                                StereoFilter::lrlos}) {
     if (params.enabled(f)) enabled_bits |= 1U << index(f);
   }
-  ClassifyInputs in{0,
-                    static_cast<std::size_t>(w - r),
-                    d_min,
-                    d_count - 1,
-                    params.min_curvature,
-                    params.lrlos_tolerance_px,
-                    enabled_bits,
-                    params.enabled(StereoFilter::border),
-                    params.subpixel};
+  detail::ClassifyRow in;
   in.x_from = static_cast<std::size_t>(std::max(r + d_min, row.analyse_from));
+  in.x_to = static_cast<std::size_t>(w - r);
+  in.d_min = d_min;
+  in.last = d_count - 1;
+  in.min_curv = params.min_curvature;
+  in.tol = params.lrlos_tolerance_px;
+  in.enabled_bits = enabled_bits;
+  in.border_on = params.enabled(StereoFilter::border);
+  in.subpixel = params.subpixel;
+  in.best_index = best_index.data();
+  in.best_cost = best_cost.data();
+  in.cost_minus = cost_minus.data();
+  in.cost_plus = cost_plus.data();
+  in.ambiguous = ambiguous.data();
+  in.right_j = right_j.data();
+  in.right_ok = right_ok.data();
+  in.refine = refine.data();
+  in.numerator = numerator.data();
+  in.denominator = denominator.data();
+  in.integer_d = integer_d.data();
   for (int y = r; y < h - r; ++y) {
     row.y = y;
     row.first = y == r;
-    kernel(row);
+    loops->correlate(row);
     finish_row(out, in, y);
   }
 }
 
 namespace {
-
-// The overhang filter's pieces, over one row of all columns (each loop vectorises).
-// The support of each column: the largest of its last k kept disparities (−1: none yet).
-void support_max(const float* support, std::size_t k, std::size_t uw, float* __restrict ref) {
-  for (std::size_t x = 0; x < uw; ++x) ref[x] = -1.0F;
-  for (std::size_t s = 0; s < k; ++s) {
-    const float* __restrict ring = support + s * uw;
-    for (std::size_t x = 0; x < uw; ++x) ref[x] = std::max(ref[x], ring[x]);
-  }
-}
-
-// Removes (NaN) the disparities that loom over their support; push[x] is all ones where the
-// pixel is kept and valid. Masks, not branches: NaN disparities (invalid pixels) compare false,
-// so they are neither removed nor pushed. Returns whether any pixel was removed.
-bool remove_looming(float* __restrict disp, const float* __restrict ref, float factor, std::size_t uw,
-                    std::uint32_t* __restrict push) {
-  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-  unsigned row_removed = 0;
-  for (std::size_t x = 0; x < uw; ++x) {
-    const auto looms = static_cast<std::uint32_t>(ref[x] >= 0.0F) & static_cast<std::uint32_t>(disp[x] > ref[x] * factor);
-    const auto valid = static_cast<std::uint32_t>(disp[x] >= 0.0F);
-    row_removed |= looms;
-    push[x] = (valid & ~looms) * 0xFFFFFFFFU;
-    const std::uint32_t m = looms * 0xFFFFFFFFU;
-    disp[x] = std::bit_cast<float>((bits(kNaN) & m) | (bits(disp[x]) & ~m));
-  }
-  return row_removed != 0;
-}
-
-// Shifts each column's support register by one where push is set, the row's disparity in front.
-void push_support(const float* __restrict disp, const std::uint32_t* __restrict push, std::size_t k, std::size_t uw,
-                  float* support) {
-  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-  for (std::size_t s = k - 1; s > 0; --s) {
-    float* __restrict to = support + s * uw;
-    const float* __restrict below = support + (s - 1) * uw;
-    for (std::size_t x = 0; x < uw; ++x) to[x] = std::bit_cast<float>((bits(below[x]) & push[x]) | (bits(to[x]) & ~push[x]));
-  }
-  float* __restrict first = support;
-  for (std::size_t x = 0; x < uw; ++x) first[x] = std::bit_cast<float>((bits(disp[x]) & push[x]) | (bits(first[x]) & ~push[x]));
-}
 
 // The blob filter's links of one row: left[x] joins x to x − 1, up[x] joins x to the row above
 // (above = nullptr on the first row). NaN (no disparity) fails every comparison, so a link needs
@@ -1169,17 +1061,23 @@ void StereoPipeline::State::overhang(StereoResult& out) {
   support.assign(uw * k, -1.0F);
   support_row.resize(uw);
   push_mask.resize(uw);
-  const auto factor = static_cast<float>(1.0 / (1.0 - params.overhang_fraction));
+  detail::OverhangRow row;
+  row.support = support.data();
+  row.support_row = support_row.data();
+  row.push = push_mask.data();
+  row.k = k;
+  row.width = uw;
+  row.factor = static_cast<float>(1.0 / (1.0 - params.overhang_fraction));
   for (int y = height - 1; y >= 0; --y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    float* disp = out.disparity.data() + base;
-    support_max(support.data(), k, uw, support_row.data());
-    if (remove_looming(disp, support_row.data(), factor, uw, push_mask.data())) {
+    row.disparity = out.disparity.data() + base;
+    if (loops->overhang(row)) {
       for (std::size_t x = 0; x < uw; ++x) {
-        if (std::isnan(disp[x]) && out.reason[base + x] == PixelReason::valid) out.reason[base + x] = PixelReason::overhang;
+        if (std::isnan(row.disparity[x]) && out.reason[base + x] == PixelReason::valid) {
+          out.reason[base + x] = PixelReason::overhang;
+        }
       }
     }
-    push_support(disp, push_mask.data(), k, uw, support.data());
   }
 }
 

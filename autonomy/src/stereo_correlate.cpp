@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstddef>
 #include <immintrin.h>
+#include <limits>
 
 namespace mer::autonomy::detail {
 
@@ -78,6 +79,10 @@ constexpr int kLanes = 8;
 }
 
 #include "stereo_kernel.inc"
+#include "stereo_rows.inc"
+
+void classify(const ClassifyRow& row) noexcept { classify_row_loops(row); }
+bool overhang(const OverhangRow& row) noexcept { return overhang_row_loops(row); }
 
 }  // namespace sse2
 }  // namespace
@@ -143,6 +148,10 @@ constexpr int kLanes = 16;
 }
 
 #include "stereo_kernel.inc"  // NOLINT(readability-duplicate-include): the kernel again, for AVX2
+#include "stereo_rows.inc"    // NOLINT(readability-duplicate-include): the row loops again, for AVX2
+
+void classify(const ClassifyRow& row) noexcept { classify_row_loops(row); }
+bool overhang(const OverhangRow& row) noexcept { return overhang_row_loops(row); }
 
 }  // namespace avx2
 }  // namespace
@@ -155,5 +164,11 @@ void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(ro
 #endif
 
 void correlate_row_baseline(const CorrelatorRow& row) noexcept { sse2::kernel_row(row); }
+
+const RowLoops& row_loops(bool avx2) noexcept {
+  static constexpr RowLoops kBaseline{&correlate_row_baseline, &sse2::classify, &sse2::overhang};
+  static constexpr RowLoops kAvx2{&correlate_row_avx2, &avx2::classify, &avx2::overhang};
+  return avx2 ? kAvx2 : kBaseline;
+}
 
 }  // namespace mer::autonomy::detail

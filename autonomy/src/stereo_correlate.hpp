@@ -12,6 +12,7 @@
 // AVX2; it uses integer arithmetic only, so both compute the same bits (tests/autonomy checks).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace mer::autonomy::detail {
@@ -65,5 +66,54 @@ void build_lane_masks(CorrelatorRow& row) noexcept;
 
 void correlate_row_baseline(const CorrelatorRow& row) noexcept;
 void correlate_row_avx2(const CorrelatorRow& row) noexcept;  // only where avx2_available()
+
+// The per-pixel filters of one correlated row (stereo.cpp's finish_row): inputs per left pixel x
+// in [x_from, x_to), the correlator's outputs and the right eye's verdicts gathered at x − d.
+struct ClassifyRow {
+  std::size_t x_from = 0, x_to = 0;
+  int d_min = 0;
+  int last = 0;           // the last disparity lane (d_count − 1)
+  int min_curv = 0;
+  int tol = 0;            // LRLOS tolerance, px
+  unsigned enabled_bits = 0;  // bit k: StereoFilter k (the first seven) is on
+  bool border_on = true;
+  bool subpixel = true;
+  const std::uint8_t* static_border = nullptr;
+  const std::uint8_t* fixed_mask = nullptr;
+  const std::uint16_t* best_index = nullptr;
+  const std::uint16_t* best_cost = nullptr;
+  const std::uint16_t* cost_minus = nullptr;
+  const std::uint16_t* cost_plus = nullptr;
+  const std::uint16_t* ambiguous = nullptr;
+  const std::uint16_t* right_j = nullptr;  // the right eye's best lane at x − d
+  const std::uint8_t* right_ok = nullptr;  // the right window at x − d is on sourced pixels
+  // Outputs: the row's reasons (0 = valid, k + 1 = StereoFilter k) and disparities (NaN = none).
+  std::uint8_t* why = nullptr;
+  float* disparity = nullptr;
+  // Scratch, a row each.
+  std::int32_t* refine = nullptr;
+  std::int32_t* numerator = nullptr;
+  std::int32_t* denominator = nullptr;
+  std::int32_t* integer_d = nullptr;
+};
+
+// One row of the overhang filter (bottom-up): k-deep support registers per column.
+struct OverhangRow {
+  float* disparity = nullptr;   // the row, width; looming pixels become NaN
+  float* support = nullptr;     // k × width
+  float* support_row = nullptr; // scratch, width
+  std::uint32_t* push = nullptr;  // scratch, width
+  std::size_t k = 1;
+  std::size_t width = 0;
+  float factor = 1.0F;          // 1 / (1 − overhang fraction)
+};
+
+// The loops after the correlator, for one ISA (every ISA gives the same bits).
+struct RowLoops {
+  void (*correlate)(const CorrelatorRow&) noexcept;
+  void (*classify)(const ClassifyRow&) noexcept;
+  bool (*overhang)(const OverhangRow&) noexcept;  // whether any pixel was removed
+};
+[[nodiscard]] const RowLoops& row_loops(bool avx2) noexcept;  // avx2 only where avx2_available()
 
 }  // namespace mer::autonomy::detail

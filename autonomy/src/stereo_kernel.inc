@@ -118,7 +118,20 @@ template <int NV>
     // rover's cameras use) the masks live in registers; wider ranges take the general path.
     int j = 0;
     bool ambiguous = false;
-    if (lanes <= 64) {
+    if constexpr (kFixed && NV * kLanes <= 32) {  // one 64-bit word (32 lanes: no spill)
+      std::uint64_t at_min = 0;
+      std::uint64_t within = 0;
+      for (int v = 0; v < nv; ++v) {
+        const Vec c = curve_vec(v);
+        const int shift = 2 * kLanes * v;
+        at_min |= static_cast<std::uint64_t>(movemask(eq(c, bv))) << shift;
+        if (uniqueness) within |= static_cast<std::uint64_t>(movemask(eq(min_u16(c, tv), c))) << shift;
+      }
+      j = std::countr_zero(at_min) / 2;
+      // Lanes j−1, j, j+1 (j ≤ 31: the shifts stay below 64).
+      const std::uint64_t neighbours = (std::uint64_t{0xF} << (2 * j)) | ((std::uint64_t{3} << (2 * j)) >> 2);
+      ambiguous = (within & ~neighbours) != 0;
+    } else if (lanes <= 64) {
       Mask128 at_min = 0;
       Mask128 within = 0;
       for (int v = 0; v < nv; ++v) {
