@@ -492,7 +492,12 @@ struct StereoPipeline::State {
   std::vector<std::uint16_t> column_sums, cost_scratch, lane_masks, best_index, best_cost, cost_minus,
       cost_plus, ambiguous, right_cost, right_index, right_scratch;
   std::vector<detail::VectorBlock> vectors;
-  std::vector<std::int32_t> labels, parent, region_size;
+  struct BlobRun {
+    std::int32_t x0, x1;  // pixels [x0, x1) of a row, linked left to right
+  };
+  std::vector<BlobRun> runs;                    // blob: every row's runs, row after row
+  std::vector<std::size_t> row_runs;            // runs of row y: [row_runs[y], row_runs[y + 1])
+  std::vector<std::int32_t> parent, region_size;  // per run: union-find parent, region size
   std::vector<std::uint8_t> link_left, link_up;
   std::vector<float> support;                   // overhang: per column, the last kept disparities
   std::vector<float> support_row;
@@ -517,7 +522,7 @@ struct StereoPipeline::State {
   void finish_row(StereoResult& out, detail::ClassifyRow& in, int y);
   void correlate(StereoResult& out);
   void overhang(StereoResult& out);
-  void label_row(const float* d, std::size_t base);
+  void label_row(const float* d, int y);
   void blob(StereoResult& out);
   void triangulate(StereoResult& out);
 };
@@ -1035,20 +1040,6 @@ void StereoPipeline::State::correlate(StereoResult& out) {
 
 namespace {
 
-// The blob filter's links of one row: left[x] joins x to x − 1, up[x] joins x to the row above
-// (above = nullptr on the first row). NaN (no disparity) fails every comparison, so a link needs
-// two valid pixels.
-void link_row(const float* __restrict d, const float* __restrict above, std::size_t uw, float step,
-              std::uint8_t* __restrict left, std::uint8_t* __restrict up) {
-  left[0] = 0;
-  for (std::size_t x = 1; x < uw; ++x) left[x] = std::abs(d[x] - d[x - 1]) <= step ? 1 : 0;
-  if (above == nullptr) {
-    for (std::size_t x = 0; x < uw; ++x) up[x] = 0;
-    return;
-  }
-  for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
-}
-
 }  // namespace
 
 // Bottom-up, all columns at once: a pixel whose disparity exceeds every one of the nearest
@@ -1081,65 +1072,82 @@ void StereoPipeline::State::overhang(StereoResult& out) {
   }
 }
 
-// Labels the runs of linked pixels of row y: a run takes a new provisional label, and is united
-// with the runs above it it links to (parents always point to smaller labels).
-void StereoPipeline::State::label_row(const float* d, std::size_t base) {
-  const auto uw = static_cast<std::size_t>(width);
+// The runs of linked pixels of row y (each a new region, parent = itself), each united with the
+// runs above it it links to (parents always point to smaller labels). A run is its own label.
+void StereoPipeline::State::label_row(const float* d, int y) {
+  const auto uw = static_cast<std::int32_t>(width);
   const auto root = [&](std::int32_t l) {
     while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
     return l;
   };
-  std::int32_t current = -1;
-  std::int32_t last_above = -1;
-  for (std::size_t x = 0; x < uw; ++x) {
-    if (std::isnan(d[x])) continue;
-    if (link_left[x] == 0) {  // a new run
-      current = static_cast<std::int32_t>(parent.size());
-      parent.push_back(current);
-      last_above = -1;
+  const std::size_t first = runs.size();
+  for (std::int32_t x = 0; x < uw;) {
+    if (std::isnan(d[x])) {
+      ++x;
+      continue;
     }
-    labels[base + x] = current;
-    if (link_up[x] == 0) continue;
-    const std::int32_t above = labels[base + x - uw];
-    if (above == last_above) continue;
-    last_above = above;
-    const std::int32_t a = root(current);
-    const std::int32_t b = root(above);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    const std::int32_t x0 = x++;
+    while (x < uw && link_left[static_cast<std::size_t>(x)] != 0) ++x;
+    runs.push_back(BlobRun{x0, x});
+    parent.push_back(static_cast<std::int32_t>(parent.size()));
+  }
+  row_runs[static_cast<std::size_t>(y) + 1] = runs.size();
+  if (y == 0) return;
+  // Overlapping runs of the two rows (both sorted by x), united where some pixel of the overlap
+  // links up.
+  std::size_t a = row_runs[static_cast<std::size_t>(y) - 1];
+  const std::size_t a_end = first;
+  for (std::size_t c = first; c < runs.size() && a < a_end; ++c) {
+    const BlobRun cur = runs[c];
+    while (a < a_end && runs[a].x1 <= cur.x0) ++a;
+    for (std::size_t k = a; k < a_end && runs[k].x0 < cur.x1; ++k) {
+      const std::int32_t lo = std::max(cur.x0, runs[k].x0);
+      const std::int32_t hi = std::min(cur.x1, runs[k].x1);
+      bool linked = false;
+      for (std::int32_t x = lo; x < hi && !linked; ++x) linked = link_up[static_cast<std::size_t>(x)] != 0;
+      if (!linked) continue;
+      const std::int32_t ra = root(static_cast<std::int32_t>(c));
+      const std::int32_t rb = root(static_cast<std::int32_t>(k));
+      if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+    }
   }
 }
 
 // Connected regions of valid pixels (4-neighbours whose disparities differ by ≤ blob_step_px);
 // regions smaller than blob_min_px are removed. Per row, the horizontal and vertical links are
-// computed first (loops that vectorise); then runs of linked pixels take one provisional label
-// each, runs are united with the runs above them through an equivalence table whose parents
-// always point to smaller labels, and one pass resolves every label to its root: the labels
-// depend on nothing but the image.
+// computed first (loops that vectorise); then each run of linked pixels becomes a region of its
+// own, united with the runs above it that it links to through an equivalence table whose parents
+// always point to smaller labels, and one pass resolves every run to its root. Which pixels are
+// removed depends on the connectivity alone, not on the order of the labels.
 void StereoPipeline::State::blob(StereoResult& out) {
   const auto uw = static_cast<std::size_t>(width);
-  const std::size_t n = uw * static_cast<std::size_t>(height);
-  labels.assign(n, -1);
+  runs.clear();
   parent.clear();
+  row_runs.assign(static_cast<std::size_t>(height) + 1, 0);
   link_left.resize(uw);
   link_up.resize(uw);
   const auto step = static_cast<float>(params.blob_step_px);
-  const float* disp = out.disparity.data();
+  float* disp = out.disparity.data();
   for (int y = 0; y < height; ++y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    link_row(disp + base, y == 0 ? nullptr : disp + base - uw, uw, step, link_left.data(), link_up.data());
-    label_row(disp + base, base);
+    loops->links(disp + base, y == 0 ? nullptr : disp + base - uw, uw, step, link_left.data(), link_up.data());
+    label_row(disp + base, y);
   }
-  // Parents point to smaller labels, so one ascending pass resolves every label to its root.
+  // Parents point to smaller labels, so one ascending pass resolves every run to its root.
   for (std::int32_t& p : parent) p = parent[static_cast<std::size_t>(p)];
   region_size.assign(parent.size(), 0);
-  const auto region = [&](std::size_t i) { return static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])]); };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (labels[i] >= 0) ++region_size[region(i)];
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    region_size[static_cast<std::size_t>(parent[i])] += runs[i].x1 - runs[i].x0;
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (labels[i] < 0 || region_size[region(i)] >= params.blob_min_px) continue;
-    out.reason[i] = PixelReason::blob;
-    out.disparity[i] = kNaN;
+  for (int y = 0; y < height; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * uw;
+    for (std::size_t i = row_runs[static_cast<std::size_t>(y)]; i < row_runs[static_cast<std::size_t>(y) + 1]; ++i) {
+      if (region_size[static_cast<std::size_t>(parent[i])] >= params.blob_min_px) continue;
+      const auto x0 = static_cast<std::ptrdiff_t>(base) + runs[i].x0;
+      const auto x1 = static_cast<std::ptrdiff_t>(base) + runs[i].x1;
+      std::fill(out.reason.begin() + x0, out.reason.begin() + x1, PixelReason::blob);
+      std::fill(out.disparity.begin() + x0, out.disparity.begin() + x1, kNaN);
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <bit>
 #include <cstddef>
+#include <cmath>
 #include <immintrin.h>
 #include <limits>
 
@@ -83,6 +84,10 @@ constexpr int kLanes = 8;
 
 void classify(const ClassifyRow& row) noexcept { classify_row_loops(row); }
 bool overhang(const OverhangRow& row) noexcept { return overhang_row_loops(row); }
+void links(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
+           std::uint8_t* up) noexcept {
+  link_row_loops(d, above, w, step, left, up);
+}
 
 }  // namespace sse2
 }  // namespace
@@ -152,6 +157,10 @@ constexpr int kLanes = 16;
 
 void classify(const ClassifyRow& row) noexcept { classify_row_loops(row); }
 bool overhang(const OverhangRow& row) noexcept { return overhang_row_loops(row); }
+void links(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
+           std::uint8_t* up) noexcept {
+  link_row_loops(d, above, w, step, left, up);
+}
 
 }  // namespace avx2
 }  // namespace
@@ -166,8 +175,8 @@ void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(ro
 void correlate_row_baseline(const CorrelatorRow& row) noexcept { sse2::kernel_row(row); }
 
 const RowLoops& row_loops(bool avx2) noexcept {
-  static constexpr RowLoops kBaseline{&correlate_row_baseline, &sse2::classify, &sse2::overhang};
-  static constexpr RowLoops kAvx2{&correlate_row_avx2, &avx2::classify, &avx2::overhang};
+  static constexpr RowLoops kBaseline{&correlate_row_baseline, &sse2::classify, &sse2::overhang, &sse2::links};
+  static constexpr RowLoops kAvx2{&correlate_row_avx2, &avx2::classify, &avx2::overhang, &avx2::links};
   return avx2 ? kAvx2 : kBaseline;
 }
 

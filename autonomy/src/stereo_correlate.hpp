@@ -113,6 +113,10 @@ struct RowLoops {
   void (*correlate)(const CorrelatorRow&) noexcept;
   void (*classify)(const ClassifyRow&) noexcept;
   bool (*overhang)(const OverhangRow&) noexcept;  // whether any pixel was removed
+  // The blob filter's links of a row d (width w): left[x] = |d[x] − d[x−1]| ≤ step, up[x] =
+  // |d[x] − above[x]| ≤ step (0 without a row above); NaN links nothing.
+  void (*links)(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
+                std::uint8_t* up) noexcept;
 };
 [[nodiscard]] const RowLoops& row_loops(bool avx2) noexcept;  // avx2 only where avx2_available()
 

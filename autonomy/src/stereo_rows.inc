@@ -151,3 +151,17 @@ inline bool overhang_row_loops(const OverhangRow& in) {
   push_support_loops(in.disparity, in.push, in.k, in.width, in.support);
   return removed;
 }
+
+// The blob filter's links of one row: left[x] joins x to x − 1, up[x] joins x to the row above
+// (above = nullptr on the first row). NaN (no disparity) fails every comparison, so a link needs
+// two valid pixels.
+inline void link_row_loops(const float* __restrict d, const float* __restrict above, std::size_t uw, float step,
+                           std::uint8_t* __restrict left, std::uint8_t* __restrict up) {
+  left[0] = 0;
+  for (std::size_t x = 1; x < uw; ++x) left[x] = std::abs(d[x] - d[x - 1]) <= step ? 1 : 0;
+  if (above == nullptr) {
+    for (std::size_t x = 0; x < uw; ++x) up[x] = 0;
+    return;
+  }
+  for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
+}
