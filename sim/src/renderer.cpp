@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <emmintrin.h>
 #include <limits>
 #include <numbers>
 #include <utility>
@@ -20,7 +21,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
-constexpr int kBlock = 16;          // pixels per block edge (rock binning)
+constexpr int kBlock = 8;          // pixels per block edge (rock binning)
 constexpr int kSuperBlocks = 4;     // blocks per super-block edge
 constexpr double kShadowCell_m = 0.5;
 constexpr double kMaxShadow_m = 8.0;  // longest shadow drawn (horizontal), m
@@ -63,14 +64,17 @@ bool ray_triangle(const Vec3& o, const Vec3& d, const Vec3& p0, const Vec3& p1, 
 }
 
 // A convex hull given by its face planes: the entry parameter in (t_lo, t_hi) and the entry
-// face. A ray that starts inside does not hit (a shadow ray leaving its own rock).
-bool ray_hull(const Vec3& o, const Vec3& d, const Plane* planes, std::size_t count, double t_lo, double t_hi,
-              double& t_out, std::size_t& face) {
+// face. A ray that starts inside does not hit (a shadow ray leaving its own rock). denom(k) is
+// planes[k].n · d (a shadow ray's direction is the sun's for every pixel: its denominators are
+// computed once per frame).
+template <typename Denominator>
+bool ray_hull_with(const Vec3& o, Denominator&& denom_of, const Plane* planes, std::size_t count, double t_lo,
+                   double t_hi, double& t_out, std::size_t& face) {
   double t0 = -kInf;
   double t1 = t_hi;
   std::size_t entry = count;
   for (std::size_t k = 0; k < count; ++k) {
-    const double denom = planes[k].n.dot(d);
+    const double denom = denom_of(k);
     const double num = planes[k].d - planes[k].n.dot(o);
     if (denom == 0.0) {
       if (num < 0.0) return false;
@@ -93,12 +97,20 @@ bool ray_hull(const Vec3& o, const Vec3& d, const Plane* planes, std::size_t cou
   return true;
 }
 
-// Whether a ray meets an axis-aligned box before t_hi (slabs).
-bool ray_meets_box(const Vec3& o, const Vec3& d, const Aabb& box, double t_hi) {
+bool ray_hull(const Vec3& o, const Vec3& d, const Plane* planes, std::size_t count, double t_lo, double t_hi,
+              double& t_out, std::size_t& face) {
+  return ray_hull_with(o, [&](std::size_t k) { return planes[k].n.dot(d); }, planes, count, t_lo, t_hi, t_out, face);
+}
+
+// 1 / d per axis (±inf on an axis-parallel ray: the slab comparisons still hold), once per ray.
+Vec3 inverse_direction(const Vec3& d) { return Vec3(1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z()); }
+
+// Whether a ray (o, inv_d = inverse_direction(d)) meets an axis-aligned box before t_hi (slabs).
+bool ray_meets_box(const Vec3& o, const Vec3& inv_d, const Aabb& box, double t_hi) {
   double t0 = 0.0;
   double t1 = t_hi;
   for (int k = 0; k < 3; ++k) {
-    const double inv = 1.0 / d[k];  // ±inf on an axis-parallel ray: the comparisons still hold
+    const double inv = inv_d[k];
     double ta = (box.lo[k] - o[k]) * inv;
     double tb = (box.hi[k] - o[k]) * inv;
     if (ta > tb) std::swap(ta, tb);
@@ -202,6 +214,7 @@ struct Texture {
   std::array<double, kWavelength_m.size()> cos_rot{};
   std::array<double, kWavelength_m.size()> sin_rot{};
   std::array<double, kWavelength_m.size()> offset{};
+  std::array<double, kWavelength_m.size()> inv_wavelength{};
 
   explicit Texture(std::uint64_t seed) : lattice(static_cast<std::size_t>(kLattice) * kLattice) {
     std::uint64_t s = splitmix64(seed ^ 0x7E47U);
@@ -217,40 +230,79 @@ struct Texture {
       cos_rot[k] = std::cos(angle);
       sin_rot[k] = std::sin(angle);
       offset[k] = 1048576.0 + 17.31 * static_cast<double>(k + 1);  // keeps u, v positive over ±20 km
+      inv_wavelength[k] = 1.0 / kWavelength_m[k];
     }
     for (double& a : amplitude) a /= total;
   }
 
-  // u, v ≥ 0 (the caller offsets them), so truncation is the floor.
-  [[nodiscard]] double value_noise(double u, double v) const {
-    const auto lu = static_cast<long long>(u);
-    const auto lv = static_cast<long long>(v);
-    const double su = u - static_cast<double>(lu);
-    const double sv = v - static_cast<double>(lv);
-    const double wu = su * su * (3.0 - 2.0 * su);
-    const double wv = sv * sv * (3.0 - 2.0 * sv);
-    const auto iu = static_cast<unsigned>(lu & (kLattice - 1));
-    const auto iv = static_cast<unsigned>(lv & (kLattice - 1));
-    const unsigned iu1 = (iu + 1U) & (kLattice - 1U);
-    const unsigned iv1 = (iv + 1U) & (kLattice - 1U);
-    const float* row0 = lattice.data() + static_cast<std::size_t>(iv) * kLattice;
-    const float* row1 = lattice.data() + static_cast<std::size_t>(iv1) * kLattice;
-    const auto at = [](const float* row, unsigned i) { return static_cast<double>(row[i]); };
-    const double a = at(row0, iu) + wu * (at(row0, iu1) - at(row0, iu));
-    const double b = at(row1, iu) + wu * (at(row1, iu1) - at(row1, iu));
-    return a + wv * (b - a);
-  }
-
-  // Band-limited: octaves finer than twice the footprint fade out.
+  // The octaves two at a time in SSE2 (the x86-64 baseline): per lane exactly the scalar
+  // arithmetic of value noise at (u, v) ≥ 0 (the offsets keep them positive and below 2^31 over
+  // ±20 km, so truncation to int32 is the floor), the same IEEE operations in the same order, and
+  // the terms summed one by one from the coarsest… finest octave order k = 0, 1, …: the bits of a
+  // scalar loop. An octave finer than twice the footprint has weight 0 (and weights grow with
+  // the wavelength), so a pair whose coarser octave has weight 0 is skipped; a zero-weight
+  // octave inside a pair adds ±0, which changes no sum.
   [[nodiscard]] double operator()(double x, double y, double footprint_m) const {
+    static_assert(kWavelength_m.size() % 2 == 0, "octaves go in pairs");
+    const __m128d one = _mm_set1_pd(1.0);
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d px = _mm_set1_pd(x);
+    const __m128d py = _mm_set1_pd(y);
+    const __m128d fp = _mm_set1_pd(1.0 * footprint_m);
+    const __m128d two = _mm_set1_pd(2.0);
+    const __m128d three = _mm_set1_pd(3.0);
     double sum = 0.0;
-    for (std::size_t k = 0; k < kWavelength_m.size(); ++k) {
-      const double weight = std::clamp(kWavelength_m[k] / (1.0 * footprint_m) - 1.0, 0.0, 1.0);
-      if (weight == 0.0) continue;
-      const double inv = 1.0 / kWavelength_m[k];
-      const double u = (cos_rot[k] * x - sin_rot[k] * y) * inv + offset[k];
-      const double v = (sin_rot[k] * x + cos_rot[k] * y) * inv + offset[k];
-      sum += weight * amplitude[k] * value_noise(u, v);
+    for (std::size_t k = 0; k < kWavelength_m.size(); k += 2) {
+      // weight = clamp(λ / footprint − 1, 0, 1), as std::clamp: v < 0 ? 0 : (1 < v ? 1 : v).
+      const __m128d raw = _mm_sub_pd(_mm_div_pd(_mm_loadu_pd(&kWavelength_m[k]), fp), one);
+      const __m128d below = _mm_cmplt_pd(raw, zero);
+      const __m128d above = _mm_cmplt_pd(one, raw);
+      const __m128d upper = _mm_or_pd(_mm_and_pd(above, one), _mm_andnot_pd(above, raw));
+      const __m128d weight = _mm_andnot_pd(below, upper);  // below: +0
+      alignas(16) std::array<double, 2> w{};
+      _mm_store_pd(w.data(), weight);
+      if (w[1] == 0.0) continue;  // both octaves of the pair fade out
+      const __m128d inv = _mm_loadu_pd(&inv_wavelength[k]);
+      const __m128d c = _mm_loadu_pd(&cos_rot[k]);
+      const __m128d sn = _mm_loadu_pd(&sin_rot[k]);
+      const __m128d off = _mm_loadu_pd(&offset[k]);
+      const __m128d u = _mm_add_pd(_mm_mul_pd(_mm_sub_pd(_mm_mul_pd(c, px), _mm_mul_pd(sn, py)), inv), off);
+      const __m128d v = _mm_add_pd(_mm_mul_pd(_mm_add_pd(_mm_mul_pd(sn, px), _mm_mul_pd(c, py)), inv), off);
+      const __m128i lu = _mm_cvttpd_epi32(u);
+      const __m128i lv = _mm_cvttpd_epi32(v);
+      const __m128d su = _mm_sub_pd(u, _mm_cvtepi32_pd(lu));
+      const __m128d sv = _mm_sub_pd(v, _mm_cvtepi32_pd(lv));
+      const __m128d wu = _mm_mul_pd(_mm_mul_pd(su, su), _mm_sub_pd(three, _mm_mul_pd(two, su)));
+      const __m128d wv = _mm_mul_pd(_mm_mul_pd(sv, sv), _mm_sub_pd(three, _mm_mul_pd(two, sv)));
+      alignas(16) std::array<std::int32_t, 4> iu{};
+      alignas(16) std::array<std::int32_t, 4> iv{};
+      _mm_store_si128(reinterpret_cast<__m128i*>(iu.data()), lu);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+      _mm_store_si128(reinterpret_cast<__m128i*>(iv.data()), lv);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+      std::array<std::array<double, 2>, 4> corner{};  // (u0 v0), (u1 v0), (u0 v1), (u1 v1) per lane
+      for (std::size_t lane = 0; lane < 2; ++lane) {
+        const auto u0 = static_cast<unsigned>(iu[lane]) & (kLattice - 1U);
+        const auto v0 = static_cast<unsigned>(iv[lane]) & (kLattice - 1U);
+        const unsigned u1 = (u0 + 1U) & (kLattice - 1U);
+        const unsigned v1 = (v0 + 1U) & (kLattice - 1U);
+        const float* row0 = lattice.data() + static_cast<std::size_t>(v0) * kLattice;
+        const float* row1 = lattice.data() + static_cast<std::size_t>(v1) * kLattice;
+        corner[0][lane] = static_cast<double>(row0[u0]);
+        corner[1][lane] = static_cast<double>(row0[u1]);
+        corner[2][lane] = static_cast<double>(row1[u0]);
+        corner[3][lane] = static_cast<double>(row1[u1]);
+      }
+      const __m128d c00 = _mm_loadu_pd(corner[0].data());
+      const __m128d c10 = _mm_loadu_pd(corner[1].data());
+      const __m128d c01 = _mm_loadu_pd(corner[2].data());
+      const __m128d c11 = _mm_loadu_pd(corner[3].data());
+      const __m128d a = _mm_add_pd(c00, _mm_mul_pd(wu, _mm_sub_pd(c10, c00)));
+      const __m128d b = _mm_add_pd(c01, _mm_mul_pd(wu, _mm_sub_pd(c11, c01)));
+      const __m128d noise = _mm_add_pd(a, _mm_mul_pd(wv, _mm_sub_pd(b, a)));
+      const __m128d term = _mm_mul_pd(_mm_mul_pd(weight, _mm_loadu_pd(&amplitude[k])), noise);
+      alignas(16) std::array<double, 2> t{};
+      _mm_store_pd(t.data(), term);
+      sum += t[0];
+      sum += t[1];
     }
     return sum;  // about [−0.5, 0.5]
   }
@@ -262,6 +314,14 @@ double gaussian(std::uint64_t key) {
   double s = 0.0;
   for (unsigned k = 0; k < 4; ++k) s += static_cast<double>((h >> (16U * k)) & 0xFFFFU) * (1.0 / 65536.0);
   return (s - 2.0) * std::numbers::sqrt3;
+}
+
+// std::lround(std::clamp(v, 0, 255)) without the library call: on [0, 255] the fraction
+// v − floor(v) is exact, and halves round up (away from zero), as lround does.
+std::uint8_t round_to_dn(double v) {
+  const double c = std::clamp(v, 0.0, 255.0);
+  const int f = static_cast<int>(c);  // c ≥ 0: truncation is the floor
+  return static_cast<std::uint8_t>(f + (c - static_cast<double>(f) >= 0.5 ? 1 : 0));
 }
 
 // The model's parameters in a fixed order: the key of the ray cache.
@@ -321,6 +381,20 @@ RoverScene rover_scene_at_rest(const math::Pose3& X_WR, const std::array<double,
 
 // ---- the renderer -------------------------------------------------------------------------------
 
+namespace {
+
+// What a block of pixels may meet besides the terrain: a rock, a wheel or a fixed rover part,
+// with its bounding sphere.
+enum class ObjectKind : std::uint8_t { rock, wheel, arm, panel };
+struct SceneObject {
+  Vec3 c;
+  double r;
+  ObjectKind kind;
+  std::uint32_t index;
+};
+
+}  // namespace
+
 struct Renderer::State {
   const WorldIndex* world;
   std::uint64_t seed;
@@ -352,18 +426,27 @@ struct Renderer::State {
     std::vector<double> block_cos, block_sin, block_spread_m;
     std::vector<Vec3> super_apex, super_axis;
     std::vector<double> super_cos, super_sin, super_spread_m;
+    std::vector<Vec3> image_apex, image_axis;  // one cone around every ray of the image
+    std::vector<double> image_cos, image_sin, image_spread_m;
   };
   std::vector<Rays> cache;
   std::size_t cache_next = 0;
 
-  std::vector<std::uint32_t> near_rocks;  // per frame
+  // Per frame (kept here so a warm renderer does not allocate): the rocks near the camera, the
+  // objects, each block's objects, the blocks' and super-blocks' cones in the world frame.
+  std::vector<std::uint32_t> near_rocks;
+  std::vector<SceneObject> objects;
+  std::vector<std::vector<std::uint32_t>> per_block;
+  std::vector<Vec3> block_apex_W, block_axis_W, super_apex_W, super_axis_W;
   std::vector<std::uint32_t> shadow_first, shadow_items;
+  std::vector<double> sun_denominator;  // per hull plane: n · sun of this frame (casters only)
 
   // Tiles whose nodes all lie on one plane (flat or evenly sloped ground): one ray–plane test
   // instead of the cell walk. Per tile: planar flag and the plane n·p = d (n up).
   std::vector<std::uint8_t> tile_planar;
   std::vector<Plane> tile_plane;
   std::vector<double> tile_min_z, tile_max_z;
+  std::vector<TileBounds> tiles;  // WorldIndex::tile of every tile (a ray asks for one per pixel)
 
   void build_tile_planes() {
     const WorldIndex& w = *world;
@@ -376,12 +459,14 @@ struct Renderer::State {
     tile_min_z.assign(w.tiles_x() * w.tiles_y(), 0.0);
     tile_max_z.assign(w.tiles_x() * w.tiles_y(), 0.0);
     tile_plane.assign(w.tiles_x() * w.tiles_y(), Plane{Vec3::UnitZ(), 0.0});
+    tiles.resize(w.tiles_x() * w.tiles_y());
     const auto node = [&](std::size_t ix, std::size_t iy) {
       return Vec3(ox + static_cast<double>(ix) * res_m, oy + static_cast<double>(iy) * res_m, hts[iy * px + ix]);
     };
     for (std::size_t ty = 0; ty < w.tiles_y(); ++ty) {
       for (std::size_t tx = 0; tx < w.tiles_x(); ++tx) {
         const TileBounds b = w.tile(tx, ty);
+        tiles[ty * w.tiles_x() + tx] = b;
         tile_min_z[ty * w.tiles_x() + tx] = b.min_z_m;
         tile_max_z[ty * w.tiles_x() + tx] = b.max_z_m;
         const Vec3 p0 = node(b.cells.cx0, b.cells.cy0);
@@ -502,6 +587,8 @@ struct Renderer::State {
     int sy = 0;
     build_cones(r, kBlock * kSuperBlocks, r.super_apex, r.super_axis, r.super_cos, r.super_sin, r.super_spread_m, sx,
                 sy);
+    build_cones(r, std::max(r.width, r.height), r.image_apex, r.image_axis, r.image_cos, r.image_sin,
+                r.image_spread_m, sx, sy);
     if (cache.size() < kRayCacheSize) {
       cache.push_back(std::move(r));
       return &cache.back();
@@ -591,13 +678,8 @@ const RenderSettings& Renderer::settings() const noexcept { return state_->setti
 // One image's work: what the frame's rays may meet, the shadow casters, and the per-pixel trace
 // and shading, each a member so no one function carries the whole renderer.
 struct Renderer::Frame {
-  enum class Kind : std::uint8_t { rock, wheel, arm, panel };
-  struct Object {
-    Vec3 c;
-    double r;
-    Kind kind;
-    std::uint32_t index;
-  };
+  using Kind = ObjectKind;
+  using Object = SceneObject;
 
   State& st;
   const State::Rays& rays;
@@ -613,9 +695,10 @@ struct Renderer::Frame {
   const std::vector<double>& heights;
   std::size_t px;
   double ox, oy, res;
-  std::vector<Object> objects;
-  std::vector<std::vector<std::uint32_t>> per_block;
+  std::vector<Object>& objects;
+  std::vector<std::vector<std::uint32_t>>& per_block;
   double shadow_len = 0.0;
+  Vec3 inv_sun;
   Vec3 sun_xy;
   const RoverBox arm_box = stowed_arm();
   const RoverBox panel_box = solar_panel();
@@ -626,12 +709,13 @@ struct Renderer::Frame {
       : st(state), rays(r), scene(sc), world(*state.world), terrain(state.world->terrain()), cfg(state.settings),
         X_WR(sc.X_WR), R_WR(sc.X_WR.linear()), camera_W(sc.X_WR * c_R), sun(sun_W.normalized()),
         sun_up(sun.z() > 1e-3), heights(terrain.heights()), px(terrain.points_x()), ox(terrain.spec().origin_x_m),
-        oy(terrain.spec().origin_y_m), res(state.res_m), sun_xy(sun.x(), sun.y(), 0.0) {}
+        oy(terrain.spec().origin_y_m), res(state.res_m), objects(state.objects), per_block(state.per_block),
+        inv_sun(inverse_direction(sun)), sun_xy(sun.x(), sun.y(), 0.0) {}
 
   // 1. The objects each block of pixels may meet: rocks near the camera, the rover's parts.
   void gather_objects() {
     world.rocks_in_disc(camera_W.x(), camera_W.y(), cfg.rock_range_m, st.near_rocks);
-    objects.reserve(st.near_rocks.size() + 8);
+    objects.clear();
     for (const std::uint32_t k : st.near_rocks) objects.push_back({st.sphere_c[k], st.sphere_r[k], Kind::rock, k});
     if (!scene.visible) return;
     const double wheel_r = std::hypot(platform::rover::kWheelRadius_m, kWheelHalfWidth_m);
@@ -649,7 +733,7 @@ struct Renderer::Frame {
       for (int bx = sx * kSuperBlocks; bx < std::min(rays.blocks_x, (sx + 1) * kSuperBlocks); ++bx) {
         const std::size_t b =
             static_cast<std::size_t>(by) * static_cast<std::size_t>(rays.blocks_x) + static_cast<std::size_t>(bx);
-        if (sphere_in_cone(obj.c, obj.r + rays.block_spread_m[b], X_WR * rays.block_apex[b], R_WR * rays.block_axis[b],
+        if (sphere_in_cone(obj.c, obj.r + rays.block_spread_m[b], st.block_apex_W[b], st.block_axis_W[b],
                            rays.block_cos[b], rays.block_sin[b])) {
           per_block[b].push_back(o);
         }
@@ -658,12 +742,31 @@ struct Renderer::Frame {
   }
 
   void bin_objects() {
-    per_block.assign(static_cast<std::size_t>(rays.blocks_x) * static_cast<std::size_t>(rays.blocks_y), {});
+    per_block.resize(static_cast<std::size_t>(rays.blocks_x) * static_cast<std::size_t>(rays.blocks_y));
+    for (std::vector<std::uint32_t>& b : per_block) b.clear();
+    const auto to_world = [&](const std::vector<Vec3>& apex, const std::vector<Vec3>& axis, std::vector<Vec3>& apex_W,
+                              std::vector<Vec3>& axis_W) {
+      apex_W.resize(apex.size());
+      axis_W.resize(axis.size());
+      for (std::size_t k = 0; k < apex.size(); ++k) {
+        apex_W[k] = X_WR * apex[k];
+        axis_W[k] = R_WR * axis[k];
+      }
+    };
+    to_world(rays.block_apex, rays.block_axis, st.block_apex_W, st.block_axis_W);
+    to_world(rays.super_apex, rays.super_axis, st.super_apex_W, st.super_axis_W);
     const int sbx = (rays.blocks_x + kSuperBlocks - 1) / kSuperBlocks;
+    const Vec3 image_apex_W = X_WR * rays.image_apex[0];
+    const Vec3 image_axis_W = R_WR * rays.image_axis[0];
     for (std::uint32_t o = 0; o < objects.size(); ++o) {
+      // Outside the whole image's cone: in no block (most rocks around a 45° camera).
+      if (!sphere_in_cone(objects[o].c, objects[o].r + rays.image_spread_m[0], image_apex_W, image_axis_W,
+                          rays.image_cos[0], rays.image_sin[0])) {
+        continue;
+      }
       for (std::size_t s = 0; s < rays.super_apex.size(); ++s) {
-        if (sphere_in_cone(objects[o].c, objects[o].r + rays.super_spread_m[s], X_WR * rays.super_apex[s],
-                           R_WR * rays.super_axis[s], rays.super_cos[s], rays.super_sin[s])) {
+        if (sphere_in_cone(objects[o].c, objects[o].r + rays.super_spread_m[s], st.super_apex_W[s],
+                           st.super_axis_W[s], rays.super_cos[s], rays.super_sin[s])) {
           bin_in_super_block(o, s, sbx);
         }
       }
@@ -704,6 +807,18 @@ struct Renderer::Frame {
     st.shadow_items.resize(first.back());
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
     for (const std::uint32_t k : st.near_rocks) shadow_cells_of(k, [&](std::size_t c) { st.shadow_items[fill[c]++] = k; });
+    // Every caster's hull, and its planes' denominators against the sun.
+    for (const std::uint32_t k : st.near_rocks) {
+      std::size_t count = 0;
+      static_cast<void>(st.hull(k, count));
+    }
+    st.sun_denominator.resize(st.planes.size());
+    for (const std::uint32_t k : st.near_rocks) {
+      std::size_t count = 0;
+      const Plane* planes = st.hull(k, count);
+      double* denom = st.sun_denominator.data() + (planes - st.planes.data());
+      for (std::size_t f = 0; f < count; ++f) denom[f] = planes[f].n.dot(sun);
+    }
   }
 
   // ---- terrain ---------------------------------------------------------------------------------
@@ -762,7 +877,7 @@ struct Renderer::Frame {
     if (st.tile_planar[tile_k] != 0) {
       return !hit_plane(st.tile_plane[tile_k], o, d, std::max(0.0, t0 - 1e-9), std::min(t1 + 1e-9, hit.t), hit);
     }
-    const TileBounds tb = world.tile(tx, ty);
+    const TileBounds& tb = st.tiles[tile_k];
     bool found = false;
     WorldIndex::walk_grid(tb.x0_m, tb.y0_m, res, tb.cells.cx1 - tb.cells.cx0 + 1, tb.cells.cy1 - tb.cells.cy0 + 1, o, d,
                           std::min(t1 + 1e-9, hit.t), [&](std::size_t ix, std::size_t iy, double c0, double c1) {
@@ -786,7 +901,7 @@ struct Renderer::Frame {
     if (!hit_plane(st.tile_plane[tile_k], o, d, 0.0, hit.t, candidate) || !(candidate.t < hit.t)) return false;
     const Vec3 p = o + candidate.t * d;
     // Strictly inside the tile's footprint (the last tiles may be smaller: their own bounds).
-    const TileBounds tb = world.tile(static_cast<std::size_t>(fx), static_cast<std::size_t>(fy));
+    const TileBounds& tb = st.tiles[tile_k];
     if (!(p.x() > tb.x0_m && p.x() < tb.x1_m && p.y() > tb.y0_m && p.y() < tb.y1_m)) return false;
     hit = candidate;
     return true;
@@ -824,8 +939,8 @@ struct Renderer::Frame {
     return g.norm() > 1e-12 ? Vec3(g.normalized()) : facet;
   }
 
-  void trace_rock(std::uint32_t k, const Vec3& o, const Vec3& d, Hit& hit) const {
-    if (!ray_meets_box(o, d, world.rock(k).box, hit.t)) return;
+  void trace_rock(std::uint32_t k, const Vec3& o, const Vec3& d, const Vec3& inv_d, Hit& hit) const {
+    if (!ray_meets_box(o, inv_d, world.rock(k).box, hit.t)) return;
     std::size_t count = 0;
     const Plane* planes = st.hull(k, count);
     double t = 0.0;
@@ -834,11 +949,11 @@ struct Renderer::Frame {
     hit = Hit{t, dome_normal(k, o + t * d, planes[face].n), Surface::rock, k};
   }
 
-  void trace_object(const Object& obj, std::size_t i, const Vec3& o, const Vec3& d, Hit& hit) const {
+  void trace_object(const Object& obj, std::size_t i, const Vec3& o, const Vec3& d, const Vec3& inv_d, Hit& hit) const {
     double t = 0.0;
     Vec3 normal = Vec3::Zero();
     switch (obj.kind) {
-      case Kind::rock: trace_rock(obj.index, o, d, hit); return;
+      case Kind::rock: trace_rock(obj.index, o, d, inv_d, hit); return;
       case Kind::wheel:
         if (ray_wheel(o, d, scene.wheels[obj.index], hit.t, t, normal)) hit = Hit{t, normal, Surface::wheel, 0};
         return;
@@ -863,12 +978,15 @@ struct Renderer::Frame {
     for (std::uint32_t at = st.shadow_first[c]; at < st.shadow_first[c + 1]; ++at) {
       const std::uint32_t k = st.shadow_items[at];
       if (on_rock && k == self_rock) continue;  // convex: a lit face never shadows itself
-      if (!ray_meets_box(start, sun, world.rock(k).box, kInf)) continue;
+      if (!ray_meets_box(start, inv_sun, world.rock(k).box, kInf)) continue;
       std::size_t count = 0;
       const Plane* planes = st.hull(k, count);
+      const double* denom = st.sun_denominator.data() + (planes - st.planes.data());
       double t = 0.0;
       std::size_t face = 0;
-      if (ray_hull(start, sun, planes, count, 0.0, kInf, t, face)) return true;
+      if (ray_hull_with(start, [denom](std::size_t f) { return denom[f]; }, planes, count, 0.0, kInf, t, face)) {
+        return true;
+      }
     }
     return false;
   }
@@ -913,7 +1031,11 @@ struct Renderer::Frame {
     trace_terrain(o, d, t_max, hit);
     const std::size_t b =
         static_cast<std::size_t>(y / kBlock) * static_cast<std::size_t>(rays.blocks_x) + static_cast<std::size_t>(x / kBlock);
-    for (const std::uint32_t oi : per_block[b]) trace_object(objects[oi], i, o, d, hit);
+    const std::vector<std::uint32_t>& in_block = per_block[b];
+    if (!in_block.empty()) {
+      const Vec3 inv_d = inverse_direction(d);
+      for (const std::uint32_t oi : in_block) trace_object(objects[oi], i, o, d, inv_d, hit);
+    }
     double value = cfg.exposure_dn * 0.62 * (1.0 + 0.15 * d.z());  // sky
     if (hit.surface != Surface::sky && hit.t < t_max) {
       value = shade(i, o, d, hit);
@@ -921,7 +1043,7 @@ struct Renderer::Frame {
       out.surface[i] = hit.surface;
     }
     if (cfg.noise) value += cfg.noise_dn * gaussian(noise_base + i);
-    out.image.data()[i] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0)));
+    out.image.data()[i] = round_to_dn(value);
   }
 };
 

@@ -11,8 +11,10 @@
 //   rocks    the convex hulls of rock_shape.hpp (the solids Bullet and FCL use): ray–hull by
 //            clipping the ray against each face plane; dome rocks are shaded with the smooth
 //            normal of their ellipsoid. Which rocks a pixel can meet is decided once per image:
-//            every rock near the camera (WorldIndex::rocks_in_disc) is projected into 16×16-pixel
-//            blocks by its bounding sphere;
+//            every rock near the camera (WorldIndex::rocks_in_disc) is tested by its bounding
+//            sphere against the cone of the whole image, then of 32×32-pixel super-blocks, then
+//            of their 8×8-pixel blocks (a conservative binning: each pixel tests the rocks of its
+//            block, in index order, so the nearest hit is the one a test of every rock finds);
 //   rover    what a HAZCAM sees of the vehicle: the six wheels (25 cm × 16 cm cylinders) at their
 //            current positions and steering angles, the stowed arm (IDD) across the front and the
 //            solar panel's edge over the rear (RoverScene).
