@@ -14,6 +14,7 @@
 //   build/default/bench/render_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -84,6 +85,35 @@ void BM_RenderNoShadows(benchmark::State& state) { render_bench(state, false); }
 BENCHMARK(BM_Render)->ArgName("camera")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_RenderNoShadows)->ArgName("camera")->Arg(0)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
+// WorldIndex::for_each_rock_along over one image's worth of rays (256 × 256 directions across a
+// 45° field, 1.5 m up, 30 m long) on the same field: scratch:1 reuses one RockWalkScratch for
+// every ray (the interface), scratch:0 sizes a fresh one per ray (what every walk paid when the
+// walk allocated its own visited set). Not part of the render (the renderer bins rocks per block).
+void BM_RocksAlongRays(benchmark::State& state) {
+  const bool reuse = state.range(0) == 1;
+  const math::Vec3 o(0.0, 0.0, 1.5);
+  sim::RockWalkScratch shared;
+  std::size_t visits = 0;
+  for (auto _ : state) {
+    visits = 0;
+    for (int a = 0; a < 256; ++a) {
+      const double heading = -0.3927 + 0.7854 * a / 255.0;
+      for (int b = 0; b < 256; ++b) {
+        const double down = 0.7854 * (b + 1) / 256.0;
+        const math::Vec3 d(std::cos(down) * std::cos(heading), std::cos(down) * std::sin(heading), -std::sin(down));
+        sim::RockWalkScratch fresh;
+        world().for_each_rock_along(o, d, 30.0, reuse ? shared : fresh, [&](std::size_t, double) {
+          ++visits;
+          return true;
+        });
+      }
+    }
+    benchmark::DoNotOptimize(visits);
+  }
+  state.counters["rock_visits"] = static_cast<double>(visits);
+}
+BENCHMARK(BM_RocksAlongRays)->ArgName("scratch")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
 // Prints each benchmark's CPU time (the median when repeated) against the 10 ms target.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
@@ -99,7 +129,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     std::printf("\nCPU time per 256² image against issue 9's target (%.0f ms), %s:\n", kTarget_ms,
                 "medians when repeated; camera 0 = NAVCAM, 1 = front HAZCAM, 2 = rear HAZCAM");
-    for (const auto& [name, ms] : cpu_ms_) std::printf("  %-34s %7.2f ms  %5.2fx\n", name.c_str(), ms, ms / kTarget_ms);
+    for (const auto& [name, ms] : cpu_ms_) {
+      if (name.starts_with("BM_Render")) std::printf("  %-34s %7.2f ms  %5.2fx\n", name.c_str(), ms, ms / kTarget_ms);
+    }
+    const auto fresh = cpu_ms_.find("BM_RocksAlongRays/scratch:0/process_time");
+    const auto reused = cpu_ms_.find("BM_RocksAlongRays/scratch:1/process_time");
+    if (fresh != cpu_ms_.end() && reused != cpu_ms_.end()) {
+      std::printf("\nfor_each_rock_along, 65,536 rays: %.2f ms with a reused scratch, %.2f ms with a fresh one "
+                  "per ray (%.2fx)\n", reused->second, fresh->second, reused->second / fresh->second);
+    }
   }
 
  private:

@@ -215,13 +215,14 @@ TEST(WorldIndex, RocksAlongARayIncludeEveryRockItsTrackCrosses) {
   const Terrain t = hilly_rocky(0.15);
   const WorldIndex w(t);
   std::mt19937_64 e(9);
+  RockWalkScratch scratch;  // one for all 200 rays: a walk must not forget a rock an earlier walk saw
   for (int i = 0; i < 200; ++i) {
     const math::Vec3 o(uniform(e, -6.5, 6.5), uniform(e, -3.5, 4.5), 1.5);
     const double heading = uniform(e, 0.0, math::kTwoPi);
     const math::Vec3 d(std::cos(heading), std::sin(heading), -0.1);
     const double t_max = 6.0;
     std::set<std::size_t> got;
-    w.for_each_rock_along(o, d, t_max, [&](std::size_t k, double) {
+    w.for_each_rock_along(o, d, t_max, scratch, [&](std::size_t k, double) {
       EXPECT_TRUE(got.insert(k).second) << "rock " << k << " twice";
       return true;
     });

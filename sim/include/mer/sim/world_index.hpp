@@ -23,7 +23,8 @@
 //   for_each_tile_along(ray)  the tiles a ray's ground track crosses, in order along the ray,
 //                             with the ray parameter where it enters and leaves each;
 //   for_each_rock_along(ray)  the rocks in the rock cells a ray's ground track crosses, each once,
-//                             in the order their cell is first entered.
+//                             in the order their cell is first entered (with a caller-owned
+//                             RockWalkScratch: no allocation per ray once it is sized).
 // The last two are what a ray caster needs to walk the height field (skip tiles the ray passes
 // above, using TileBounds) and to test only nearby rock hulls; the ray-vs-triangle and
 // ray-vs-hull tests themselves are the renderer's (issue 9).
@@ -81,6 +82,18 @@ struct TileBounds {
 struct TileMesh {
   std::vector<math::Vec3> vertices;
   std::vector<std::array<std::size_t, 3>> triangles;
+};
+
+// Caller-owned memory of WorldIndex::for_each_rock_along: which rocks the current walk has
+// visited, as a per-rock stamp of the last walk that saw it. Sized on the first walk (one
+// allocation per index), then a walk only bumps the stamp: no allocation and no clearing per ray.
+// One scratch per thread.
+class RockWalkScratch {
+ private:
+  friend class WorldIndex;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t walk_ = 0;
+  const void* index_ = nullptr;  // the index it was sized for
 };
 
 // A rock as the index holds it.
@@ -141,10 +154,10 @@ class WorldIndex {
                            Visit&& visit) const;
   // visit(k, t_enter) for each rock in the rock cells the track crosses, each rock once, in the
   // order its first cell is entered (t_enter: where the track enters that cell); return false to
-  // stop.
+  // stop. `scratch` remembers the rocks seen (reuse it from ray to ray).
   template <typename Visit>
   void for_each_rock_along(const math::Vec3& origin, const math::Vec3& dir, double t_max,
-                           Visit&& visit) const;
+                           RockWalkScratch& scratch, Visit&& visit) const;
 
   // The 2-D grid walk both use (exposed for tests): the cells of a grid of nx x ny square cells
   // of edge `cell_m` with lower-left corner (x0, y0) that the segment crosses, in order;
@@ -263,14 +276,24 @@ void WorldIndex::for_each_tile_along(const math::Vec3& origin, const math::Vec3&
 
 template <typename Visit>
 void WorldIndex::for_each_rock_along(const math::Vec3& origin, const math::Vec3& dir, double t_max,
-                                     Visit&& visit) const {
+                                     RockWalkScratch& scratch, Visit&& visit) const {
   if (rocks_.empty()) return;
-  std::vector<bool> seen(rocks_.size(), false);
+  std::vector<std::uint32_t>& stamp = scratch.stamp_;
+  if (scratch.index_ != this || stamp.size() != rocks_.size()) {
+    stamp.assign(rocks_.size(), 0);
+    scratch.walk_ = 0;
+    scratch.index_ = this;
+  }
+  if (++scratch.walk_ == 0) {  // the stamp wrapped (after 2^32 walks): start afresh
+    std::fill(stamp.begin(), stamp.end(), 0U);
+    scratch.walk_ = 1;
+  }
+  const std::uint32_t walk = scratch.walk_;
   walk_grid(grid_x0_, grid_y0_, kRockCell_m, grid_nx_, grid_ny_, origin, dir, t_max,
             [&](std::size_t gx, std::size_t gy, double t0, double /*t1*/) {
               for (const std::uint32_t k : grid_[gy * grid_nx_ + gx]) {
-                if (seen[k]) continue;
-                seen[k] = true;
+                if (stamp[k] == walk) continue;
+                stamp[k] = walk;
                 if (!visit(static_cast<std::size_t>(k), t0)) return false;
               }
               return true;
