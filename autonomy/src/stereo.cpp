@@ -510,6 +510,10 @@ struct StereoPipeline::State {
   tl::expected<void, StereoFailure> set_fixed_mask(GrayImage mask);
   tl::expected<void, StereoFailure> prepare(int w, int h);
   void sourced_masks();
+  // Whether a pixel whose disparity search the left image edge cuts short is searched over the
+  // disparities that fit (a minimum at the cut is a range edge) rather than removed as border:
+  // only with the left–right check, whose right-eye search is whole, to confirm the match.
+  [[nodiscard]] bool searches_cut_short() const noexcept { return params.enabled(StereoFilter::lrlos); }
   void border_mask();
   tl::expected<void, StereoFailure> rectified_fixed_mask();
   [[nodiscard]] tl::expected<void, StereoFailure> check_inputs(GrayView left, GrayView right) const;
@@ -705,17 +709,17 @@ void StereoPipeline::State::sourced_masks() {
   }
 }
 
-// The static border: the window off the image, a search the left edge cuts short, or a window
-// over unsourced pixels.
+// The static border: the window off the image (or no disparity of the range fits: x < r + d_min),
+// or a window over unsourced pixels; and, without LRLOS, a search the left image edge cuts short.
+// With LRLOS such a search runs over the disparities that fit (searches_cut_short).
 void StereoPipeline::State::border_mask() {
   const int r = params.window / 2;
-  const long long dmax = range.max_px;
   static_border.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
   std::size_t i = 0;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x, ++i) {
       const bool off = y < r || y >= height - r || x < r + range.min_px || x >= width - r;
-      const bool cut_short = static_cast<long long>(x) - r - dmax < 0;
+      const bool cut_short = !searches_cut_short() && static_cast<long long>(x) - r - range.max_px < 0;
       static_border[i] = (off || cut_short || left_window_ok[i] == 0) ? 1 : 0;
     }
   }
@@ -943,7 +947,11 @@ detail::CorrelatorRow StereoPipeline::State::correlator_setup(int d_count, int l
   row.d_count = d_count;
   row.lanes = lanes;
   // With the border filter on, pixels whose search the image edge cuts short are border anyway.
-  row.analyse_from = params.enabled(StereoFilter::border) ? r + range.max_px : r + d_min;
+  // Every pixel whose window is on the image is searched, as far as the left image edge allows
+  // (x − r − d ≥ 0): a minimum where the edge cuts the search short is a range edge, and the
+  // right eye, whose search is whole, must point back (LRLOS). Without LRLOS, a search the edge
+  // cuts short is border (border_mask), unless the border filter is off.
+  row.analyse_from = searches_cut_short() || !params.enabled(StereoFilter::border) ? r + d_min : r + range.max_px;
   row.right_eye = params.enabled(StereoFilter::lrlos);
   row.uniqueness_q8 =
       params.enabled(StereoFilter::ambiguity) ? static_cast<int>(std::lround(params.uniqueness_pct * 2.56)) : -1;
@@ -1014,6 +1022,7 @@ void StereoPipeline::State::correlate(StereoResult& out) {
   in.x_to = static_cast<std::size_t>(w - r);
   in.d_min = d_min;
   in.last = d_count - 1;
+  in.radius = r;
   in.min_curv = params.min_curvature;
   in.tol = params.lrlos_tolerance_px;
   in.enabled_bits = enabled_bits;

@@ -73,6 +73,7 @@ struct ClassifyRow {
   std::size_t x_from = 0, x_to = 0;
   int d_min = 0;
   int last = 0;           // the last disparity lane (d_count − 1)
+  int radius = 3;         // window radius: lanes j > x − radius − d_min are off the right image
   int min_curv = 0;
   int tol = 0;            // LRLOS tolerance, px
   unsigned enabled_bits = 0;  // bit k: StereoFilter k (the first seven) is on

@@ -38,12 +38,15 @@ inline void classify_pixels(const ClassifyRow& in, const std::uint8_t* __restric
   const unsigned refine_on = in.subpixel ? 1U : 0U;
   constexpr unsigned kBorderBit = 1U;  // the border filter is the first (stereo.hpp)
   constexpr int kNone = 0xFFFF;
-  const int last = in.last;
+  const int last_lane = in.last;
   const int d_min = in.d_min;
+  const int edge_offset = in.radius + in.d_min;  // x − this: the last lane the left edge allows
   const int min_curv = in.min_curv;
   const int tol = in.tol;
   const unsigned enabled = in.enabled_bits | kBorderBit;
   for (std::size_t x = in.x_from; x < in.x_to; ++x) {
+    // The search's last lane: the range's, or where the left image edge cuts it short.
+    const int last = std::min(last_lane, static_cast<int>(x) - edge_offset);
     const int j = bi[x];
     const auto none = static_cast<unsigned>(j == kNone);
     const int c0 = bc[x];

@@ -169,23 +169,44 @@ TEST(Stereo, RecoversAKnownSlantedSurfaceToSubpixelAccuracy) {
   EXPECT_LT(std::sqrt(err2 / valid), 0.25);  // sub-pixel, not integer, accuracy
 }
 
-TEST(Stereo, BorderRemovesTheEdgesAndTheCutShortSearch) {
-  const test::Pair pair = noise_pair(120, 60, 4, 8);
+TEST(Stereo, BorderRemovesTheEdgesAndACutShortSearchEndsInARangeEdge) {
+  const test::Pair pair = noise_pair(120, 60, 4, 8);  // true disparity 8
   const StereoResult r = run(no_camera_defaults(), pair, DisparityRange{0, 20});
+  expect_consistent(r);
+  int band_valid = 0;
   for (int y = 0; y < 60; ++y) {
     for (int x = 0; x < 120; ++x) {
-      const bool edge = y < 3 || y >= 57 || x >= 117 || x < 3 + 20;  // window 7, d_max 20
+      const std::size_t i = r.pixel(x, y);
+      const bool edge = y < 3 || y >= 57 || x >= 117 || x < 3;  // window 7: off the image
       if (edge) {
-        EXPECT_EQ(r.reason[r.pixel(x, y)], PixelReason::border) << x << "," << y;
+        EXPECT_EQ(r.reason[i], PixelReason::border) << x << "," << y;
+        continue;
+      }
+      if (x >= 3 + 20) continue;
+      // The left edge cuts the search short (d <= x - 3): searched over what fits, never border.
+      EXPECT_NE(r.reason[i], PixelReason::border) << x << "," << y;
+      if (x - 3 < 8) {
+        // The true match is off the right image: the least cost is a wrong one, at the cut or
+        // refuted by the right eye.
+        EXPECT_NE(r.reason[i], PixelReason::valid) << x << "," << y;
+      } else if (r.valid(i)) {
+        ++band_valid;
+        EXPECT_NEAR(r.disparity[i], 8.0, 0.5) << x << "," << y;
       }
     }
   }
-  EXPECT_GT(r.valid_count, 0);
-  // Off, only the pixels the window cannot reach stay border (the cut-short band is kept).
-  StereoParams p = no_camera_defaults();
-  p.enable(StereoFilter::border, false);
-  const StereoResult open = run(p, pair, DisparityRange{0, 20});
-  EXPECT_LT(open.removed[index(StereoFilter::border)], r.removed[index(StereoFilter::border)]);
+  EXPECT_GT(band_valid, 10 * 50);
+  // Without LRLOS nothing confirms a cut-short search: the band is border again.
+  StereoParams no_lr = no_camera_defaults();
+  no_lr.enable(StereoFilter::lrlos, false);
+  const StereoResult strict = run(no_lr, pair, DisparityRange{0, 20});
+  for (int y = 3; y < 57; ++y) {
+    for (int x = 0; x < 3 + 20; ++x) EXPECT_EQ(strict.reason[strict.pixel(x, y)], PixelReason::border) << x << "," << y;
+  }
+  // Off, only the pixels the window cannot reach stay border.
+  no_lr.enable(StereoFilter::border, false);
+  const StereoResult open = run(no_lr, pair, DisparityRange{0, 20});
+  EXPECT_LT(open.removed[index(StereoFilter::border)], strict.removed[index(StereoFilter::border)]);
   expect_consistent(open);
 }
 
@@ -221,7 +242,17 @@ TEST(Stereo, AmbiguityRejectsARepeatingPattern) {
   }
   const StereoResult r = run(no_camera_defaults(), pair, DisparityRange{0, 30});
   expect_consistent(r);
-  EXPECT_EQ(r.valid_count, 0);
+  // Every pixel whose search spans two whole periods (d = 4 and 10, the second's right window
+  // clear of the prefilter's replicated edge column: x > 3 + 10) is rejected; a search the left
+  // edge cuts shorter sees one period only, and its one match is the true one.
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 120; ++x) {
+      const std::size_t i = r.pixel(x, y);
+      if (!r.valid(i)) continue;
+      EXPECT_LE(x, 3 + 10) << x << "," << y;
+      EXPECT_NEAR(r.disparity[i], 4.0, 0.5) << x << "," << y;
+    }
+  }
   EXPECT_GT(r.removed[index(StereoFilter::ambiguity)], 30 * 50);
   StereoParams p = no_camera_defaults();
   p.enable(StereoFilter::ambiguity, false);
@@ -473,7 +504,9 @@ TEST(Stereo, UntrustedInputGivesAResultOrACleanError) {
   const auto unrelated = pipe->run(a.view(), b.view());
   ASSERT_TRUE(unrelated);
   expect_consistent(*unrelated);
-  EXPECT_LT(unrelated->valid_count, 64 * 48 / 20);
+  // Unrelated images: few pixels pass (5.9 % here: the left band, whose searches the image edge
+  // cuts short, has fewer candidates to refute a chance minimum; 5.0 % when that band was border).
+  EXPECT_LT(unrelated->valid_count, 64 * 48 / 16);
   // Sizes that differ, empty views, images smaller than the window: errors or empty results.
   GrayImage small(40, 30);
   EXPECT_EQ(pipe->run(a.view(), small.view()).error().code, StereoError::size_mismatch);
@@ -483,11 +516,27 @@ TEST(Stereo, UntrustedInputGivesAResultOrACleanError) {
   ASSERT_TRUE(one);
   EXPECT_EQ(one->valid_count, 0);
   expect_consistent(*one);
-  // A search wider than the image: everything is border, nothing crashes.
+  // A search wider than the image: nothing crashes; every search is cut short by the left edge
+  // (what fits is searched), so no valid pixel has a disparity the image cannot hold.
   setup.disparities = DisparityRange{0, 5000};
   auto wide = StereoPipeline::create(p, setup);
   ASSERT_TRUE(wide);
-  const auto all_border = wide->run(a.view(), b.view());
+  const auto cut = wide->run(a.view(), b.view());
+  ASSERT_TRUE(cut);
+  expect_consistent(*cut);
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      if (cut->valid(cut->pixel(x, y))) {
+        EXPECT_LE(cut->disparity[cut->pixel(x, y)], static_cast<float>(x - 3) + 0.5F);
+      }
+    }
+  }
+  // Without LRLOS such searches are border: all of it.
+  StereoParams no_lr = p;
+  no_lr.enable(StereoFilter::lrlos, false);
+  auto wide_strict = StereoPipeline::create(no_lr, setup);
+  ASSERT_TRUE(wide_strict);
+  const auto all_border = wide_strict->run(a.view(), b.view());
   ASSERT_TRUE(all_border);
   EXPECT_EQ(all_border->removed[index(StereoFilter::border)], 64 * 48);
   // Bad ranges and parameters are refused at creation.

@@ -4,7 +4,7 @@
 //   - at least 95 % of the valid pixels within 1 px of the true disparity (the truth: the range
 //     image rendered through the pipeline's own rectified left camera, d = f·b / depth);
 //   - a yield of the paper's flight figures: at least 15,000 XYZ points per Spirit HAZCAM pair;
-//     per Opportunity NAVCAM pair at least 47,000 (the paper's 48,000 less 2 %: see below);
+//     per Opportunity NAVCAM pair at least 48,000;
 //   - no valid point on the rover: none inside a wheel, the stowed arm or the panel (inflated by
 //     3 cm). The fixed vehicle mask is Table 3's rectangle plus the pixels where the renderer sees
 //     the rover's fixed parts (arm, panel); the wheels are the moving mask's job.
@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "mer/autonomy/stereo.hpp"
 #include "mer/platform/camera_rig.hpp"
@@ -119,6 +120,11 @@ PairFigures run_pair(platform::CameraId camera, platform::Profile profile) {
               camera == platform::CameraId::navcam ? "NAVCAM" : "front HAZCAM", fig.valid,
               result->removed[autonomy::index(autonomy::StereoFilter::border)], fig.compared,
               100.0 * fig.within_1px / std::max(1, fig.compared), fig.on_rover);
+  std::printf("  removed:");
+  for (const autonomy::StereoFilter f : autonomy::kStereoFilters) {
+    std::printf(" %s %d", std::string(autonomy::name(f)).c_str(), result->removed[autonomy::index(f)]);
+  }
+  std::printf("\n");
   return fig;
 }
 
@@ -129,13 +135,13 @@ TEST(RenderedStereo, SpiritFrontHazcamPair) {
   EXPECT_EQ(fig.on_rover, 0);
 }
 
-// The paper's 48,000 is not quite reached (47,496 here): the border filter alone removes every
-// pixel whose search the left image edge cuts short (x < 3 + 52 at Opportunity's 1.2 m), 16,680
-// pixels, so at most 48,856 can be valid on any scene; occlusions behind rocks, the sky-side rows
-// beyond 10 m (range edge) and the ambiguity test take the rest. Asserted: within 2 % of it.
+// The paper's 48,000 per Opportunity pair. (It was missed, 47,496, while every pixel whose search
+// the left image edge cut short was border: x < 3 + 52 at Opportunity's 1.2 m, 14,080 pixels, so
+// at most 48,856 could be valid on any scene. Those pixels are now searched over the disparities
+// that fit, confirmed by the right eye: about 55,000 valid, still > 99 % within 1 px.)
 TEST(RenderedStereo, OpportunityNavcamPair) {
   const PairFigures fig = run_pair(platform::CameraId::navcam, platform::Profile::opportunity);
-  EXPECT_GE(fig.valid, 47000);
+  EXPECT_GE(fig.valid, 48000);
   EXPECT_GE(fig.within_1px, 0.95 * fig.compared);
   EXPECT_EQ(fig.on_rover, 0);
 }

@@ -51,11 +51,13 @@ namespace mer::autonomy {
 
 // The filters, in the order they run.
 enum class StereoFilter : std::uint8_t {
-  border,       // window off the image or on unrectified pixels, best match off the right
-                // image, or the disparity search cut short by the left image edge
+  border,       // window off the image or on unrectified pixels, or best match off the right
+                // image; without LRLOS also a disparity search the left image edge cuts short
+                // (with LRLOS such a search runs over the disparities that fit)
   fixed_mask,   // the pixel is in the camera's fixed vehicle mask
   flat,         // the minimum is not unique: it shares its value with a neighbour (paper)
-  range_edge,   // the SAD minimum is at an end of the search range
+  range_edge,   // the SAD minimum is at an end of the search range, or where the left image
+                // edge cuts the search short
   ambiguity,    // another minimum, away from the best's neighbours, comes within the uniqueness
                 // margin (the paper's "unique minimum" with a margin; StereoBM's uniquenessRatio)
   curvature,    // C(d−1) − 2C(d) + C(d+1) below the threshold
