@@ -62,9 +62,14 @@ mer_sim_library(mer_sim_params
 # The cameras' CPU renderer (renderer.hpp): a ray caster over the world index through the
 # CAHV-family models, sun and shadows, texture, noise, the rover's own parts.
 mer_sim_library(mer_sim_render
-  SOURCES src/renderer.cpp
-  HEADERS include/mer/sim/renderer.hpp
+  SOURCES src/renderer.cpp src/vehicle_masks.cpp
+  HEADERS include/mer/sim/renderer.hpp include/mer/sim/vehicle_masks.hpp
   PUBLIC_LIBS mer_sim_world mer_platform)
+# The tool that writes platform/src/vehicle_mask_table.inc from the rover's fixed geometry
+# (vehicle_masks.hpp); a test fails when the stored tables are stale.
+add_executable(vehicle_masks tools/vehicle_masks.cpp)
+target_link_libraries(vehicle_masks PRIVATE mer_sim_render)
+mer_strict_flags(vehicle_masks)
 
 # The simulated camera device below platform/camera.hpp: renders every frame through the
 # renderer (uniform grey frames without a world, for component tests).

@@ -154,28 +154,39 @@ CameraId autonav_camera(const ParamSet& params, bool driving_backward) noexcept 
   return driving_backward ? CameraId::rear_hazcam : CameraId::front_hazcam;
 }
 
+namespace {
+
+// One run of vehicle pixels of a stored mask: row y, columns [x0, x1), at 256².
+struct VehicleMaskRun {
+  std::uint16_t y, x0, x1;
+};
+
+#include "vehicle_mask_table.inc"
+
+constexpr int kMaskTableSize = 256;
+
+}  // namespace
+
 GrayImage fixed_vehicle_mask(CameraId camera, int width, int height) {
-  GrayImage mask(width, height, 0);
-  if (width <= 0 || height <= 0) return mask;
-  // Usable rectangle at 256 × 256: [x0, x1) × [y0, y1).
-  int x0 = 0;
-  int x1 = 256;
-  int y0 = 0;
-  const int y1 = 256;
+  GrayImage table(kMaskTableSize, kMaskTableSize, 0);
+  const auto paint = [&](const auto& runs) {
+    for (const VehicleMaskRun& run : runs) {
+      for (int x = run.x0; x < run.x1; ++x) table.at(x, run.y) = 255;
+    }
+  };
   switch (camera) {
-    case CameraId::navcam: return mask;
-    case CameraId::front_hazcam: x0 = 36; x1 = 220; break;           // 184 × 256
-    case CameraId::rear_hazcam: x0 = 74; x1 = 182; y0 = 40; break;   // 108 × 216
+    case CameraId::navcam: paint(kNavcamVehicleRuns); break;
+    case CameraId::front_hazcam: paint(kFrontHazcamVehicleRuns); break;
+    case CameraId::rear_hazcam: paint(kRearHazcamVehicleRuns); break;
   }
-  const auto scale = [](int v, int size) { return static_cast<int>((static_cast<long>(v) * size) / 256); };
-  const int ux0 = scale(x0, width);
-  const int ux1 = scale(x1, width);
-  const int uy0 = scale(y0, height);
-  const int uy1 = scale(y1, height);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const bool usable = x >= ux0 && x < ux1 && y >= uy0 && y < uy1;
-      mask.at(x, y) = usable ? 0 : 255;
+  if (width == kMaskTableSize && height == kMaskTableSize) return table;
+  GrayImage mask(std::max(width, 0), std::max(height, 0), 0);
+  // Another resolution: each pixel takes the table pixel it falls in (nearest, by its centre).
+  for (int y = 0; y < mask.height(); ++y) {
+    const int ty = static_cast<int>((2L * y + 1) * kMaskTableSize / (2L * mask.height()));
+    for (int x = 0; x < mask.width(); ++x) {
+      const int tx = static_cast<int>((2L * x + 1) * kMaskTableSize / (2L * mask.width()));
+      mask.at(x, y) = table.at(tx, ty);
     }
   }
   return mask;

@@ -1047,6 +1047,24 @@ struct Renderer::Frame {
   }
 };
 
+tl::expected<platform::GrayImage, platform::CameraError> fixed_parts_view(const platform::CameraModel& model_R) {
+  if (auto ok = platform::validate(model_R); !ok) return tl::unexpected(ok.error());
+  platform::GrayImage view(model_R.width_px, model_R.height_px, 0);
+  const std::array<RoverBox, 2> parts = {stowed_arm(), solar_panel()};
+  for (int y = 0; y < model_R.height_px; ++y) {
+    for (int x = 0; x < model_R.width_px; ++x) {
+      const auto ray = platform::unproject(model_R, math::Vec2(x, y));
+      if (!ray) return tl::unexpected(ray.error());
+      for (const RoverBox& part : parts) {
+        double t = 0.0;
+        Vec3 normal = Vec3::Zero();
+        if (ray_box(ray->origin, ray->direction, part, kInf, t, normal)) view.at(x, y) = 255;
+      }
+    }
+  }
+  return view;
+}
+
 tl::expected<void, platform::CameraError> Renderer::render(const platform::CameraModel& model_R,
                                                            const RoverScene& scene, const Vec3& sun_W,
                                                            std::uint64_t frame_key, RenderedImage& out) {

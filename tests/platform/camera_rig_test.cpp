@@ -128,11 +128,18 @@ int usable(const GrayImage& mask) {
   return n;
 }
 
-TEST(CameraRig, FixedMasksLeaveTable3sUsefulImageSizes) {
+// The stored tables (their geometry and Table 3's sizes: tests/sim/vehicle_mask_test.cpp): the
+// NAVCAM sees nothing of the rover, each HAZCAM a part of it, and other sizes resample the 256²
+// table (16 pixels of a 1024² mask per table pixel).
+TEST(CameraRig, FixedMasksAreTheStoredTables) {
   EXPECT_EQ(usable(fixed_vehicle_mask(CameraId::navcam, 256, 256)), 256 * 256);
-  EXPECT_EQ(usable(fixed_vehicle_mask(CameraId::front_hazcam, 256, 256)), 184 * 256);
-  EXPECT_EQ(usable(fixed_vehicle_mask(CameraId::rear_hazcam, 256, 256)), 108 * 216);
-  EXPECT_EQ(usable(fixed_vehicle_mask(CameraId::front_hazcam, 1024, 1024)), 736 * 1024);
+  for (const CameraId c : {CameraId::front_hazcam, CameraId::rear_hazcam}) {
+    const int at_256 = usable(fixed_vehicle_mask(c, 256, 256));
+    EXPECT_GT(at_256, 0);
+    EXPECT_LT(at_256, 256 * 256);
+    EXPECT_EQ(usable(fixed_vehicle_mask(c, 1024, 1024)), 16 * at_256);
+  }
+  EXPECT_EQ(fixed_vehicle_mask(CameraId::front_hazcam, 0, 0).size(), 0U);
 }
 
 TEST(CameraRig, SweptWheelVolumesContainEveryWheelAndNotTheBody) {

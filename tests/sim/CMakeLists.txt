@@ -49,8 +49,12 @@ mer_add_gtest(sim_renderer_test LABELS sim unit SOURCES renderer_test.cpp LIBS m
 mer_add_gtest(sim_rendered_stereo_test LABELS sim stereo SOURCES rendered_stereo_test.cpp
   LIBS mer_sim_render mer_autonomy)
 
+# The fixed vehicle masks: stored tables == the rover's fixed geometry through the camera models,
+# a render of the rover shows its fixed parts only inside them, their useful size against Table 3.
+mer_add_gtest(sim_vehicle_mask_test LABELS sim unit SOURCES vehicle_mask_test.cpp LIBS mer_sim_render)
+
 # Terrains the tests above share (support/test_terrains.hpp).
-foreach(_t sim_ground_truth_test sim_renderer_test sim_rendered_stereo_test)
+foreach(_t sim_ground_truth_test sim_renderer_test sim_rendered_stereo_test sim_vehicle_mask_test)
   target_include_directories(${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 

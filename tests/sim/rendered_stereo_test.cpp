@@ -6,8 +6,8 @@
 //   - a yield of the paper's flight figures: at least 15,000 XYZ points per Spirit HAZCAM pair;
 //     per Opportunity NAVCAM pair at least 48,000;
 //   - no valid point on the rover: none inside a wheel, the stowed arm or the panel (inflated by
-//     3 cm). The fixed vehicle mask is Table 3's rectangle plus the pixels where the renderer sees
-//     the rover's fixed parts (arm, panel); the wheels are the moving mask's job.
+//     3 cm). The fixed vehicle mask is the camera's stored table (platform's fixed_vehicle_mask:
+//     the arm and panel through the camera model); the wheels are the moving mask's job.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,11 +74,8 @@ PairFigures run_pair(platform::CameraId camera, platform::Profile profile) {
   EXPECT_TRUE(renderer.render(*left, scene, sun, 1, img_left).has_value());
   EXPECT_TRUE(renderer.render(*right, scene, sun, 2, img_right).has_value());
 
-  // The fixed mask: Table 3's rectangle and what the renderer shows of the arm and the panel.
+  // The fixed mask: the camera's stored table (the rover's fixed parts through its model).
   platform::GrayImage mask = platform::fixed_vehicle_mask(camera, left->width_px, left->height_px);
-  for (std::size_t i = 0; i < mask.size(); ++i) {
-    if (img_left.surface[i] == Surface::arm || img_left.surface[i] == Surface::panel) mask.data()[i] = 255;
-  }
   autonomy::StereoParams sp = autonomy::StereoParams::from(params);
   sp.downsample = 1;  // rendered at the processed 256²
   autonomy::StereoSetup setup;

@@ -2,7 +2,7 @@
 // Table 3): the mast NAVCAMs (CAHVOR, 45°, 20 cm baseline, pan/tilt) and the front and rear
 // body-mounted HAZCAMs (CAHVORE equidistant fish-eye, 124°, 10 cm baseline), built from mounts
 // in the rover frame and lens intrinsics read from the registry (camera.*); the fixed vehicle
-// masks of Table 3; the wheels' swept volume for the moving vehicle mask.
+// vehicle masks (stored tables); the wheels' swept volume for the moving vehicle mask.
 //
 // The construction (make_camera_model): the camera body frame K has x along the boresight, y left,
 // z up (the rover frame's convention), so a camera looking forward and level has q_RK = identity.
@@ -85,11 +85,14 @@ struct StereoRig {
 // HAZCAMs facing the way the rover drives (Spirit: front, rear when backing up).
 [[nodiscard]] CameraId autonav_camera(const ParamSet& params, bool driving_backward) noexcept;
 
-// Table 3's "useful (unmasked) stereo image size" as a fixed mask (255 = vehicle, 0 = usable),
-// scaled to width × height: NAVCAM 256 × 256 (nothing masked); front HAZCAM 184 × 256 (a band of
-// 36 columns at each side, where the front wheels and their cabling stand); rear HAZCAM 108 × 216
-// (74 columns at each side and the top 40 rows, under the solar panel). Widths × heights at 256²;
-// the true per-pixel masks come from renders of the rover body (not built yet).
+// The camera's fixed vehicle mask (paper §5: "a fixed pixel-based mask" of the vehicle parts that
+// always appear in the same place), 255 = vehicle, 0 = usable, at width × height: a stored
+// per-camera table at 256² (src/vehicle_mask_table.inc, generated from the rover's fixed geometry
+// through the left camera's model by sim's vehicle_masks tool: sim/include/mer/sim/
+// vehicle_masks.hpp), resampled to nearest for other sizes. The NAVCAM at its default pointing
+// sees nothing of the rover (Table 3: 256 × 256 usable); the HAZCAMs see the stowed arm (front)
+// and the solar panel (rear). Table 3's useful sizes (184 × 256 front, 108 × 216 rear) are
+// compared in tests/sim/vehicle_mask_test.cpp and sim/README.
 [[nodiscard]] GrayImage fixed_vehicle_mask(CameraId camera, int width, int height);
 
 // The wheels' swept volumes (geometry.hpp, swept_wheel_volumes) of the paper's rover, grown by

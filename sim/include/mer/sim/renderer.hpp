@@ -89,6 +89,13 @@ struct RoverBox {
 [[nodiscard]] inline RoverBox stowed_arm() { return {{0.70, 0.0, 0.50}, {0.025, 0.30, 0.025}}; }
 [[nodiscard]] inline RoverBox solar_panel() { return {{-0.30, 0.0, 0.615}, {0.62, 0.70, 0.015}}; }
 
+// The rover's fixed parts (the stowed arm and the solar panel above) as a camera sees them: 255
+// where the pixel's ray meets one, whatever stands in front of it (a wheel that moves), else 0.
+// The geometry the fixed vehicle mask tables are generated from (vehicle_masks.hpp). model_R: any
+// CAHV-family model in the rover frame. Errors: the model does not validate, or a pixel has no ray.
+[[nodiscard]] tl::expected<platform::GrayImage, platform::CameraError> fixed_parts_view(
+    const platform::CameraModel& model_R);
+
 // What a pixel's ray met first.
 enum class Surface : std::uint8_t { sky, ground, rock, wheel, arm, panel };
 inline constexpr std::size_t kSurfaceCount = 6;
