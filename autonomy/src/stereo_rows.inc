@@ -45,8 +45,11 @@ inline void classify_pixels(const ClassifyRow& in, const std::uint8_t* __restric
   const int tol = in.tol;
   const unsigned enabled = in.enabled_bits | kBorderBit;
   for (std::size_t x = in.x_from; x < in.x_to; ++x) {
-    // The search's last lane: the range's, or where the left image edge cuts it short.
+    // The search's last lane: the range's, or where the left image edge cuts it short. A search
+    // cut to less than half the range is border: too few candidates for the uniqueness tests to
+    // refute a chance minimum (measured: autonav scenarios regress when every cut search is kept).
     const int last = std::min(last_lane, static_cast<int>(x) - edge_offset);
+    const unsigned too_short = static_cast<unsigned>(2 * last < last_lane);
     const int j = bi[x];
     const auto none = static_cast<unsigned>(j == kNone);
     const int c0 = bc[x];
@@ -57,7 +60,7 @@ inline void classify_pixels(const ClassifyRow& in, const std::uint8_t* __restric
     const int side = has_m != 0 ? cm : (has_p != 0 ? cp : c0);
     const int curvature = (has_m & has_p) != 0 ? cm + cp - 2 * c0 : 2 * (side - c0);
     const int lr = rj[x] - j;
-    const unsigned b_border = (border_static & static_cast<unsigned>(sb[x] != 0)) | none |
+    const unsigned b_border = (border_static & (static_cast<unsigned>(sb[x] != 0) | too_short)) | none |
                               static_cast<unsigned>(rok[x] == 0);
     const auto b_mask = static_cast<unsigned>(fm[x] != 0);
     const unsigned b_flat = (has_m & static_cast<unsigned>(cm == c0)) | (has_p & static_cast<unsigned>(cp == c0));

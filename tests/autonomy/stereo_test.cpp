@@ -169,7 +169,7 @@ TEST(Stereo, RecoversAKnownSlantedSurfaceToSubpixelAccuracy) {
   EXPECT_LT(std::sqrt(err2 / valid), 0.25);  // sub-pixel, not integer, accuracy
 }
 
-TEST(Stereo, BorderRemovesTheEdgesAndACutShortSearchEndsInARangeEdge) {
+TEST(Stereo, BorderRemovesTheEdgesAndTheShortestCutSearches) {
   const test::Pair pair = noise_pair(120, 60, 4, 8);  // true disparity 8
   const StereoResult r = run(no_camera_defaults(), pair, DisparityRange{0, 20});
   expect_consistent(r);
@@ -183,13 +183,14 @@ TEST(Stereo, BorderRemovesTheEdgesAndACutShortSearchEndsInARangeEdge) {
         continue;
       }
       if (x >= 3 + 20) continue;
-      // The left edge cuts the search short (d <= x - 3): searched over what fits, never border.
+      // The left edge cuts the search short (d <= x - 3): cut to less than half the range (x - 3
+      // < 10) it is border, else searched over what fits.
+      if (x - 3 < 10) {
+        EXPECT_EQ(r.reason[i], PixelReason::border) << x << "," << y;
+        continue;
+      }
       EXPECT_NE(r.reason[i], PixelReason::border) << x << "," << y;
-      if (x - 3 < 8) {
-        // The true match is off the right image: the least cost is a wrong one, at the cut or
-        // refuted by the right eye.
-        EXPECT_NE(r.reason[i], PixelReason::valid) << x << "," << y;
-      } else if (r.valid(i)) {
+      if (r.valid(i)) {
         ++band_valid;
         EXPECT_NEAR(r.disparity[i], 8.0, 0.5) << x << "," << y;
       }
@@ -242,17 +243,9 @@ TEST(Stereo, AmbiguityRejectsARepeatingPattern) {
   }
   const StereoResult r = run(no_camera_defaults(), pair, DisparityRange{0, 30});
   expect_consistent(r);
-  // Every pixel whose search spans two whole periods (d = 4 and 10, the second's right window
-  // clear of the prefilter's replicated edge column: x > 3 + 10) is rejected; a search the left
-  // edge cuts shorter sees one period only, and its one match is the true one.
-  for (int y = 0; y < 60; ++y) {
-    for (int x = 0; x < 120; ++x) {
-      const std::size_t i = r.pixel(x, y);
-      if (!r.valid(i)) continue;
-      EXPECT_LE(x, 3 + 10) << x << "," << y;
-      EXPECT_NEAR(r.disparity[i], 4.0, 0.5) << x << "," << y;
-    }
-  }
+  // Every search spans several periods (the left edge may cut it to half the range, 15 px): none
+  // is unique.
+  EXPECT_EQ(r.valid_count, 0);
   EXPECT_GT(r.removed[index(StereoFilter::ambiguity)], 30 * 50);
   StereoParams p = no_camera_defaults();
   p.enable(StereoFilter::ambiguity, false);
@@ -504,8 +497,8 @@ TEST(Stereo, UntrustedInputGivesAResultOrACleanError) {
   const auto unrelated = pipe->run(a.view(), b.view());
   ASSERT_TRUE(unrelated);
   expect_consistent(*unrelated);
-  // Unrelated images: few pixels pass (5.9 % here: the left band, whose searches the image edge
-  // cuts short, has fewer candidates to refute a chance minimum; 5.0 % when that band was border).
+  // Unrelated images: few pixels pass (5.9 % here: the band whose searches the left image edge
+  // cuts short has fewer candidates to refute a chance minimum; 5.0 % when that band was border).
   EXPECT_LT(unrelated->valid_count, 64 * 48 / 16);
   // Sizes that differ, empty views, images smaller than the window: errors or empty results.
   GrayImage small(40, 30);

@@ -134,8 +134,9 @@ TEST(RenderedStereo, SpiritFrontHazcamPair) {
 
 // The paper's 48,000 per Opportunity pair. (It was missed, 47,496, while every pixel whose search
 // the left image edge cut short was border: x < 3 + 52 at Opportunity's 1.2 m, 14,080 pixels, so
-// at most 48,856 could be valid on any scene. Those pixels are now searched over the disparities
-// that fit, confirmed by the right eye: about 55,000 valid, still > 99 % within 1 px.)
+// at most 48,856 could be valid on any scene. Those cut to no less than half the range are now
+// searched over the disparities that fit, confirmed by the right eye: 52,909 valid, 99.3 %
+// within 1 px.)
 TEST(RenderedStereo, OpportunityNavcamPair) {
   const PairFigures fig = run_pair(platform::CameraId::navcam, platform::Profile::opportunity);
   EXPECT_GE(fig.valid, 48000);

@@ -52,8 +52,9 @@ namespace mer::autonomy {
 // The filters, in the order they run.
 enum class StereoFilter : std::uint8_t {
   border,       // window off the image or on unrectified pixels, or best match off the right
-                // image; without LRLOS also a disparity search the left image edge cuts short
-                // (with LRLOS such a search runs over the disparities that fit)
+                // image; a disparity search the left image edge cuts to less than half the
+                // range, or (without LRLOS) cuts short at all (with LRLOS a search cut to at
+                // least half runs over the disparities that fit)
   fixed_mask,   // the pixel is in the camera's fixed vehicle mask
   flat,         // the minimum is not unique: it shares its value with a neighbour (paper)
   range_edge,   // the SAD minimum is at an end of the search range, or where the left image
