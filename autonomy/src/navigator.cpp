@@ -139,7 +139,8 @@ void ground_sector(const platform::CameraModel& left, const platform::GrayImage&
 }
 
 // The pipeline for one pair as IMG reads it out (the rig's models downsampled to the image
-// size, Table 3's fixed mask); without a valid rig or model the pair has no pipeline.
+// size, the camera's stored fixed vehicle mask); without a valid rig or model the pair has no
+// pipeline.
 CameraPair make_camera_pair(const platform::StereoPairView& view, const platform::ParamSet& params,
                             double map_radius_m) {
   CameraPair pair;
