@@ -527,6 +527,7 @@ struct StereoPipeline::State {
   void correlate(StereoResult& out);
   void overhang(StereoResult& out);
   void label_row(const float* d, int y);
+  void unite_with_row_above(int y);
   void blob(StereoResult& out);
   void triangulate(StereoResult& out);
 };
@@ -1081,15 +1082,10 @@ void StereoPipeline::State::overhang(StereoResult& out) {
   }
 }
 
-// The runs of linked pixels of row y (each a new region, parent = itself), each united with the
-// runs above it it links to (parents always point to smaller labels). A run is its own label.
+// The runs of linked pixels of row y (each a new region, parent = itself), then united with the
+// runs above them they link to (parents always point to smaller labels). A run is its own label.
 void StereoPipeline::State::label_row(const float* d, int y) {
   const auto uw = static_cast<std::int32_t>(width);
-  const auto root = [&](std::int32_t l) {
-    while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
-    return l;
-  };
-  const std::size_t first = runs.size();
   for (std::int32_t x = 0; x < uw;) {
     if (std::isnan(d[x])) {
       ++x;
@@ -1101,9 +1097,17 @@ void StereoPipeline::State::label_row(const float* d, int y) {
     parent.push_back(static_cast<std::int32_t>(parent.size()));
   }
   row_runs[static_cast<std::size_t>(y) + 1] = runs.size();
-  if (y == 0) return;
-  // Overlapping runs of the two rows (both sorted by x), united where some pixel of the overlap
-  // links up.
+  if (y > 0) unite_with_row_above(y);
+}
+
+// The runs of row y united with the overlapping runs of row y − 1 (both sorted by x) where some
+// pixel of the overlap links up.
+void StereoPipeline::State::unite_with_row_above(int y) {
+  const auto root = [&](std::int32_t l) {
+    while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
+    return l;
+  };
+  const std::size_t first = row_runs[static_cast<std::size_t>(y)];
   std::size_t a = row_runs[static_cast<std::size_t>(y) - 1];
   const std::size_t a_end = first;
   for (std::size_t c = first; c < runs.size() && a < a_end; ++c) {
@@ -1112,9 +1116,8 @@ void StereoPipeline::State::label_row(const float* d, int y) {
     for (std::size_t k = a; k < a_end && runs[k].x0 < cur.x1; ++k) {
       const std::int32_t lo = std::max(cur.x0, runs[k].x0);
       const std::int32_t hi = std::min(cur.x1, runs[k].x1);
-      bool linked = false;
-      for (std::int32_t x = lo; x < hi && !linked; ++x) linked = link_up[static_cast<std::size_t>(x)] != 0;
-      if (!linked) continue;
+      const auto* up = link_up.data();
+      if (std::none_of(up + lo, up + hi, [](std::uint8_t l) { return l != 0; })) continue;
       const std::int32_t ra = root(static_cast<std::int32_t>(c));
       const std::int32_t rb = root(static_cast<std::int32_t>(k));
       if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
@@ -1136,7 +1139,7 @@ void StereoPipeline::State::blob(StereoResult& out) {
   link_left.resize(uw);
   link_up.resize(uw);
   const auto step = static_cast<float>(params.blob_step_px);
-  float* disp = out.disparity.data();
+  const float* disp = out.disparity.data();
   for (int y = 0; y < height; ++y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
     loops->links(disp + base, y == 0 ? nullptr : disp + base - uw, uw, step, link_left.data(), link_up.data());

@@ -127,8 +127,8 @@ template <int NV>
         at_min |= static_cast<std::uint64_t>(movemask(eq(c, bv))) << shift;
         if (uniqueness) within |= static_cast<std::uint64_t>(movemask(eq(min_u16(c, tv), c))) << shift;
       }
-      j = std::countr_zero(at_min) / 2;
-      // Lanes j−1, j, j+1 (j ≤ 31: the shifts stay below 64).
+      j = std::min(std::countr_zero(at_min), 62) / 2;  // some lane holds the minimum: j ≤ 31
+      // Lanes j−1, j, j+1 (the shifts stay below 64).
       const std::uint64_t neighbours = (std::uint64_t{0xF} << (2 * j)) | ((std::uint64_t{3} << (2 * j)) >> 2);
       ambiguous = (within & ~neighbours) != 0;
     } else if (lanes <= 64) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace mer::platform {
 
@@ -171,7 +172,7 @@ GrayImage fixed_vehicle_mask(CameraId camera, int width, int height) {
   GrayImage table(kMaskTableSize, kMaskTableSize, 0);
   const auto paint = [&](const auto& runs) {
     for (const VehicleMaskRun& run : runs) {
-      for (int x = run.x0; x < run.x1; ++x) table.at(x, run.y) = 255;
+      for (int x = run.x0; std::cmp_less(x, run.x1); ++x) table.at(x, run.y) = 255;
     }
   };
   switch (camera) {

@@ -103,7 +103,7 @@ bool ray_hull(const Vec3& o, const Vec3& d, const Plane* planes, std::size_t cou
 }
 
 // 1 / d per axis (±inf on an axis-parallel ray: the slab comparisons still hold), once per ray.
-Vec3 inverse_direction(const Vec3& d) { return Vec3(1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z()); }
+Vec3 inverse_direction(const Vec3& d) { return {1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z()}; }
 
 // Whether a ray (o, inv_d = inverse_direction(d)) meets an axis-aligned box before t_hi (slabs).
 bool ray_meets_box(const Vec3& o, const Vec3& inv_d, const Aabb& box, double t_hi) {
