@@ -254,10 +254,11 @@ void prefilter_xsobel(const GrayImage& in, int cap, GrayImage& out, std::vector<
 }
 
 // 3×3 box minus N×N box, rounded, clamped to ±cap, offset by cap: output in [0, 2·cap].
-// Borders replicate. Integer arithmetic (the 1/(9N²) scale is a Q20 reciprocal).
-void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage& out,
+// Borders replicate. Integer arithmetic (the 1/(9N²) scale is a Q20 reciprocal). The row loops
+// are stereo_rows.inc's (compiled for the ISA the pipeline runs: the same bits).
+void prefilter_box_difference(const detail::RowLoops& loops, const GrayImage& in, int size, int cap, GrayImage& out,
                               std::vector<std::int32_t>& pad, std::vector<std::int32_t>& col3,
-                              std::vector<std::int32_t>& coln) {
+                              std::vector<std::int32_t>& coln, std::vector<std::int32_t>& prefix) {
   const int w = in.width();
   const int h = in.height();
   const int rn = size / 2;
@@ -267,15 +268,25 @@ void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage&
   for (int y = 0; y < ph; ++y) {
     const std::uint8_t* src = in.row(std::clamp(y - rn, 0, h - 1));
     std::int32_t* dst = pad.data() + static_cast<std::ptrdiff_t>(y) * pw;
-    for (int x = 0; x < pw; ++x) dst[x] = src[std::clamp(x - rn, 0, w - 1)];
+    std::fill(dst, dst + rn, static_cast<std::int32_t>(src[0]));
+    std::copy(src, src + w, dst + rn);
+    std::fill(dst + rn + w, dst + pw, static_cast<std::int32_t>(src[w - 1]));
   }
   out.resize(w, h);
   col3.assign(static_cast<std::size_t>(pw), 0);
   coln.assign(static_cast<std::size_t>(pw), 0);
+  prefix.resize(static_cast<std::size_t>(pw) + 1);
   const std::int64_t n2 = static_cast<std::int64_t>(size) * size;
-  const std::int64_t recip = ((std::int64_t{1} << 20) + 4 * n2) / (9 * n2);  // round(2^20 / 9N²)
+  detail::BoxDifferenceRow row;
+  row.width = w;
+  row.padded_width = pw;
+  row.size = size;
+  row.cap = cap;
+  row.recip = ((std::int64_t{1} << 20) + 4 * n2) / (9 * n2);  // round(2^20 / 9N²)
+  row.coln = coln.data();
+  row.col3 = col3.data();
+  row.prefix = prefix.data();
   const auto row_of = [&](int y) { return pad.data() + static_cast<std::ptrdiff_t>(y) * pw; };
-  const auto at = [](const std::vector<std::int32_t>& v, int i) { return v[static_cast<std::size_t>(i)]; };
   for (int y = 0; y < size; ++y) {  // column sums for output row 0: padded rows 0 … size−1
     const std::int32_t* r = row_of(y);
     for (int x = 0; x < pw; ++x) coln[static_cast<std::size_t>(x)] += r[x];
@@ -285,27 +296,12 @@ void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage&
     for (int x = 0; x < pw; ++x) col3[static_cast<std::size_t>(x)] += r[x];
   }
   for (int y = 0; y < h; ++y) {
-    if (y > 0) {
-      const std::int32_t* add_n = row_of(y + size - 1);
-      const std::int32_t* sub_n = row_of(y - 1);
-      const std::int32_t* add_3 = row_of(y + rn + 1);
-      const std::int32_t* sub_3 = row_of(y + rn - 2);
-      for (int x = 0; x < pw; ++x) {
-        const auto i = static_cast<std::size_t>(x);
-        coln[i] += add_n[x] - sub_n[x];
-        col3[i] += add_3[x] - sub_3[x];
-      }
-    }
-    std::int32_t sn = 0;
-    for (int x = 0; x < size; ++x) sn += at(coln, x);
-    std::uint8_t* o = out.row(y);
-    for (int x = 0; x < w; ++x) {
-      if (x > 0) sn += at(coln, x + size - 1) - at(coln, x - 1);
-      const std::int32_t s3 = at(col3, x + rn - 1) + at(col3, x + rn) + at(col3, x + rn + 1);
-      const std::int64_t num = static_cast<std::int64_t>(s3) * n2 - 9 * static_cast<std::int64_t>(sn);
-      const std::int64_t v = (num * recip + (std::int64_t{1} << 19)) >> 20;  // round half up
-      o[x] = static_cast<std::uint8_t>(std::clamp<std::int64_t>(v, -cap, cap) + cap);
-    }
+    row.add_n = y > 0 ? row_of(y + size - 1) : nullptr;  // the column sums slide down one row
+    row.sub_n = y > 0 ? row_of(y - 1) : nullptr;
+    row.add_3 = y > 0 ? row_of(y + rn + 1) : nullptr;
+    row.sub_3 = y > 0 ? row_of(y + rn - 2) : nullptr;
+    row.out = out.row(y);
+    loops.box_difference(row);
   }
 }
 
@@ -487,7 +483,7 @@ struct StereoPipeline::State {
   GrayImage down_left, down_right, pre_left, pre_right;
   std::vector<std::uint16_t> acc;
   std::vector<std::int16_t> sobel_row;
-  std::vector<std::int32_t> pad, col3, coln, integral;
+  std::vector<std::int32_t> pad, col3, coln, box_prefix, integral;
   std::vector<std::uint8_t> mirror;
   std::vector<std::uint16_t> column_sums, cost_scratch, lane_masks, best_index, best_cost, cost_minus,
       cost_plus, ambiguous, right_cost, right_index, right_scratch;
@@ -848,8 +844,10 @@ void StereoPipeline::State::prefilter(const GrayImage& rl, const GrayImage& rr) 
       prefilter_xsobel(rr, params.prefilter_cap, pre_right, sobel_row);
       return;
     case PrefilterKind::box_difference:
-      prefilter_box_difference(rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln);
-      prefilter_box_difference(rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln);
+      prefilter_box_difference(*loops, rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln,
+                               box_prefix);
+      prefilter_box_difference(*loops, rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln,
+                               box_prefix);
       return;
   }
 }

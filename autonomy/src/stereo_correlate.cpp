@@ -88,6 +88,7 @@ void links(const float* d, const float* above, std::size_t w, float step, std::u
            std::uint8_t* up) noexcept {
   link_row_loops(d, above, w, step, left, up);
 }
+void box_difference(const BoxDifferenceRow& row) noexcept { box_difference_loops(row); }
 
 }  // namespace sse2
 }  // namespace
@@ -161,6 +162,7 @@ void links(const float* d, const float* above, std::size_t w, float step, std::u
            std::uint8_t* up) noexcept {
   link_row_loops(d, above, w, step, left, up);
 }
+void box_difference(const BoxDifferenceRow& row) noexcept { box_difference_loops(row); }
 
 }  // namespace avx2
 }  // namespace
@@ -175,8 +177,8 @@ void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(ro
 void correlate_row_baseline(const CorrelatorRow& row) noexcept { sse2::kernel_row(row); }
 
 const RowLoops& row_loops(bool avx2) noexcept {
-  static constexpr RowLoops kBaseline{&correlate_row_baseline, &sse2::classify, &sse2::overhang, &sse2::links};
-  static constexpr RowLoops kAvx2{&correlate_row_avx2, &avx2::classify, &avx2::overhang, &avx2::links};
+  static constexpr RowLoops kBaseline{&correlate_row_baseline, &sse2::classify, &sse2::overhang, &sse2::links, &sse2::box_difference};
+  static constexpr RowLoops kAvx2{&correlate_row_avx2, &avx2::classify, &avx2::overhang, &avx2::links, &avx2::box_difference};
   return avx2 ? kAvx2 : kBaseline;
 }
 

@@ -109,6 +109,25 @@ struct OverhangRow {
   float factor = 1.0F;          // 1 / (1 − overhang fraction)
 };
 
+// One output row of the box-difference prefilter (stereo.cpp): the column sums (padded width)
+// slide down one row (add_n … sub_3 null on the first row), then out[x] = clamp(round((9N²·box3 −
+// 9·boxN) · recip / 2^20), ±cap) + cap.
+struct BoxDifferenceRow {
+  int width = 0;
+  int padded_width = 0;  // width + size − 1
+  int size = 5;          // N, odd
+  int cap = 31;
+  std::int64_t recip = 0;  // round(2^20 / 9N²)
+  std::int32_t* coln = nullptr;    // N-row column sums, padded width
+  std::int32_t* col3 = nullptr;    // 3-row column sums
+  std::int32_t* prefix = nullptr;  // scratch (the window sums), padded width + 1
+  const std::int32_t* add_n = nullptr;
+  const std::int32_t* sub_n = nullptr;
+  const std::int32_t* add_3 = nullptr;
+  const std::int32_t* sub_3 = nullptr;
+  std::uint8_t* out = nullptr;
+};
+
 // The loops after the correlator, for one ISA (every ISA gives the same bits).
 struct RowLoops {
   void (*correlate)(const CorrelatorRow&) noexcept;
@@ -118,6 +137,7 @@ struct RowLoops {
   // |d[x] − above[x]| ≤ step (0 without a row above); NaN links nothing.
   void (*links)(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
                 std::uint8_t* up) noexcept;
+  void (*box_difference)(const BoxDifferenceRow&) noexcept;  // one prefilter row
 };
 [[nodiscard]] const RowLoops& row_loops(bool avx2) noexcept;  // avx2 only where avx2_available()
 

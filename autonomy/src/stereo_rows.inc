@@ -38,7 +38,7 @@ inline void classify_pixels(const ClassifyRow& in, const std::uint8_t* __restric
   const unsigned refine_on = in.subpixel ? 1U : 0U;
   constexpr unsigned kBorderBit = 1U;  // the border filter is the first (stereo.hpp)
   constexpr int kNone = 0xFFFF;
-  const int last_lane = in.last;
+  const int range_last = in.last;
   const int d_min = in.d_min;
   const int edge_offset = in.radius + in.d_min;  // x − this: the last lane the left edge allows
   const int min_curv = in.min_curv;
@@ -48,8 +48,8 @@ inline void classify_pixels(const ClassifyRow& in, const std::uint8_t* __restric
     // The search's last lane: the range's, or where the left image edge cuts it short. A search
     // cut to less than half the range is border: too few candidates for the uniqueness tests to
     // refute a chance minimum (measured: autonav scenarios regress when every cut search is kept).
-    const int last = std::min(last_lane, static_cast<int>(x) - edge_offset);
-    const unsigned too_short = static_cast<unsigned>(2 * last < last_lane);
+    const int last = std::min(range_last, static_cast<int>(x) - edge_offset);
+    const unsigned too_short = static_cast<unsigned>(2 * last < range_last);
     const int j = bi[x];
     const auto none = static_cast<unsigned>(j == kNone);
     const int c0 = bc[x];
@@ -170,4 +170,44 @@ inline void link_row_loops(const float* __restrict d, const float* __restrict ab
     return;
   }
   for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
+}
+
+// The box-difference prefilter's row (BoxDifferenceRow): the column sums slide, every N-wide
+// window sum is taken at once (so the per-pixel loop has no running sum and vectorises), then the
+// integer scale and clamp.
+inline void box_difference_pixels(int w, int size, int cap, std::int64_t recip, const std::int32_t* __restrict col3,
+                                  const std::int32_t* __restrict window, std::uint8_t* __restrict out) {
+  const int rn = size / 2;
+  const std::int64_t n2 = static_cast<std::int64_t>(size) * size;
+  for (int x = 0; x < w; ++x) {
+    const std::int32_t sn = window[x];
+    const std::int32_t s3 = col3[x + rn - 1] + col3[x + rn] + col3[x + rn + 1];
+    const std::int64_t num = static_cast<std::int64_t>(s3) * n2 - 9 * static_cast<std::int64_t>(sn);
+    const std::int64_t v = (num * recip + (std::int64_t{1} << 19)) >> 20;  // round half up
+    out[x] = static_cast<std::uint8_t>(std::clamp<std::int64_t>(v, -cap, cap) + cap);
+  }
+}
+
+// sn[x] = Σ_{k < size} coln[x + k]: size vectorised passes (a running sum would be one serial chain).
+inline void window_sums(int w, int size, const std::int32_t* __restrict coln, std::int32_t* __restrict sn) {
+  for (int x = 0; x < w; ++x) sn[x] = coln[x];
+  for (int k = 1; k < size; ++k) {
+    for (int x = 0; x < w; ++x) sn[x] += coln[x + k];
+  }
+}
+
+inline void slide_column_sums(int pw, std::int32_t* __restrict coln, std::int32_t* __restrict col3,
+                              const std::int32_t* __restrict add_n, const std::int32_t* __restrict sub_n,
+                              const std::int32_t* __restrict add_3, const std::int32_t* __restrict sub_3) {
+  for (int x = 0; x < pw; ++x) {
+    coln[x] += add_n[x] - sub_n[x];
+    col3[x] += add_3[x] - sub_3[x];
+  }
+}
+
+inline void box_difference_loops(const BoxDifferenceRow& row) {
+  const int pw = row.padded_width;
+  if (row.add_n != nullptr) slide_column_sums(pw, row.coln, row.col3, row.add_n, row.sub_n, row.add_3, row.sub_3);
+  window_sums(row.width, row.size, row.coln, row.prefix);
+  box_difference_pixels(row.width, row.size, row.cap, row.recip, row.col3, row.prefix, row.out);
 }
