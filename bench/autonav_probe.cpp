@@ -56,6 +56,13 @@ int main(int argc, char** argv) {
   spec.resolution_m = 0.1;
   spec.rocks = sim::GolombekRapp::from_k(0.07);
   spec.clear_zones.push_back(sim::ClearZone{0.0, 0.0, 1.3});
+  if (std::getenv("PROBE_FIELD") != nullptr) {  // the default drive's field for SEED
+    auto sc = sim::default_scenario();
+    if (!sc) return 1;
+    spec = sc->terrain;
+    spec.resolution_m = 0.1;
+    spec.clear_zones.push_back(sim::ClearZone{sc->rover.x_m, sc->rover.y_m, 1.5});
+  }
   auto terrain = sim::generate_terrain(spec, seed);
   if (!terrain) return 1;
   const sim::WorldIndex world(*terrain);
@@ -83,21 +90,25 @@ int main(int argc, char** argv) {
   if (argc > 3) gp->step_sigma_k = std::atof(argv[3]);
   if (argc > 4) gp->step_max_m = std::atof(argv[4]);
   const auto rig = platform::rover_stereo_rig(platform::CameraId::front_hazcam, params);
-  const auto left = platform::downsample(rig->left, 4);
-  const auto right = platform::downsample(rig->right, 4);
+  const int ss = std::getenv("PROBE_SS") ? std::atoi(std::getenv("PROBE_SS")) : 1;  // render ss× finer, box down
+  const auto left = platform::downsample(rig->left, 4 / ss);
+  const auto right = platform::downsample(rig->right, 4 / ss);
   math::Pose3 X_WR = math::Pose3::Identity();
-  X_WR.translation() = Vec3(0.0, 0.0, terrain->height_at(0.0, 0.0));
+  const double px = std::getenv("PROBE_X") ? std::atof(std::getenv("PROBE_X")) : 0.0;  // the rover's place
+  const double py = std::getenv("PROBE_Y") ? std::atof(std::getenv("PROBE_Y")) : 0.0;
+  X_WR.translation() = Vec3(px, py, terrain->height_at(px, py));
   const auto scene = sim::rover_scene_at_rest(X_WR);
   const Vec3 sun = sim::sun_direction_W(11.0);
   sim::RenderedImage il, ir;
   (void)renderer.render(*left, scene, sun, 1, il);
   (void)renderer.render(*right, scene, sun, 2, ir);
   autonomy::StereoParams sp = autonomy::StereoParams::from(params);
-  sp.downsample = 1;
+  sp.downsample = ss;
   autonomy::StereoSetup setup;
   setup.cameras = autonomy::StereoCameras{*left, *right};
-  setup.fixed_mask = platform::fixed_vehicle_mask(platform::CameraId::front_hazcam, left->width_px, left->height_px);
+  setup.fixed_mask = platform::fixed_vehicle_mask(platform::CameraId::front_hazcam, left->width_px / ss, left->height_px / ss);
   auto pipe = autonomy::StereoPipeline::create(sp, std::move(setup));
+  if (!pipe) { std::printf("pipeline: %s\n", pipe.error().message.c_str()); return 1; }
   if (m == "shift") {
     // The rectified eyes against renders straight through the linearized models: the best
     // vertical and horizontal sub-pixel shift per 32x32 block (SAD over shifts of 0.25 px).
@@ -163,6 +174,7 @@ int main(int argc, char** argv) {
     pipe = std::move(pipe2);
   }
   auto res = pipe->run(il.image.view(), ir.image.view());
+  if (!res) { std::printf("stereo: %s\n", res.error().message.c_str()); return 1; }
   const auto& pair = *pipe->linear_pair();
   const auto rect = platform::as_model(pair.left, pair.width_px, pair.height_px);
   sim::RenderSettings clean = renderer.settings();
@@ -197,7 +209,7 @@ int main(int argc, char** argv) {
     }
   }
   for (const auto& rk : terrain->rocks()) {
-    if (rk.x_m > -1.0 && rk.x_m < 6.0 && std::fabs(rk.y_m) < 5.0 && rk.height_m > 0.08)
+    if (rk.x_m - px > -1.0 && rk.x_m - px < 6.0 && std::fabs(rk.y_m - py) < 5.0 && rk.height_m > 0.08)
       std::printf("  rock at (%.2f, %.2f) d %.2f h %.2f\n", rk.x_m, rk.y_m, rk.diameter_m, rk.height_m);
   }
   std::printf("seed %u: %zu points within %.1f m (%d on the rover)\n", seed, pts.size(), max_range, on_rover);

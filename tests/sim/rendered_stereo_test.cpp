@@ -10,8 +10,8 @@
 //     the arm and panel through the camera model); the wheels are the moving mask's job.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -61,9 +61,16 @@ PairFigures run_pair(platform::CameraId camera, platform::Profile profile) {
   const auto params = platform::ParamSet::for_profile(profile);
   const auto rig = platform::rover_stereo_rig(camera, params);
   EXPECT_TRUE(rig.has_value());
-  const auto left = platform::downsample(rig->left, 4);
-  const auto right = platform::downsample(rig->right, 4);
+  // Rendered at the profile's readout size (img.width_px: Spirit 512², Opportunity 256²), binned
+  // by the pipeline to 1024 / nav.stereo_downsample = 256², as in a drive (navigator.cpp).
+  const int factor = rig->left.width_px / static_cast<int>(params.get("img.width_px"));
+  const auto left = platform::downsample(rig->left, factor);
+  const auto right = platform::downsample(rig->right, factor);
   EXPECT_TRUE(left && right);
+  autonomy::StereoParams sp = autonomy::StereoParams::from(params);
+  sp.downsample = std::max(1, sp.downsample / factor);
+  const auto processed = platform::downsample(rig->left, factor * sp.downsample);
+  EXPECT_TRUE(processed.has_value());
   // The rover at the origin, on the ground, heading +x (north).
   math::Pose3 X_WR = math::Pose3::Identity();
   X_WR.translation() = Vec3(0.0, 0.0, terrain.height_at(0.0, 0.0));
@@ -74,10 +81,9 @@ PairFigures run_pair(platform::CameraId camera, platform::Profile profile) {
   EXPECT_TRUE(renderer.render(*left, scene, sun, 1, img_left).has_value());
   EXPECT_TRUE(renderer.render(*right, scene, sun, 2, img_right).has_value());
 
-  // The fixed mask: the camera's stored table (the rover's fixed parts through its model).
-  platform::GrayImage mask = platform::fixed_vehicle_mask(camera, left->width_px, left->height_px);
-  autonomy::StereoParams sp = autonomy::StereoParams::from(params);
-  sp.downsample = 1;  // rendered at the processed 256²
+  // The fixed mask: the camera's stored table (the rover's fixed parts through its model), at the
+  // processed size.
+  platform::GrayImage mask = platform::fixed_vehicle_mask(camera, processed->width_px, processed->height_px);
   autonomy::StereoSetup setup;
   setup.cameras = autonomy::StereoCameras{*left, *right};
   setup.fixed_mask = std::move(mask);
