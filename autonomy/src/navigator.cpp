@@ -145,8 +145,8 @@ void ground_sector(const platform::CameraModel& left, const platform::GrayImage&
 
 // The pipeline for one pair as IMG reads it out (the rig's models downsampled to the image
 // size; the pipeline box-downsamples the images to the processed size, 1024 /
-// nav.stereo_downsample = 256 (Table 3), and applies Table 3's fixed mask there); without a valid
-// rig or model the pair has no pipeline.
+// nav.stereo_downsample = 256 (Table 3), and applies the camera's stored fixed vehicle mask
+// there); without a valid rig or model the pair has no pipeline.
 CameraPair make_camera_pair(const platform::StereoPairView& view, const platform::ParamSet& params,
                             double map_radius_m) {
   CameraPair pair;

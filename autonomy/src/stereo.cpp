@@ -254,10 +254,11 @@ void prefilter_xsobel(const GrayImage& in, int cap, GrayImage& out, std::vector<
 }
 
 // 3×3 box minus N×N box, rounded, clamped to ±cap, offset by cap: output in [0, 2·cap].
-// Borders replicate. Integer arithmetic (the 1/(9N²) scale is a Q20 reciprocal).
-void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage& out,
+// Borders replicate. Integer arithmetic (the 1/(9N²) scale is a Q20 reciprocal). The row loops
+// are stereo_rows.inc's (compiled for the ISA the pipeline runs: the same bits).
+void prefilter_box_difference(const detail::RowLoops& loops, const GrayImage& in, int size, int cap, GrayImage& out,
                               std::vector<std::int32_t>& pad, std::vector<std::int32_t>& col3,
-                              std::vector<std::int32_t>& coln) {
+                              std::vector<std::int32_t>& coln, std::vector<std::int32_t>& prefix) {
   const int w = in.width();
   const int h = in.height();
   const int rn = size / 2;
@@ -267,15 +268,25 @@ void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage&
   for (int y = 0; y < ph; ++y) {
     const std::uint8_t* src = in.row(std::clamp(y - rn, 0, h - 1));
     std::int32_t* dst = pad.data() + static_cast<std::ptrdiff_t>(y) * pw;
-    for (int x = 0; x < pw; ++x) dst[x] = src[std::clamp(x - rn, 0, w - 1)];
+    std::fill(dst, dst + rn, static_cast<std::int32_t>(src[0]));
+    std::copy(src, src + w, dst + rn);
+    std::fill(dst + rn + w, dst + pw, static_cast<std::int32_t>(src[w - 1]));
   }
   out.resize(w, h);
   col3.assign(static_cast<std::size_t>(pw), 0);
   coln.assign(static_cast<std::size_t>(pw), 0);
+  prefix.resize(static_cast<std::size_t>(pw) + 1);
   const std::int64_t n2 = static_cast<std::int64_t>(size) * size;
-  const std::int64_t recip = ((std::int64_t{1} << 20) + 4 * n2) / (9 * n2);  // round(2^20 / 9N²)
+  detail::BoxDifferenceRow row;
+  row.width = w;
+  row.padded_width = pw;
+  row.size = size;
+  row.cap = cap;
+  row.recip = ((std::int64_t{1} << 20) + 4 * n2) / (9 * n2);  // round(2^20 / 9N²)
+  row.coln = coln.data();
+  row.col3 = col3.data();
+  row.prefix = prefix.data();
   const auto row_of = [&](int y) { return pad.data() + static_cast<std::ptrdiff_t>(y) * pw; };
-  const auto at = [](const std::vector<std::int32_t>& v, int i) { return v[static_cast<std::size_t>(i)]; };
   for (int y = 0; y < size; ++y) {  // column sums for output row 0: padded rows 0 … size−1
     const std::int32_t* r = row_of(y);
     for (int x = 0; x < pw; ++x) coln[static_cast<std::size_t>(x)] += r[x];
@@ -285,27 +296,12 @@ void prefilter_box_difference(const GrayImage& in, int size, int cap, GrayImage&
     for (int x = 0; x < pw; ++x) col3[static_cast<std::size_t>(x)] += r[x];
   }
   for (int y = 0; y < h; ++y) {
-    if (y > 0) {
-      const std::int32_t* add_n = row_of(y + size - 1);
-      const std::int32_t* sub_n = row_of(y - 1);
-      const std::int32_t* add_3 = row_of(y + rn + 1);
-      const std::int32_t* sub_3 = row_of(y + rn - 2);
-      for (int x = 0; x < pw; ++x) {
-        const auto i = static_cast<std::size_t>(x);
-        coln[i] += add_n[x] - sub_n[x];
-        col3[i] += add_3[x] - sub_3[x];
-      }
-    }
-    std::int32_t sn = 0;
-    for (int x = 0; x < size; ++x) sn += at(coln, x);
-    std::uint8_t* o = out.row(y);
-    for (int x = 0; x < w; ++x) {
-      if (x > 0) sn += at(coln, x + size - 1) - at(coln, x - 1);
-      const std::int32_t s3 = at(col3, x + rn - 1) + at(col3, x + rn) + at(col3, x + rn + 1);
-      const std::int64_t num = static_cast<std::int64_t>(s3) * n2 - 9 * static_cast<std::int64_t>(sn);
-      const std::int64_t v = (num * recip + (std::int64_t{1} << 19)) >> 20;  // round half up
-      o[x] = static_cast<std::uint8_t>(std::clamp<std::int64_t>(v, -cap, cap) + cap);
-    }
+    row.add_n = y > 0 ? row_of(y + size - 1) : nullptr;  // the column sums slide down one row
+    row.sub_n = y > 0 ? row_of(y - 1) : nullptr;
+    row.add_3 = y > 0 ? row_of(y + rn + 1) : nullptr;
+    row.sub_3 = y > 0 ? row_of(y + rn - 2) : nullptr;
+    row.out = out.row(y);
+    loops.box_difference(row);
   }
 }
 
@@ -332,78 +328,6 @@ void window_ok(const std::vector<std::uint8_t>& mask, int w, int h, int r, std::
       const std::int32_t s = at(x + r + 1, y + r + 1) - at(x - r, y + r + 1) - at(x + r + 1, y - r) + at(x - r, y - r);
       out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = s == full ? 1 : 0;
     }
-  }
-}
-
-struct ClassifyInputs {
-  std::size_t x_from, x_to;
-  int d_min, last, min_curv, tol;
-  unsigned enabled_bits;
-  bool border_on, subpixel;
-};
-
-// The lowest set bit's filter index + 1 (0: valid) of a per-pixel verdict: selects from the last
-// per-pixel filter to the first (written out: a loop here would stop the vectoriser).
-[[gnu::always_inline]] inline std::uint8_t first_filter_code(unsigned bits) {
-  static_assert(index(StereoFilter::lrlos) == 6, "the per-pixel filters are the first seven");
-  unsigned code = 0;
-  code = (bits & (1U << 6U)) != 0 ? 7U : code;
-  code = (bits & (1U << 5U)) != 0 ? 6U : code;
-  code = (bits & (1U << 4U)) != 0 ? 5U : code;
-  code = (bits & (1U << 3U)) != 0 ? 4U : code;
-  code = (bits & (1U << 2U)) != 0 ? 3U : code;
-  code = (bits & (1U << 1U)) != 0 ? 2U : code;
-  code = (bits & 1U) != 0 ? 1U : code;
-  return static_cast<std::uint8_t>(code);
-}
-
-// The per-pixel filters of one correlated row (border, fixed mask, flat, range edge, ambiguity,
-// curvature, LRLOS): each verdict a bit in filter order, the reason the first set bit. Pointers are
-// __restrict parameters and the body is bitwise & and | on 0/1 integers (no && or ||): no
-// branches and no aliasing checks, so GCC vectorises it. `why` is the row's reasons (0 = valid);
-// ref/num/den/id carry the sub-pixel step to the float loop that follows.
-void classify_row(const ClassifyInputs& in, const std::uint8_t* __restrict sb, const std::uint8_t* __restrict fm,
-                  const std::uint16_t* __restrict bi, const std::uint16_t* __restrict bc,
-                  const std::uint16_t* __restrict cmv, const std::uint16_t* __restrict cpv,
-                  const std::uint16_t* __restrict amb, const std::uint16_t* __restrict rj,
-                  const std::uint8_t* __restrict rok, std::uint8_t* __restrict why, std::int32_t* __restrict ref,
-                  std::int32_t* __restrict num, std::int32_t* __restrict den, std::int32_t* __restrict id) {
-  const unsigned border_static = in.border_on ? 1U : 0U;
-  const unsigned refine_on = in.subpixel ? 1U : 0U;
-  const unsigned border_bit = 1U << index(StereoFilter::border);
-  const int last = in.last;
-  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
-    const int j = bi[x];
-    const auto none = static_cast<unsigned>(j == 0xFFFF);
-    const int c0 = bc[x];
-    const int cm = cmv[x];
-    const int cp = cpv[x];
-    const unsigned has_m = static_cast<unsigned>(j > 0) & static_cast<unsigned>(cm != int{kNoCost});
-    const unsigned has_p = static_cast<unsigned>(j < last) & static_cast<unsigned>(cp != int{kNoCost});
-    const int side = has_m != 0 ? cm : (has_p != 0 ? cp : c0);
-    const int curvature = (has_m & has_p) != 0 ? cm + cp - 2 * c0 : 2 * (side - c0);
-    const int lr = rj[x] - j;
-    const unsigned b_border = (border_static & static_cast<unsigned>(sb[x] != 0)) | none |
-                              static_cast<unsigned>(rok[x] == 0);
-    const auto b_mask = static_cast<unsigned>(fm[x] != 0);
-    const unsigned b_flat = (has_m & static_cast<unsigned>(cm == c0)) | (has_p & static_cast<unsigned>(cp == c0));
-    const unsigned b_edge = static_cast<unsigned>(j == 0) | static_cast<unsigned>(j == last);
-    const auto b_amb = static_cast<unsigned>(amb[x] != 0);
-    const auto b_curv = static_cast<unsigned>(curvature < in.min_curv);
-    const unsigned b_lr = static_cast<unsigned>(lr > in.tol) | static_cast<unsigned>(lr < -in.tol);
-    unsigned bits = (b_border << index(StereoFilter::border)) | (b_mask << index(StereoFilter::fixed_mask)) |
-                    (b_flat << index(StereoFilter::flat)) | (b_edge << index(StereoFilter::range_edge)) |
-                    (b_amb << index(StereoFilter::ambiguity)) | (b_curv << index(StereoFilter::curvature)) |
-                    (b_lr << index(StereoFilter::lrlos));
-    // Disabled filters pass; a pixel with no candidate at all is border even with the filter
-    // off, and nothing else.
-    bits &= in.enabled_bits | border_bit;
-    bits = none != 0 ? border_bit : bits;
-    why[x] = first_filter_code(bits);
-    ref[x] = static_cast<std::int32_t>(refine_on & has_m & has_p & static_cast<unsigned>(curvature > 0));
-    num[x] = cm - cp;
-    den[x] = 2 * std::max(curvature, 1);
-    id[x] = in.d_min + j * static_cast<int>(1U - none);
   }
 }
 
@@ -538,6 +462,7 @@ StereoParams StereoParams::from(const platform::ParamSet& params) {
 struct StereoPipeline::State {
   StereoParams params;
   SimdPath simd = SimdPath::baseline;
+  const detail::RowLoops* loops = &detail::row_loops(false);  // the loops of `simd`
   std::optional<StereoCameras> cameras;         // as given (input resolution)
   std::optional<platform::LinearPair> pair;     // what is correlated in (with cameras)
   std::optional<platform::RemapTable> remap_left, remap_right;
@@ -558,12 +483,17 @@ struct StereoPipeline::State {
   GrayImage down_left, down_right, pre_left, pre_right;
   std::vector<std::uint16_t> acc;
   std::vector<std::int16_t> sobel_row;
-  std::vector<std::int32_t> pad, col3, coln, integral;
+  std::vector<std::int32_t> pad, col3, coln, box_prefix, integral;
   std::vector<std::uint8_t> mirror;
   std::vector<std::uint16_t> column_sums, cost_scratch, lane_masks, best_index, best_cost, cost_minus,
       cost_plus, ambiguous, right_cost, right_index, right_scratch;
   std::vector<detail::VectorBlock> vectors;
-  std::vector<std::int32_t> labels, parent, region_size;
+  struct BlobRun {
+    std::int32_t x0, x1;  // pixels [x0, x1) of a row, linked left to right
+  };
+  std::vector<BlobRun> runs;                    // blob: every row's runs, row after row
+  std::vector<std::size_t> row_runs;            // runs of row y: [row_runs[y], row_runs[y + 1])
+  std::vector<std::int32_t> parent, region_size;  // per run: union-find parent, region size
   std::vector<std::uint8_t> link_left, link_up;
   std::vector<float> support;                   // overhang: per column, the last kept disparities
   std::vector<float> support_row;
@@ -576,6 +506,10 @@ struct StereoPipeline::State {
   tl::expected<void, StereoFailure> set_fixed_mask(GrayImage mask);
   tl::expected<void, StereoFailure> prepare(int w, int h);
   void sourced_masks();
+  // Whether a pixel whose disparity search the left image edge cuts short is searched over the
+  // disparities that fit (a minimum at the cut is a range edge) rather than removed as border:
+  // only with the left–right check, whose right-eye search is whole, to confirm the match.
+  [[nodiscard]] bool searches_cut_short() const noexcept { return params.enabled(StereoFilter::lrlos); }
   void border_mask();
   tl::expected<void, StereoFailure> rectified_fixed_mask();
   [[nodiscard]] tl::expected<void, StereoFailure> check_inputs(GrayView left, GrayView right) const;
@@ -585,10 +519,11 @@ struct StereoPipeline::State {
   void prefilter(const GrayImage& rl, const GrayImage& rr);
   tl::expected<void, StereoFailure> run(GrayView left, GrayView right, StereoResult& out, StageTimes* times);
   detail::CorrelatorRow correlator_setup(int d_count, int lanes);
-  void finish_row(StereoResult& out, const ClassifyInputs& in, int y);
+  void finish_row(StereoResult& out, detail::ClassifyRow& in, int y);
   void correlate(StereoResult& out);
   void overhang(StereoResult& out);
-  void label_row(const float* d, std::size_t base);
+  void label_row(const float* d, int y);
+  void unite_with_row_above(int y);
   void blob(StereoResult& out);
   void triangulate(StereoResult& out);
 };
@@ -714,6 +649,7 @@ tl::expected<StereoPipeline, StereoFailure> StereoPipeline::create(const StereoP
   const auto simd = resolve_simd(params.simd);
   if (!simd) return tl::unexpected(simd.error());
   st->simd = *simd;
+  st->loops = &detail::row_loops(*simd == SimdPath::avx2);
   st->range_request = setup.disparities;
   st->wheels = platform::moving_vehicle_volumes(params.moving_mask_margin_m);
   if (setup.disparities) {
@@ -770,17 +706,17 @@ void StereoPipeline::State::sourced_masks() {
   }
 }
 
-// The static border: the window off the image, a search the left edge cuts short, or a window
-// over unsourced pixels.
+// The static border: the window off the image (or no disparity of the range fits: x < r + d_min),
+// or a window over unsourced pixels; and, without LRLOS, a search the left image edge cuts short.
+// With LRLOS such a search runs over the disparities that fit (searches_cut_short).
 void StereoPipeline::State::border_mask() {
   const int r = params.window / 2;
-  const long long dmax = range.max_px;
   static_border.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
   std::size_t i = 0;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x, ++i) {
       const bool off = y < r || y >= height - r || x < r + range.min_px || x >= width - r;
-      const bool cut_short = static_cast<long long>(x) - r - dmax < 0;
+      const bool cut_short = !searches_cut_short() && static_cast<long long>(x) - r - range.max_px < 0;
       static_border[i] = (off || cut_short || left_window_ok[i] == 0) ? 1 : 0;
     }
   }
@@ -908,8 +844,10 @@ void StereoPipeline::State::prefilter(const GrayImage& rl, const GrayImage& rr) 
       prefilter_xsobel(rr, params.prefilter_cap, pre_right, sobel_row);
       return;
     case PrefilterKind::box_difference:
-      prefilter_box_difference(rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln);
-      prefilter_box_difference(rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln);
+      prefilter_box_difference(*loops, rl, params.prefilter_size, params.prefilter_cap, pre_left, pad, col3, coln,
+                               box_prefix);
+      prefilter_box_difference(*loops, rr, params.prefilter_size, params.prefilter_cap, pre_right, pad, col3, coln,
+                               box_prefix);
       return;
   }
 }
@@ -1008,7 +946,11 @@ detail::CorrelatorRow StereoPipeline::State::correlator_setup(int d_count, int l
   row.d_count = d_count;
   row.lanes = lanes;
   // With the border filter on, pixels whose search the image edge cuts short are border anyway.
-  row.analyse_from = params.enabled(StereoFilter::border) ? r + range.max_px : r + d_min;
+  // Every pixel whose window is on the image is searched, as far as the left image edge allows
+  // (x − r − d ≥ 0): a minimum where the edge cuts the search short is a range edge, and the
+  // right eye, whose search is whole, must point back (LRLOS). Without LRLOS, a search the edge
+  // cuts short is border (border_mask), unless the border filter is off.
+  row.analyse_from = searches_cut_short() || !params.enabled(StereoFilter::border) ? r + d_min : r + range.max_px;
   row.right_eye = params.enabled(StereoFilter::lrlos);
   row.uniqueness_q8 =
       params.enabled(StereoFilter::ambiguity) ? static_cast<int>(std::lround(params.uniqueness_pct * 2.56)) : -1;
@@ -1032,7 +974,7 @@ detail::CorrelatorRow StereoPipeline::State::correlator_setup(int d_count, int l
 }
 
 // One correlated row y (pixels [in.x_from, in.x_to)) into reasons and disparities.
-void StereoPipeline::State::finish_row(StereoResult& out, const ClassifyInputs& in, int y) {
+void StereoPipeline::State::finish_row(StereoResult& out, detail::ClassifyRow& in, int y) {
   const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
   const bool check_right_window = in.border_on && remap_right.has_value();
   // 1. The right eye's verdicts at x − d (gathers: the one scalar loop).
@@ -1043,21 +985,12 @@ void StereoPipeline::State::finish_row(StereoResult& out, const ClassifyInputs& 
     right_ok[x] = check_right_window ? right_window_ok[base + x - d] : std::uint8_t{1};
   }
   // 2. Every filter's verdict as a bit, in filter order; the first set bit names the reason.
-  std::uint8_t* why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-  classify_row(in, static_border.data() + base, fixed_mask.data() + base, best_index.data(), best_cost.data(),
-               cost_minus.data(), cost_plus.data(), ambiguous.data(), right_j.data(), right_ok.data(), why,
-               refine.data(), numerator.data(), denominator.data(), integer_d.data());
-  const std::int32_t* ref = refine.data();
-  const std::int32_t* num = numerator.data();
-  const std::int32_t* den = denominator.data();
-  const std::int32_t* id = integer_d.data();
-  // 3. Disparities of the row, vectorised: d + clamp(δ, ±½) where refinable, NaN where rejected.
-  float* __restrict disp = out.disparity.data() + base;
-  for (std::size_t x = in.x_from; x < in.x_to; ++x) {
-    const float delta = std::clamp(static_cast<float>(num[x]) / static_cast<float>(den[x]), -0.5F, 0.5F);
-    const float value = static_cast<float>(id[x]) + (ref[x] != 0 ? delta : 0.0F);
-    disp[x] = why[x] == 0 ? value : kNaN;
-  }
+  //    3. The disparities: d + clamp(δ, ±½) where refinable, NaN where rejected.
+  in.static_border = static_border.data() + base;
+  in.fixed_mask = fixed_mask.data() + base;
+  in.why = reinterpret_cast<std::uint8_t*>(out.reason.data()) + base;  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  in.disparity = out.disparity.data() + base;
+  loops->classify(in);
 }
 
 void StereoPipeline::State::correlate(StereoResult& out) {
@@ -1073,89 +1006,47 @@ void StereoPipeline::State::correlate(StereoResult& out) {
   constexpr int kMultiple = detail::kCorrelatorLaneMultiple;
   const int lanes = (d_count + kMultiple - 1) / kMultiple * kMultiple;
   detail::CorrelatorRow row = correlator_setup(d_count, lanes);
-  const auto kernel = simd == SimdPath::avx2 ? &detail::correlate_row_avx2 : &detail::correlate_row_baseline;
   // Each filter's verdict is a bit, in filter order; the lowest set bit names the reason. Bits
   // of disabled filters are masked off, so the per-pixel work has no data-dependent branch.
+  static_assert(index(StereoFilter::border) == 0 && index(StereoFilter::lrlos) == 6,
+                "the per-pixel filters are the first seven, border first (stereo_rows.inc)");
   unsigned enabled_bits = 0;
   for (const StereoFilter f : {StereoFilter::border, StereoFilter::fixed_mask, StereoFilter::range_edge,
                                StereoFilter::flat, StereoFilter::ambiguity, StereoFilter::curvature,
                                StereoFilter::lrlos}) {
     if (params.enabled(f)) enabled_bits |= 1U << index(f);
   }
-  ClassifyInputs in{0,
-                    static_cast<std::size_t>(w - r),
-                    d_min,
-                    d_count - 1,
-                    params.min_curvature,
-                    params.lrlos_tolerance_px,
-                    enabled_bits,
-                    params.enabled(StereoFilter::border),
-                    params.subpixel};
+  detail::ClassifyRow in;
   in.x_from = static_cast<std::size_t>(std::max(r + d_min, row.analyse_from));
+  in.x_to = static_cast<std::size_t>(w - r);
+  in.d_min = d_min;
+  in.last = d_count - 1;
+  in.radius = r;
+  in.min_curv = params.min_curvature;
+  in.tol = params.lrlos_tolerance_px;
+  in.enabled_bits = enabled_bits;
+  in.border_on = params.enabled(StereoFilter::border);
+  in.subpixel = params.subpixel;
+  in.best_index = best_index.data();
+  in.best_cost = best_cost.data();
+  in.cost_minus = cost_minus.data();
+  in.cost_plus = cost_plus.data();
+  in.ambiguous = ambiguous.data();
+  in.right_j = right_j.data();
+  in.right_ok = right_ok.data();
+  in.refine = refine.data();
+  in.numerator = numerator.data();
+  in.denominator = denominator.data();
+  in.integer_d = integer_d.data();
   for (int y = r; y < h - r; ++y) {
     row.y = y;
     row.first = y == r;
-    kernel(row);
+    loops->correlate(row);
     finish_row(out, in, y);
   }
 }
 
 namespace {
-
-// The overhang filter's pieces, over one row of all columns (each loop vectorises).
-// The support of each column: the largest of its last k kept disparities (−1: none yet).
-void support_max(const float* support, std::size_t k, std::size_t uw, float* __restrict ref) {
-  for (std::size_t x = 0; x < uw; ++x) ref[x] = -1.0F;
-  for (std::size_t s = 0; s < k; ++s) {
-    const float* __restrict ring = support + s * uw;
-    for (std::size_t x = 0; x < uw; ++x) ref[x] = std::max(ref[x], ring[x]);
-  }
-}
-
-// Removes (NaN) the disparities that loom over their support; push[x] is all ones where the
-// pixel is kept and valid. Masks, not branches: NaN disparities (invalid pixels) compare false,
-// so they are neither removed nor pushed. Returns whether any pixel was removed.
-bool remove_looming(float* __restrict disp, const float* __restrict ref, float factor, std::size_t uw,
-                    std::uint32_t* __restrict push) {
-  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-  unsigned row_removed = 0;
-  for (std::size_t x = 0; x < uw; ++x) {
-    const auto looms = static_cast<std::uint32_t>(ref[x] >= 0.0F) & static_cast<std::uint32_t>(disp[x] > ref[x] * factor);
-    const auto valid = static_cast<std::uint32_t>(disp[x] >= 0.0F);
-    row_removed |= looms;
-    push[x] = (valid & ~looms) * 0xFFFFFFFFU;
-    const std::uint32_t m = looms * 0xFFFFFFFFU;
-    disp[x] = std::bit_cast<float>((bits(kNaN) & m) | (bits(disp[x]) & ~m));
-  }
-  return row_removed != 0;
-}
-
-// Shifts each column's support register by one where push is set, the row's disparity in front.
-void push_support(const float* __restrict disp, const std::uint32_t* __restrict push, std::size_t k, std::size_t uw,
-                  float* support) {
-  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-  for (std::size_t s = k - 1; s > 0; --s) {
-    float* __restrict to = support + s * uw;
-    const float* __restrict below = support + (s - 1) * uw;
-    for (std::size_t x = 0; x < uw; ++x) to[x] = std::bit_cast<float>((bits(below[x]) & push[x]) | (bits(to[x]) & ~push[x]));
-  }
-  float* __restrict first = support;
-  for (std::size_t x = 0; x < uw; ++x) first[x] = std::bit_cast<float>((bits(disp[x]) & push[x]) | (bits(first[x]) & ~push[x]));
-}
-
-// The blob filter's links of one row: left[x] joins x to x − 1, up[x] joins x to the row above
-// (above = nullptr on the first row). NaN (no disparity) fails every comparison, so a link needs
-// two valid pixels.
-void link_row(const float* __restrict d, const float* __restrict above, std::size_t uw, float step,
-              std::uint8_t* __restrict left, std::uint8_t* __restrict up) {
-  left[0] = 0;
-  for (std::size_t x = 1; x < uw; ++x) left[x] = std::abs(d[x] - d[x - 1]) <= step ? 1 : 0;
-  if (above == nullptr) {
-    for (std::size_t x = 0; x < uw; ++x) up[x] = 0;
-    return;
-  }
-  for (std::size_t x = 0; x < uw; ++x) up[x] = std::abs(d[x] - above[x]) <= step ? 1 : 0;
-}
 
 }  // namespace
 
@@ -1169,79 +1060,104 @@ void StereoPipeline::State::overhang(StereoResult& out) {
   support.assign(uw * k, -1.0F);
   support_row.resize(uw);
   push_mask.resize(uw);
-  const auto factor = static_cast<float>(1.0 / (1.0 - params.overhang_fraction));
+  detail::OverhangRow row;
+  row.support = support.data();
+  row.support_row = support_row.data();
+  row.push = push_mask.data();
+  row.k = k;
+  row.width = uw;
+  row.factor = static_cast<float>(1.0 / (1.0 - params.overhang_fraction));
   for (int y = height - 1; y >= 0; --y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    float* disp = out.disparity.data() + base;
-    support_max(support.data(), k, uw, support_row.data());
-    if (remove_looming(disp, support_row.data(), factor, uw, push_mask.data())) {
+    row.disparity = out.disparity.data() + base;
+    if (loops->overhang(row)) {
       for (std::size_t x = 0; x < uw; ++x) {
-        if (std::isnan(disp[x]) && out.reason[base + x] == PixelReason::valid) out.reason[base + x] = PixelReason::overhang;
+        if (std::isnan(row.disparity[x]) && out.reason[base + x] == PixelReason::valid) {
+          out.reason[base + x] = PixelReason::overhang;
+        }
       }
     }
-    push_support(disp, push_mask.data(), k, uw, support.data());
   }
 }
 
-// Labels the runs of linked pixels of row y: a run takes a new provisional label, and is united
-// with the runs above it it links to (parents always point to smaller labels).
-void StereoPipeline::State::label_row(const float* d, std::size_t base) {
-  const auto uw = static_cast<std::size_t>(width);
+// The runs of linked pixels of row y (each a new region, parent = itself), then united with the
+// runs above them they link to (parents always point to smaller labels). A run is its own label.
+void StereoPipeline::State::label_row(const float* d, int y) {
+  const auto uw = static_cast<std::int32_t>(width);
+  for (std::int32_t x = 0; x < uw;) {
+    if (std::isnan(d[x])) {
+      ++x;
+      continue;
+    }
+    const std::int32_t x0 = x++;
+    while (x < uw && link_left[static_cast<std::size_t>(x)] != 0) ++x;
+    runs.push_back(BlobRun{x0, x});
+    parent.push_back(static_cast<std::int32_t>(parent.size()));
+  }
+  row_runs[static_cast<std::size_t>(y) + 1] = runs.size();
+  if (y > 0) unite_with_row_above(y);
+}
+
+// The runs of row y united with the overlapping runs of row y − 1 (both sorted by x) where some
+// pixel of the overlap links up.
+void StereoPipeline::State::unite_with_row_above(int y) {
   const auto root = [&](std::int32_t l) {
     while (parent[static_cast<std::size_t>(l)] != l) l = parent[static_cast<std::size_t>(l)];
     return l;
   };
-  std::int32_t current = -1;
-  std::int32_t last_above = -1;
-  for (std::size_t x = 0; x < uw; ++x) {
-    if (std::isnan(d[x])) continue;
-    if (link_left[x] == 0) {  // a new run
-      current = static_cast<std::int32_t>(parent.size());
-      parent.push_back(current);
-      last_above = -1;
+  const std::size_t first = row_runs[static_cast<std::size_t>(y)];
+  std::size_t a = row_runs[static_cast<std::size_t>(y) - 1];
+  const std::size_t a_end = first;
+  for (std::size_t c = first; c < runs.size() && a < a_end; ++c) {
+    const BlobRun cur = runs[c];
+    while (a < a_end && runs[a].x1 <= cur.x0) ++a;
+    for (std::size_t k = a; k < a_end && runs[k].x0 < cur.x1; ++k) {
+      const std::int32_t lo = std::max(cur.x0, runs[k].x0);
+      const std::int32_t hi = std::min(cur.x1, runs[k].x1);
+      const auto* up = link_up.data();
+      if (std::none_of(up + lo, up + hi, [](std::uint8_t l) { return l != 0; })) continue;
+      const std::int32_t ra = root(static_cast<std::int32_t>(c));
+      const std::int32_t rb = root(static_cast<std::int32_t>(k));
+      if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
     }
-    labels[base + x] = current;
-    if (link_up[x] == 0) continue;
-    const std::int32_t above = labels[base + x - uw];
-    if (above == last_above) continue;
-    last_above = above;
-    const std::int32_t a = root(current);
-    const std::int32_t b = root(above);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
   }
 }
 
 // Connected regions of valid pixels (4-neighbours whose disparities differ by ≤ blob_step_px);
 // regions smaller than blob_min_px are removed. Per row, the horizontal and vertical links are
-// computed first (loops that vectorise); then runs of linked pixels take one provisional label
-// each, runs are united with the runs above them through an equivalence table whose parents
-// always point to smaller labels, and one pass resolves every label to its root: the labels
-// depend on nothing but the image.
+// computed first (loops that vectorise); then each run of linked pixels becomes a region of its
+// own, united with the runs above it that it links to through an equivalence table whose parents
+// always point to smaller labels, and one pass resolves every run to its root. Which pixels are
+// removed depends on the connectivity alone, not on the order of the labels.
 void StereoPipeline::State::blob(StereoResult& out) {
   const auto uw = static_cast<std::size_t>(width);
-  const std::size_t n = uw * static_cast<std::size_t>(height);
-  labels.assign(n, -1);
+  runs.clear();
   parent.clear();
+  row_runs.assign(static_cast<std::size_t>(height) + 1, 0);
   link_left.resize(uw);
   link_up.resize(uw);
   const auto step = static_cast<float>(params.blob_step_px);
   const float* disp = out.disparity.data();
   for (int y = 0; y < height; ++y) {
     const std::size_t base = static_cast<std::size_t>(y) * uw;
-    link_row(disp + base, y == 0 ? nullptr : disp + base - uw, uw, step, link_left.data(), link_up.data());
-    label_row(disp + base, base);
+    loops->links(disp + base, y == 0 ? nullptr : disp + base - uw, uw, step, link_left.data(), link_up.data());
+    label_row(disp + base, y);
   }
-  // Parents point to smaller labels, so one ascending pass resolves every label to its root.
+  // Parents point to smaller labels, so one ascending pass resolves every run to its root.
   for (std::int32_t& p : parent) p = parent[static_cast<std::size_t>(p)];
   region_size.assign(parent.size(), 0);
-  const auto region = [&](std::size_t i) { return static_cast<std::size_t>(parent[static_cast<std::size_t>(labels[i])]); };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (labels[i] >= 0) ++region_size[region(i)];
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    region_size[static_cast<std::size_t>(parent[i])] += runs[i].x1 - runs[i].x0;
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (labels[i] < 0 || region_size[region(i)] >= params.blob_min_px) continue;
-    out.reason[i] = PixelReason::blob;
-    out.disparity[i] = kNaN;
+  for (int y = 0; y < height; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * uw;
+    for (std::size_t i = row_runs[static_cast<std::size_t>(y)]; i < row_runs[static_cast<std::size_t>(y) + 1]; ++i) {
+      if (region_size[static_cast<std::size_t>(parent[i])] >= params.blob_min_px) continue;
+      const auto x0 = static_cast<std::ptrdiff_t>(base) + runs[i].x0;
+      const auto x1 = static_cast<std::ptrdiff_t>(base) + runs[i].x1;
+      std::fill(out.reason.begin() + x0, out.reason.begin() + x1, PixelReason::blob);
+      std::fill(out.disparity.begin() + x0, out.disparity.begin() + x1, kNaN);
+    }
   }
 }
 

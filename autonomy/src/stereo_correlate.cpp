@@ -7,7 +7,9 @@
 #include <array>
 #include <bit>
 #include <cstddef>
+#include <cmath>
 #include <immintrin.h>
+#include <limits>
 
 namespace mer::autonomy::detail {
 
@@ -78,6 +80,15 @@ constexpr int kLanes = 8;
 }
 
 #include "stereo_kernel.inc"
+#include "stereo_rows.inc"
+
+void classify(const ClassifyRow& row) noexcept { classify_row_loops(row); }
+bool overhang(const OverhangRow& row) noexcept { return overhang_row_loops(row); }
+void links(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
+           std::uint8_t* up) noexcept {
+  link_row_loops(d, above, w, step, left, up);
+}
+void box_difference(const BoxDifferenceRow& row) noexcept { box_difference_loops(row); }
 
 }  // namespace sse2
 }  // namespace
@@ -143,6 +154,15 @@ constexpr int kLanes = 16;
 }
 
 #include "stereo_kernel.inc"  // NOLINT(readability-duplicate-include): the kernel again, for AVX2
+#include "stereo_rows.inc"    // NOLINT(readability-duplicate-include): the row loops again, for AVX2
+
+void classify(const ClassifyRow& row) noexcept { classify_row_loops(row); }
+bool overhang(const OverhangRow& row) noexcept { return overhang_row_loops(row); }
+void links(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
+           std::uint8_t* up) noexcept {
+  link_row_loops(d, above, w, step, left, up);
+}
+void box_difference(const BoxDifferenceRow& row) noexcept { box_difference_loops(row); }
 
 }  // namespace avx2
 }  // namespace
@@ -155,5 +175,11 @@ void correlate_row_avx2(const CorrelatorRow& row) noexcept { avx2::kernel_row(ro
 #endif
 
 void correlate_row_baseline(const CorrelatorRow& row) noexcept { sse2::kernel_row(row); }
+
+const RowLoops& row_loops(bool avx2) noexcept {
+  static constexpr RowLoops kBaseline{&correlate_row_baseline, &sse2::classify, &sse2::overhang, &sse2::links, &sse2::box_difference};
+  static constexpr RowLoops kAvx2{&correlate_row_avx2, &avx2::classify, &avx2::overhang, &avx2::links, &avx2::box_difference};
+  return avx2 ? kAvx2 : kBaseline;
+}
 
 }  // namespace mer::autonomy::detail

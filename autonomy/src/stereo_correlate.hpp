@@ -12,6 +12,7 @@
 // AVX2; it uses integer arithmetic only, so both compute the same bits (tests/autonomy checks).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace mer::autonomy::detail {
@@ -65,5 +66,79 @@ void build_lane_masks(CorrelatorRow& row) noexcept;
 
 void correlate_row_baseline(const CorrelatorRow& row) noexcept;
 void correlate_row_avx2(const CorrelatorRow& row) noexcept;  // only where avx2_available()
+
+// The per-pixel filters of one correlated row (stereo.cpp's finish_row): inputs per left pixel x
+// in [x_from, x_to), the correlator's outputs and the right eye's verdicts gathered at x − d.
+struct ClassifyRow {
+  std::size_t x_from = 0, x_to = 0;
+  int d_min = 0;
+  int last = 0;           // the last disparity lane (d_count − 1)
+  int radius = 3;         // window radius: lanes j > x − radius − d_min are off the right image
+  int min_curv = 0;
+  int tol = 0;            // LRLOS tolerance, px
+  unsigned enabled_bits = 0;  // bit k: StereoFilter k (the first seven) is on
+  bool border_on = true;
+  bool subpixel = true;
+  const std::uint8_t* static_border = nullptr;
+  const std::uint8_t* fixed_mask = nullptr;
+  const std::uint16_t* best_index = nullptr;
+  const std::uint16_t* best_cost = nullptr;
+  const std::uint16_t* cost_minus = nullptr;
+  const std::uint16_t* cost_plus = nullptr;
+  const std::uint16_t* ambiguous = nullptr;
+  const std::uint16_t* right_j = nullptr;  // the right eye's best lane at x − d
+  const std::uint8_t* right_ok = nullptr;  // the right window at x − d is on sourced pixels
+  // Outputs: the row's reasons (0 = valid, k + 1 = StereoFilter k) and disparities (NaN = none).
+  std::uint8_t* why = nullptr;
+  float* disparity = nullptr;
+  // Scratch, a row each.
+  std::int32_t* refine = nullptr;
+  std::int32_t* numerator = nullptr;
+  std::int32_t* denominator = nullptr;
+  std::int32_t* integer_d = nullptr;
+};
+
+// One row of the overhang filter (bottom-up): k-deep support registers per column.
+struct OverhangRow {
+  float* disparity = nullptr;   // the row, width; looming pixels become NaN
+  float* support = nullptr;     // k × width
+  float* support_row = nullptr; // scratch, width
+  std::uint32_t* push = nullptr;  // scratch, width
+  std::size_t k = 1;
+  std::size_t width = 0;
+  float factor = 1.0F;          // 1 / (1 − overhang fraction)
+};
+
+// One output row of the box-difference prefilter (stereo.cpp): the column sums (padded width)
+// slide down one row (add_n … sub_3 null on the first row), then out[x] = clamp(round((9N²·box3 −
+// 9·boxN) · recip / 2^20), ±cap) + cap.
+struct BoxDifferenceRow {
+  int width = 0;
+  int padded_width = 0;  // width + size − 1
+  int size = 5;          // N, odd
+  int cap = 31;
+  std::int64_t recip = 0;  // round(2^20 / 9N²)
+  std::int32_t* coln = nullptr;    // N-row column sums, padded width
+  std::int32_t* col3 = nullptr;    // 3-row column sums
+  std::int32_t* prefix = nullptr;  // scratch (the window sums), padded width + 1
+  const std::int32_t* add_n = nullptr;
+  const std::int32_t* sub_n = nullptr;
+  const std::int32_t* add_3 = nullptr;
+  const std::int32_t* sub_3 = nullptr;
+  std::uint8_t* out = nullptr;
+};
+
+// The loops after the correlator, for one ISA (every ISA gives the same bits).
+struct RowLoops {
+  void (*correlate)(const CorrelatorRow&) noexcept;
+  void (*classify)(const ClassifyRow&) noexcept;
+  bool (*overhang)(const OverhangRow&) noexcept;  // whether any pixel was removed
+  // The blob filter's links of a row d (width w): left[x] = |d[x] − d[x−1]| ≤ step, up[x] =
+  // |d[x] − above[x]| ≤ step (0 without a row above); NaN links nothing.
+  void (*links)(const float* d, const float* above, std::size_t w, float step, std::uint8_t* left,
+                std::uint8_t* up) noexcept;
+  void (*box_difference)(const BoxDifferenceRow&) noexcept;  // one prefilter row
+};
+[[nodiscard]] const RowLoops& row_loops(bool avx2) noexcept;  // avx2 only where avx2_available()
 
 }  // namespace mer::autonomy::detail

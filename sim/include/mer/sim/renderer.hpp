@@ -11,8 +11,10 @@
 //   rocks    the convex hulls of rock_shape.hpp (the solids Bullet and FCL use): ray–hull by
 //            clipping the ray against each face plane; dome rocks are shaded with the smooth
 //            normal of their ellipsoid. Which rocks a pixel can meet is decided once per image:
-//            every rock near the camera (WorldIndex::rocks_in_disc) is projected into 16×16-pixel
-//            blocks by its bounding sphere;
+//            every rock near the camera (WorldIndex::rocks_in_disc) is tested by its bounding
+//            sphere against the cone of the whole image, then of 32×32-pixel super-blocks, then
+//            of their 8×8-pixel blocks (a conservative binning: each pixel tests the rocks of its
+//            block, in index order, so the nearest hit is the one a test of every rock finds);
 //   rover    what a HAZCAM sees of the vehicle: the six wheels (25 cm × 16 cm cylinders) at their
 //            current positions and steering angles, the stowed arm (IDD) across the front and the
 //            solar panel's edge over the rear (RoverScene).
@@ -91,6 +93,13 @@ struct RoverBox {
 };
 [[nodiscard]] inline RoverBox stowed_arm() { return {{0.47, 0.0, 0.31}, {0.04, 0.20, 0.025}}; }
 [[nodiscard]] inline RoverBox solar_panel() { return {{-0.30, 0.0, 0.615}, {0.62, 0.70, 0.015}}; }
+
+// The rover's fixed parts (the stowed arm and the solar panel above) as a camera sees them: 255
+// where the pixel's ray meets one, whatever stands in front of it (a wheel that moves), else 0.
+// The geometry the fixed vehicle mask tables are generated from (vehicle_masks.hpp). model_R: any
+// CAHV-family model in the rover frame. Errors: the model does not validate, or a pixel has no ray.
+[[nodiscard]] tl::expected<platform::GrayImage, platform::CameraError> fixed_parts_view(
+    const platform::CameraModel& model_R);
 
 // What a pixel's ray met first.
 enum class Surface : std::uint8_t { sky, ground, rock, wheel, arm, panel };
