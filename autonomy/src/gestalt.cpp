@@ -352,10 +352,8 @@ struct GestaltMap::Impl {
   Geometry geo;                     // computed on the first update (side == 0 until then)
   std::vector<Moments> cell;        // per cell, this update's points (only cells with data)
   std::vector<Moments> prefix;      // per row: side + 1 running sums of `cell`
-  std::vector<std::int32_t> zmax;   // per cell, mm
-  std::vector<std::int32_t> zmin;
-  std::vector<Extremes> zhi;        // per cell: its kMaxSupport highest points, mm, highest first
-  std::vector<Extremes> zlo;        // per cell: its kMaxSupport lowest points (negated), mm
+  std::vector<Extremes> zhi;        // per cell: its kMaxSupport highest points, mm, highest first (zhi[0]: max)
+  std::vector<Extremes> zlo;        // per cell: its kMaxSupport lowest points negated, mm (−zlo[0]: min)
   std::vector<std::int32_t> data;   // 1 when the cell holds ≥ cell_min_points
   std::vector<std::int32_t> data_prefix;
   std::vector<Plane> plane;         // per cell: its rover disc's fit
@@ -582,8 +580,6 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
                 UpdateStats& stats) {
   const auto n = static_cast<std::size_t>(win.side) * static_cast<std::size_t>(win.side);
   w.cell.assign(n, Moments{});
-  w.zmax.assign(n, std::numeric_limits<std::int32_t>::min());
-  w.zmin.assign(n, std::numeric_limits<std::int32_t>::max());
   Extremes none{};
   none.fill(std::numeric_limits<std::int32_t>::min());
   w.zhi.assign(n, none);
@@ -601,14 +597,10 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
   // they are summed in a local run and added to the cell when the run ends. Integer sums, so the
   // cell's moments are the same whatever the grouping.
   Moments* const cells = w.cell.data();
-  std::int32_t* const zmax = w.zmax.data();
-  std::int32_t* const zmin = w.zmin.data();
   const std::uint8_t* const cell_of = w.cell_of_mm.data();
   const auto side = static_cast<std::size_t>(win.side);
   std::size_t binned = 0;
   Moments run;
-  std::int32_t run_max = std::numeric_limits<std::int32_t>::min();
-  std::int32_t run_min = std::numeric_limits<std::int32_t>::max();
   std::size_t run_cell = n;  // none
   // The run's kMaxSupport highest and lowest too: the cell's are the largest of its old ones and
   // the run's (the top k of a union is the top k of the two top-k sets: still exact).
@@ -617,8 +609,6 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
   const auto flush = [&] {
     if (run_cell == n) return;
     cells[run_cell] += run;
-    zmax[run_cell] = std::max(zmax[run_cell], run_max);
-    zmin[run_cell] = std::min(zmin[run_cell], run_min);
     for (const std::int32_t v : run_hi) keep_largest(w.zhi[run_cell], v);
     for (const std::int32_t v : run_lo) keep_largest(w.zlo[run_cell], v);
   };
@@ -637,15 +627,11 @@ void bin_points(std::span<const math::Vec3> p_S, const Window& win, int min_poin
     if (i != run_cell) {
       flush();
       run = Moments{};
-      run_max = std::numeric_limits<std::int32_t>::min();
-      run_min = std::numeric_limits<std::int32_t>::max();
       run_hi = none;
       run_lo = none;
       run_cell = i;
     }
     run.add_point(x, y, z);
-    run_max = std::max(run_max, static_cast<std::int32_t>(z));
-    run_min = std::min(run_min, static_cast<std::int32_t>(z));
     keep_largest(run_hi, static_cast<std::int32_t>(z));
     keep_largest(run_lo, static_cast<std::int32_t>(-z));
     ++binned;
@@ -722,8 +708,8 @@ void local_elevations(double k, int support, std::int64_t z_ref_mm, Impl& w, std
     const double var = m.vzz + a * a * m.vxx + b * b * m.vyy - 2.0 * a * m.vxz - 2.0 * b * m.vyz +
                        2.0 * a * b * m.vxy;
     const double sigma = std::sqrt(std::max(0.0, var));
-    const auto zmax = static_cast<double>(w.zmax[i]);
-    const auto zmin = static_cast<double>(w.zmin[i]);
+    const auto zmax = static_cast<double>(w.zhi[i][0]);
+    const auto zmin = -static_cast<double>(w.zlo[i][0]);
     // Capped by the cell's support-th highest (lowest) point rather than its extreme, so one
     // stray stereo point cannot raise (lower) the cell by itself; support 1 = the extremes.
     const std::int64_t most = std::min(static_cast<std::int64_t>(kMaxSupport), w.cell[i].n);
